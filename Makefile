@@ -1,0 +1,38 @@
+# CAGD Sections & Offsets -- build, install, demo and tests on Debian 12 (as root).
+PY        := /usr/bin/python3
+FCDATA    := $(HOME)/.local/share/FreeCAD
+MODDIR    := $(FCDATA)/Mod
+PKGDIR    := $(FCDATA)/AdditionalPythonPackages
+LINK      := $(MODDIR)/CAGD_SectionsOffsets
+PYPI_PKGS := python-flint==0.9.0
+DEMO_OUT  := demo-output
+
+.PHONY: deps install demo test test-fast gui-test bench clean
+
+deps:
+	@command -v freecadcmd >/dev/null && command -v xvfb-run >/dev/null \
+	  && $(PY) -c "import pytest, numpy, sympy" 2>/dev/null \
+	  || (apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y \
+	       freecad python3-pytest python3-pip xvfb)
+	@$(PY) -m pip --version >/dev/null 2>&1 || (apt-get update && \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y python3-pip)
+	@PYTHONPATH=$(PKGDIR) $(PY) -c "import flint" 2>/dev/null || (mkdir -p $(PKGDIR) && \
+	  $(PY) -m pip install --disable-pip-version-check --no-warn-script-location \
+	    --target $(PKGDIR) $(PYPI_PKGS))
+
+install: deps
+	@mkdir -p $(MODDIR)
+	@ln -sfn $(CURDIR) $(LINK)
+	@echo "CAGD workbench linked: $(LINK) -> $(CURDIR)"
+
+demo: install
+	$(PY) -m freecad_cagd.demo $(DEMO_OUT)
+
+test: install
+	$(PY) -m pytest -q -p no:cacheprovider tests
+
+bench: install
+	for b in benchmarks/bench_*.py; do $(PY) $$b || exit 1; done
+
+clean:
+	rm -rf $(DEMO_OUT) .pytest_cache

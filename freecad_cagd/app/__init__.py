@@ -1,0 +1,37 @@
+"""Document side of the workbench: the public Python API (``make_*``) and conversions.
+
+Names are exported lazily (PEP 562) from the modules that hold them, so
+``import freecad_cagd.app`` stays cheap and works headless.
+"""
+import importlib
+
+import freecad_cagd  # noqa: F401  (makes FreeCAD importable from plain python3)
+
+_EXPORTS = {
+    # spline conversion (app/convert.py)
+    "surface_from_part": "freecad_cagd.app.convert",
+    "curve_from_part": "freecad_cagd.app.convert",
+    "surface_to_part": "freecad_cagd.app.convert",
+    "curve_to_part": "freecad_cagd.app.convert",
+    "face_data": "freecad_cagd.app.convert",
+    # samples and sources
+    "sample_face": "freecad_cagd.app.samples",
+    "make_sample": "freecad_cagd.app.samples",
+    "load_shape": "freecad_cagd.app.sources",
+    # features (one line per public make_* function)
+    "make_topology_sketch": "freecad_cagd.app.topology_sketch",
+    "make_section": "freecad_cagd.app.section_feature",
+    "make_offset": "freecad_cagd.app.offset_feature",
+    "make_offset_surface_section": "freecad_cagd.app.offset_feature",
+    "make_implicit_database": "freecad_cagd.app.implicit_database",
+}
+
+
+def __getattr__(name):
+    if name not in _EXPORTS:
+        raise AttributeError("module 'freecad_cagd.app' has no attribute %r" % name)
+    return getattr(importlib.import_module(_EXPORTS[name]), name)
+
+
+def __dir__():
+    return sorted(list(globals()) + list(_EXPORTS))

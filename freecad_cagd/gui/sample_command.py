@@ -1,0 +1,38 @@
+"""``CAGD_LoadSample``: add one of the built-in samples of the notes to the document."""
+import FreeCAD
+import FreeCADGui
+
+from freecad_cagd.core.samples import SAMPLE_NAMES
+
+from .resources import icon
+from .transaction import run_commands
+
+
+class LoadSampleCommand:
+    def GetResources(self):
+        return {"Pixmap": icon("CAGD_LoadSample"), "MenuText": "Load sample",
+                "ToolTip": "Add a sample surface of the course notes (die, bicubic, revolution)"}
+
+    def IsActive(self):
+        return True
+
+    def Activated(self):
+        from PySide import QtGui
+        name, ok = QtGui.QInputDialog.getItem(FreeCADGui.getMainWindow(), "Load sample",
+                                              "Sample:", list(SAMPLE_NAMES), 0, False)
+        if ok:
+            load_sample(name)
+
+
+def load_sample(name):
+    """Add sample ``name`` through recorded ``make_sample`` calls, in one transaction."""
+    ok = run_commands("Load sample " + name, [
+        "import freecad_cagd.app",
+        "freecad_cagd.app.make_sample(%r)" % name,
+    ])
+    if ok and FreeCAD.GuiUp and FreeCADGui.ActiveDocument:
+        FreeCADGui.SendMsgToActiveView("ViewFit")
+    return ok
+
+
+FreeCADGui.addCommand("CAGD_LoadSample", LoadSampleCommand())

@@ -1,0 +1,44 @@
+"""The workbench in the real FreeCAD GUI under Xvfb: listed, activates, commands registered."""
+import os
+
+from gui_runner import ROOT, run_gui
+
+
+def test_workbench_activates_and_registers_commands(tmp_path):
+    shot = str(tmp_path / "workbench.png")
+    result = run_gui('''
+        import FreeCADGui
+        from freecad_cagd.gui.commands import COMMANDS
+        result["listed"] = "CAGDWorkbench" in FreeCADGui.listWorkbenches()
+        FreeCADGui.activateWorkbench("CAGDWorkbench")
+        result["active"] = FreeCADGui.activeWorkbench().name()
+        known = set(FreeCADGui.listCommands())
+        result["registered"] = [name for name, _, _ in COMMANDS if name in known]
+        result["expected"] = [name for name, _, _ in COMMANDS]
+        from freecad_cagd.gui.sample_command import load_sample
+        result["loaded"] = load_sample("die")
+        doc = FreeCAD.ActiveDocument
+        result["objects"] = [o.Name for o in doc.Objects]
+        result["area"] = doc.Objects[0].Shape.Area
+        doc.undo()
+        result["after_undo"] = [o.Name for o in doc.Objects]
+        doc.redo()
+        view = FreeCADGui.activeDocument().activeView()
+        view.viewIsometric()
+        view.fitAll()
+        view.saveImage(%r, 640, 480, "White")
+        mw = FreeCADGui.getMainWindow()
+        from PySide import QtGui
+        result["toolbar"] = [tb.windowTitle() for tb in mw.findChildren(QtGui.QToolBar)
+                             if tb.windowTitle() == "CAGD"]
+    ''' % shot)
+    assert "error" not in result, result.get("error")
+    assert result["listed"]
+    assert result["active"] == "CAGDWorkbench"
+    assert result["registered"] == result["expected"]
+    assert result["loaded"] is True
+    assert result["objects"] == ["Sample_die"]
+    assert result["area"] > 1000.0
+    assert result["after_undo"] == []
+    assert result["toolbar"] == ["CAGD"]
+    assert os.path.getsize(shot) > 2000
