@@ -9,7 +9,7 @@
   <icon>resources/icons/CAGD_Workbench.svg</icon>
   <depend type="python">numpy</depend>
   <depend type="python">sympy</depend>
-  <depend type="python" optional="false">flint</depend>
+  <depend type="python">python-flint</depend>
   <content>
     <workbench>
       <name>CAGD</name>

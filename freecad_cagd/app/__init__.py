@@ -6,6 +6,7 @@ Names are exported lazily (PEP 562) from the modules that hold them, so
 import importlib
 
 import freecad_cagd  # noqa: F401  (makes FreeCAD importable from plain python3)
+import FreeCAD  # noqa: F401,E402  (must precede Part/Sketcher: importing Part first crashes 0.20)
 
 _EXPORTS = {
     # spline conversion (app/convert.py)
