@@ -8,6 +8,7 @@ if ROOT not in sys.path:
 
 import freecad_cagd  # noqa: E402,F401  (puts FreeCAD's library folder on sys.path)
 
+import FreeCAD  # noqa: E402,F401  (before any Part/Sketcher import: Part first crashes)
 import pytest  # noqa: E402
 
 
