@@ -30,12 +30,10 @@ def build_document(path):
     import FreeCAD
     from freecad_cagd.app.samples import make_sample
     doc = FreeCAD.newDocument("CAGDDemo")
-    x_shift = 0.0
     for name in ("die", "bicubic", "revolution"):
         obj = make_sample(name, doc)
         bounds = doc.addObject("Part::Feature", "PatchBoundaries_" + name)
         bounds.Shape = _patch_boundaries(obj.Shape.Faces[0])
-        x_shift += 0.0
     doc.recompute()
     doc.saveAs(path)
     labels = [o.Label for o in doc.Objects]
@@ -50,11 +48,13 @@ for obj in doc.Objects:
     if obj.Name.startswith("PatchBoundaries"):
         obj.ViewObject.LineColor = (0.8, 0.1, 0.1)
         obj.ViewObject.LineWidth = 3
-    if obj.Name != "Sample_die" and not obj.Name.endswith("_die"):
-        obj.ViewObject.Visibility = False
+    # documents saved headless carry no view data: set every visibility explicitly
+    obj.ViewObject.Visibility = obj.Name.endswith("_die")
+FreeCADGui.updateGui()
 view = FreeCADGui.activeDocument().activeView()
 view.viewIsometric()
 view.fitAll()
+FreeCADGui.updateGui()
 view.saveImage({png!r}, 1024, 768, "White")
 os._exit(0)
 '''
