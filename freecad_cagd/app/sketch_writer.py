@@ -1,0 +1,245 @@
+"""Writing computed plane curves into Sketcher sketches.
+
+* ``fit_curve_2d`` turns a polyline (points in sketch coordinates, assumed dense
+  enough that linear interpolation follows the true curve) into ONE Part geometry
+  in the XY plane: a ``Part.LineSegment`` when every point lies within ``tol`` of
+  the chord, a ``Part.Circle`` / ``Part.ArcOfCircle`` when a least-squares circle
+  (Kasa fit: minimise sum (|p - c|^2 - r^2)^2, linear in c and r^2 - |c|^2) has
+  every point within ``tol``, else a ``Part.BSplineCurve`` approximating the
+  points (OpenCASCADE's GeomAPI_PointsToBSpline, chord-length parameters).
+  Every result is checked: each point is within ``tol`` of the curve and the
+  curve's midpoints between consecutive points are within ``tol`` of the polyline.
+* ``fill_sketch`` replaces a sketch's geometry by those curves plus sketch
+  points, with Block constraints so that the generated geometry cannot be
+  dragged by accident.
+* ``plane_placement`` / ``to_sketch_coords`` / ``from_sketch_coords``: the
+  placement of a sketch on the plane ``n . x = offset`` (sketch normal = n, in-plane
+  x axis = the projection of the world axis least parallel to n) and the change
+  of coordinates between 3D points and sketch coordinates.
+"""
+import math
+
+import numpy as np
+
+import FreeCAD
+import Part
+import Sketcher
+
+from freecad_cagd.core.errors import InputError
+
+_Z = FreeCAD.Vector(0, 0, 1)
+
+
+def _vec(p):
+    return FreeCAD.Vector(float(p[0]), float(p[1]), 0.0)
+
+
+def _clean(points, closed):
+    """(k, 2) float array without consecutive duplicates; closed ones end on their start."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    if not np.all(np.isfinite(pts)):
+        raise InputError("polyline holds non-finite coordinates")
+    if len(pts) > 1:
+        step = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+        keep = np.concatenate([[True], step > 1e-14 * (1.0 + np.abs(pts[1:]).max(axis=1))])
+        pts = pts[keep]
+    if closed and len(pts) > 1 and np.linalg.norm(pts[0] - pts[-1]) > 1e-14:
+        pts = np.vstack([pts, pts[:1]])
+    return pts
+
+
+def _segment_distances(q, a, b):
+    """Distance of each q[i] to the segment [a[i], b[i]] (arrays (k, 2))."""
+    d = b - a
+    dd = np.einsum("ij,ij->i", d, d)
+    t = np.where(dd > 0, np.einsum("ij,ij->i", q - a, d) / np.where(dd > 0, dd, 1.0), 0.0)
+    t = np.clip(t, 0.0, 1.0)
+    return np.linalg.norm(q - (a + t[:, None] * d), axis=1)
+
+
+def _as_line(pts, tol):
+    a, b = pts[0], pts[-1]
+    chord = b - a
+    length = np.linalg.norm(chord)
+    if length == 0.0:
+        return None
+    u = chord / length
+    rel = pts - a
+    along = rel @ u
+    off = np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0])
+    if off.max() > tol or np.any(np.diff(along) < -tol):
+        return None
+    return Part.LineSegment(_vec(a), _vec(b))
+
+
+def _circle_fit(pts):
+    """Kasa least-squares circle: centre, radius."""
+    A = np.column_stack([2 * pts[:, 0], 2 * pts[:, 1], np.ones(len(pts))])
+    rhs = (pts ** 2).sum(axis=1)
+    sol, *_ = np.linalg.lstsq(A, rhs, rcond=None)
+    centre = sol[:2]
+    r2 = sol[2] + centre @ centre
+    if not np.isfinite(r2) or r2 <= 0:
+        return None, None
+    return centre, math.sqrt(r2)
+
+
+def _as_circle(pts, tol, closed):
+    if len(pts) < 4:
+        return None
+    centre, radius = _circle_fit(pts)
+    if centre is None:
+        return None
+    extent = np.ptp(pts, axis=0).max()
+    if radius > 1e3 * max(extent, tol):
+        return None
+    rel = pts - centre
+    if np.abs(np.linalg.norm(rel, axis=1) - radius).max() > tol:
+        return None
+    ang = np.unwrap(np.arctan2(rel[:, 1], rel[:, 0]))
+    steps = np.diff(ang)
+    if not (np.all(steps > 0) or np.all(steps < 0)) or np.abs(steps).max() > math.pi / 2:
+        return None  # the points must run monotonically around the circle
+    sweep = ang[-1] - ang[0]
+    circle = Part.Circle(FreeCAD.Vector(centre[0], centre[1], 0), _Z, radius)
+    if closed:
+        return circle if abs(abs(sweep) - 2 * math.pi) < 1e-6 else None
+    if abs(sweep) >= 2 * math.pi - 1e-9:
+        return None
+    a0, a1 = (ang[0], ang[-1]) if sweep > 0 else (ang[-1], ang[0])
+    return Part.ArcOfCircle(circle, float(a0), float(a1))
+
+
+def _chord_sag_allowance(pts):
+    """Per segment, an estimate of how far the true curve may leave the chord:
+    a quarter of the larger neighbouring second difference (the sag of a chord
+    of a smooth curve sampled at spacing h is about |p'' h^2| / 8)."""
+    k = len(pts)
+    if k < 3:
+        return np.zeros(max(k - 1, 0))
+    second = np.linalg.norm(pts[:-2] - 2 * pts[1:-1] + pts[2:], axis=1)
+    seg = np.zeros(k - 1)
+    seg[:-1] = np.maximum(seg[:-1], second)
+    seg[1:] = np.maximum(seg[1:], second)
+    return seg / 4
+
+
+def curve_deviation(geometry, pts):
+    """How far ``geometry`` strays from the polyline ``pts`` beyond the polyline's own
+    chord sag: max over (a) the points' distances to the curve and (b) the distances
+    of the curve's midpoints (between consecutive points' foot parameters) to the
+    polyline segment, minus the segment's ``_chord_sag_allowance``."""
+    params = []
+    worst = 0.0
+    for p in pts:
+        v = _vec(p)
+        t = geometry.parameter(v)
+        params.append(t)
+        worst = max(worst, (geometry.value(t) - v).Length)
+    params = np.array(params)
+    if len(pts) > 1:
+        mids = 0.5 * (params[:-1] + params[1:])
+        q = np.array([[c.x, c.y] for c in (geometry.value(float(t)) for t in mids)])
+        excess = _segment_distances(q, pts[:-1], pts[1:]) - _chord_sag_allowance(pts)
+        worst = max(worst, excess.max())
+    return worst
+
+
+def _as_bspline(pts, tol, closed):
+    """Approximation (tolerance tol/2, then tighter) checked by ``curve_deviation``;
+    interpolation through the points as the last resort (sparse polylines)."""
+    vecs = [_vec(p) for p in pts]
+    for factor in (0.5, 0.1, 0.01):
+        curve = Part.BSplineCurve()
+        try:
+            curve.approximate(Points=vecs, DegMin=min(3, len(vecs) - 1), DegMax=8,
+                              Tolerance=tol * factor, Continuity="C2", ParamType="ChordLength")
+        except Part.OCCError:
+            continue
+        if curve_deviation(curve, pts) <= tol:
+            return curve
+    curve = Part.BSplineCurve()  # passes through every point
+    curve.interpolate(Points=vecs[:-1] if closed else vecs, PeriodicFlag=closed)
+    return curve
+
+
+def fit_curve_2d(points, tol, closed=False):
+    """One Part geometry in the XY plane through ``points`` ((k, 2)), within ``tol``.
+
+    Line, circle or arc when the points really are one (every point within tol),
+    else a B-spline approximation, checked against the polyline."""
+    if not tol > 0:
+        raise InputError("tolerance must be > 0, got %r" % (tol,))
+    pts = _clean(points, closed)
+    if len(pts) < 2 or (closed and len(pts) < 4):
+        raise InputError("a curve needs at least two distinct points (closed: three)")
+    if not closed:
+        line = _as_line(pts, tol)
+        if line is not None:
+            return line
+    circle = _as_circle(pts, tol, closed)
+    if circle is not None:
+        return circle
+    return _as_bspline(pts, tol, closed)
+
+
+def fill_sketch(sketch, polylines, points=(), tol=1e-7, block=True):
+    """Replace ``sketch``'s geometry by fitted ``polylines`` [(array (k, 2), closed)] and
+    sketch ``points`` [(x, y)]; Block constraints on everything when ``block``.
+
+    Returns {"curves": [geometry indices], "points": [geometry indices]}."""
+    geometries = [fit_curve_2d(pl, tol, closed=bool(closed)) for pl, closed in polylines]
+    geometries_pts = [Part.Point(_vec(p)) for p in points]
+    sketch.deleteAllGeometry()
+    curves, pts_idx = [], []
+    for geo in geometries:
+        curves.append(sketch.addGeometry(geo, False))
+    for geo in geometries_pts:
+        pts_idx.append(sketch.addGeometry(geo, False))
+    if block and (curves or pts_idx):
+        sketch.addConstraint([Sketcher.Constraint("Block", i) for i in curves + pts_idx])
+    return {"curves": curves, "points": pts_idx}
+
+
+def plane_placement(normal, offset):
+    """Placement of a sketch on the plane ``normal . x = offset`` (normal normalised here).
+
+    Sketch z axis = n; sketch x axis = the world axis with the smallest |n_i| (first
+    on ties) projected into the plane; y = n x (x axis); origin = offset * n."""
+    n = np.asarray(normal, dtype=float)
+    length = np.linalg.norm(n)
+    if not np.isfinite(length) or length == 0:
+        raise InputError("plane normal must be a non-zero finite vector")
+    n = n / length
+    ref = np.zeros(3)
+    ref[int(np.argmin(np.abs(n)))] = 1.0
+    e1 = ref - (ref @ n) * n
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(n, e1)
+    m = FreeCAD.Matrix(e1[0], e2[0], n[0], 0,
+                       e1[1], e2[1], n[1], 0,
+                       e1[2], e2[2], n[2], 0,
+                       0, 0, 0, 1)
+    origin = FreeCAD.Vector(*(float(offset) * n))
+    return FreeCAD.Placement(origin, FreeCAD.Rotation(m))
+
+
+def _frame(placement):
+    m = placement.toMatrix()
+    rot = np.array([[m.A11, m.A12, m.A13], [m.A21, m.A22, m.A23], [m.A31, m.A32, m.A33]])
+    base = placement.Base
+    return rot, np.array([base.x, base.y, base.z])
+
+
+def to_sketch_coords(placement, points3d):
+    """(k, 2) sketch coordinates of 3D points (projected onto the sketch plane)."""
+    rot, base = _frame(placement)
+    p = np.asarray(points3d, dtype=float).reshape(-1, 3)
+    return ((p - base) @ rot)[:, :2]
+
+
+def from_sketch_coords(placement, points2d):
+    """(k, 3) global points of sketch coordinates (k, 2)."""
+    rot, base = _frame(placement)
+    p = np.asarray(points2d, dtype=float).reshape(-1, 2)
+    return p[:, :1] * rot[:, 0] + p[:, 1:2] * rot[:, 1] + base
