@@ -1,0 +1,306 @@
+"""Raw d-offsets of planar curves: the points ``P(t) + s d N(t)/|N(t)|`` (notes, section 4).
+
+A source curve is handled as a list of *smooth pieces*. A piece is a regular
+parametrisation ``t -> P(t)`` on ``[a, b]`` that can give ``P, P', P''`` at any
+parameter; from them
+
+* the unit left normal  ``N = (-y', x') / |P'|``,
+* the signed curvature   ``k = (x' y'' - y' x'') / |P'|^3`` (> 0 when the curve turns left),
+* the offset point       ``O(t) = P(t) + s d N(t)`` with ``s = +1`` (left) or ``-1`` (right),
+* and its velocity       ``O'(t) = P'(t) (1 - s d k(t))`` (Frenet: ``N' = -k |P'| T``),
+
+so the offset has a cusp exactly where ``s d k = 1`` (``d`` = radius of curvature on that side).
+
+Pieces come from B-splines (rational ones through their homogeneous derivatives:
+whatever object has ``.domain`` and ``derivatives(u, 2)``), from explicit
+parametrisations (sympy expressions in ``t``), or from implicit curves ``f = 0``
+(points Newton-projected onto ``f = 0`` from a traced polyline; there ``P' = (f_y, -f_x)``
+and ``P'' = DP' . P'`` are the derivatives of the Hamiltonian flow through the point,
+so the normal ``grad f / |grad f|`` and the curvature are exact).
+
+``sample_offset`` samples ``O`` adaptively: an interval is halved until the offset's
+midpoint lies within ``tol`` of the chord, so linear interpolation of the samples
+is within ``tol`` of the true offset (and of the source, with ``d = 0``).
+"""
+import math
+
+import numpy as np
+
+from .errors import InputError
+
+MAX_LEVELS = 40
+
+
+class Piece:
+    """A smooth regular planar curve piece: ``derivs(t) -> array (3, 2)`` of ``P, P', P''``.
+
+    ``breaks`` are interior parameters where the piece is less smooth (knots): the
+    sampler always puts a sample there. ``reversed()`` runs it the other way.
+    """
+
+    def __init__(self, derivs, domain, breaks=(), label=None):
+        a, b = float(domain[0]), float(domain[1])
+        if not (math.isfinite(a) and math.isfinite(b) and a < b):
+            raise InputError("a curve piece needs a parameter interval a < b, got %r" % (domain,))
+        self._derivs = derivs
+        self.domain = (a, b)
+        self.breaks = tuple(sorted(float(t) for t in breaks if a < t < b))
+        self.label = label
+
+    def derivs(self, t):
+        return np.asarray(self._derivs(float(t)), dtype=float)[:3, :2]
+
+    def frames(self, ts):
+        """Arrays ``P, D1, D2`` (each (k, 2)) at the parameters ``ts``."""
+        data = np.array([self.derivs(t) for t in np.atleast_1d(ts)]).reshape(-1, 3, 2)
+        return data[:, 0], data[:, 1], data[:, 2]
+
+    def point(self, t):
+        return self.derivs(t)[0]
+
+    def reversed(self):
+        a, b = self.domain
+        sign = np.array([[1.0], [-1.0], [1.0]])
+        return Piece(lambda t: sign * self.derivs(a + b - t), (a, b),
+                     [a + b - t for t in self.breaks], self.label)
+
+    def start(self):
+        return self.point(self.domain[0])
+
+    def end(self):
+        return self.point(self.domain[1])
+
+
+def piece_from_bspline(curve, label=None):
+    """The piece of a B-spline/NURBS curve object (``.domain``, ``.knots``, ``derivatives(u, 2)``)."""
+    knots = getattr(curve, "knots", ())
+    return Piece(lambda t: np.asarray(curve.derivatives(t, 2))[:, :2], curve.domain, knots, label)
+
+
+def piece_from_expressions(x_expr, y_expr, domain, var="t", label=None):
+    """The piece of an explicit (polynomial or rational) parametrisation given as sympy text/expressions."""
+    import sympy
+    t = sympy.Symbol(var)
+    try:
+        xs, ys = sympy.sympify(x_expr), sympy.sympify(y_expr)
+    except (sympy.SympifyError, TypeError) as exc:
+        raise InputError("cannot read the parametrisation: %s" % exc)
+    if (xs.free_symbols | ys.free_symbols) - {t}:
+        raise InputError("the parametrisation may only use the parameter %s" % var)
+    exprs = [xs, ys, sympy.diff(xs, t), sympy.diff(ys, t), sympy.diff(xs, t, 2), sympy.diff(ys, t, 2)]
+    fn = sympy.lambdify(t, exprs, "math")
+
+    def derivs(u):
+        v = fn(u)
+        return [[v[0], v[1]], [v[2], v[3]], [v[4], v[5]]]
+    return Piece(derivs, domain, (), label)
+
+
+def frame_quantities(D1, D2):
+    """Unit left normals ``N`` (k, 2), speeds ``|P'|`` and signed curvatures ``k``."""
+    speed = np.hypot(D1[:, 0], D1[:, 1])
+    if np.any(speed == 0):
+        raise InputError("the curve has a singular point (zero derivative): its normal is undefined")
+    normal = np.column_stack([-D1[:, 1], D1[:, 0]]) / speed[:, None]
+    kappa = (D1[:, 0] * D2[:, 1] - D1[:, 1] * D2[:, 0]) / speed ** 3
+    return normal, speed, kappa
+
+
+class Samples:
+    """Samples of a piece and its offset: ``t, P, N, kappa, O`` (arrays, ordered by ``t``)."""
+
+    def __init__(self, piece, t, P, D1, D2, side, distance):
+        self.piece, self.t, self.P = piece, t, P
+        self.N, self.speed, self.kappa = frame_quantities(D1, D2)
+        self.side, self.distance = side, distance
+        self.O = P + (side * distance) * self.N
+
+
+def offset_point(piece, t, side, distance):
+    """``O(t)`` and ``O'(t) = P'(1 - s d k)`` of one piece at one parameter."""
+    P, D1, D2 = piece.frames([t])
+    N, speed, kappa = frame_quantities(D1, D2)
+    return P[0] + side * distance * N[0], D1[0] * (1.0 - side * distance * kappa[0])
+
+
+def _chord_error(a, m, b):
+    """Distance of the points ``m`` to the chords ``[a, b]`` (all (k, 2))."""
+    ab = b - a
+    L2 = np.einsum("ij,ij->i", ab, ab)
+    u = np.where(L2 > 0, np.einsum("ij,ij->i", m - a, ab) / np.where(L2 > 0, L2, 1), 0.0)
+    u = np.clip(u, 0.0, 1.0)
+    return np.hypot(*(m - a - u[:, None] * ab).T)
+
+
+def sample_offset(piece, side, distance, tol, min_samples=16):
+    """Adaptive samples of the offset of ``piece`` (``distance = 0``: of the piece itself).
+
+    Starts from ``min_samples`` equal steps between consecutive breaks and halves
+    every interval whose offset midpoint is farther than ``tol / 4`` from its chord
+    (a second check at the quarter points catches symmetric S-shapes)."""
+    if not tol > 0:
+        raise InputError("tolerance must be > 0")
+    a, b = piece.domain
+    nodes = [a] + list(piece.breaks) + [b]
+    t = np.unique(np.concatenate([np.linspace(nodes[i], nodes[i + 1], min_samples + 1)
+                                  for i in range(len(nodes) - 1)]))
+    P, D1, D2 = piece.frames(t)
+    s = Samples(piece, t, P, D1, D2, side, distance)
+    for _ in range(MAX_LEVELS):
+        t0, t1 = s.t[:-1], s.t[1:]
+        probes = np.concatenate([0.5 * (t0 + t1), 0.75 * t0 + 0.25 * t1, 0.25 * t0 + 0.75 * t1])
+        Pm, D1m, D2m = piece.frames(probes)
+        m = Samples(piece, probes, Pm, D1m, D2m, side, distance)
+        n = len(t0)
+        err = np.zeros(n)
+        for k in range(3):
+            err = np.maximum(err, _chord_error(s.O[:-1], m.O[k * n:(k + 1) * n], s.O[1:]))
+        bad = (err > 0.25 * tol) & (t1 - t0 > 1e-13 * (b - a + abs(a) + abs(b)))
+        if not bad.any():
+            break
+        idx = np.nonzero(bad)[0]
+        order = np.argsort(np.concatenate([s.t, probes[idx]]), kind="stable")
+        s = _merge(s, m, idx, order)
+    return s
+
+
+def _merge(s, m, idx, order):
+    out = Samples.__new__(Samples)
+    out.piece, out.side, out.distance = s.piece, s.side, s.distance
+    for name in ("t", "P", "N", "speed", "kappa", "O"):
+        joined = np.concatenate([getattr(s, name), getattr(m, name)[idx]])
+        setattr(out, name, joined[order])
+    return out
+
+
+def _poly_terms(poly):
+    """``{(i, j): float}`` of a polynomial in x, y given as text, sympy expression or dict."""
+    if isinstance(poly, dict):
+        return {(int(i), int(j)): float(c) for (i, j), c in poly.items() if c != 0}
+    import sympy
+    x, y = sympy.symbols("x y")
+    try:
+        p = sympy.Poly(sympy.sympify(poly), x, y)
+    except (sympy.SympifyError, sympy.PolynomialError, TypeError) as exc:
+        raise InputError("not a polynomial in x, y: %s" % exc)
+    return {m: float(c) for m, c in p.terms() if c != 0}
+
+
+class ImplicitCurve:
+    """``f(x, y) = sum c_ij x^i y^j`` with its first and second partial derivatives (vectorised)."""
+
+    def __init__(self, poly):
+        self.terms = _poly_terms(poly)
+        if not self.terms or all(i == 0 and j == 0 for i, j in self.terms):
+            raise InputError("the implicit curve needs a non-constant polynomial")
+
+    def partials(self, x, y):
+        """``f, f_x, f_y, f_xx, f_xy, f_yy`` at arrays ``x, y``."""
+        x, y = np.asarray(x, float), np.asarray(y, float)
+        out = [np.zeros_like(x) for _ in range(6)]
+        for (i, j), c in self.terms.items():
+            def mono(a, b):
+                return x ** a * y ** b if a >= 0 and b >= 0 else 0.0
+            out[0] += c * mono(i, j)
+            out[1] += c * i * mono(i - 1, j)
+            out[2] += c * j * mono(i, j - 1)
+            out[3] += c * i * (i - 1) * mono(i - 2, j)
+            out[4] += c * i * j * mono(i - 1, j - 1)
+            out[5] += c * j * (j - 1) * mono(i, j - 2)
+        return out
+
+    def project(self, pts, iterations=8):
+        """Newton steps ``p <- p - f grad f / |grad f|^2`` onto ``f = 0``."""
+        p = np.array(pts, dtype=float).reshape(-1, 2)
+        for _ in range(iterations):
+            f, fx, fy = self.partials(p[:, 0], p[:, 1])[:3]
+            g2 = fx * fx + fy * fy
+            if np.any(g2 == 0):
+                raise InputError("the implicit curve is singular near a traced point")
+            p -= (f / g2)[:, None] * np.column_stack([fx, fy])
+        return p
+
+
+def piece_from_implicit(curve, polyline, label=None):
+    """The piece of ``f = 0`` that a traced polyline follows (parameter: its chord length).
+
+    ``P(s)`` is the projection onto ``f = 0`` of the polyline point at chord length
+    ``s``; ``P' = +-(f_y, -f_x)`` (the sign that follows the polyline) and
+    ``P'' = J P'`` with ``J = [[f_xy, f_yy], [-f_xx, -f_xy]]`` are the velocity and
+    acceleration of the Hamiltonian flow of ``f`` through ``P``: exact normal and curvature."""
+    pts = np.asarray(polyline, dtype=float).reshape(-1, 2)
+    if len(pts) < 2:
+        raise InputError("a traced branch needs two points")
+    cum = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
+
+    def derivs(s):
+        q = np.array([np.interp(s, cum, pts[:, 0]), np.interp(s, cum, pts[:, 1])])
+        k = min(max(int(np.searchsorted(cum, s)), 1), len(pts) - 1)
+        direction = pts[k] - pts[k - 1]
+        p = curve.project(q)[0]
+        _, fx, fy, fxx, fxy, fyy = (float(v) for v in curve.partials(p[:1], p[1:]))
+        v = np.array([fy, -fx])
+        acc = np.array([fxy * v[0] + fyy * v[1], -fxx * v[0] - fxy * v[1]])  # J V
+        if v @ direction < 0:
+            v = -v  # the flow of -f: P' = -V and P'' = J(-f)(-V) = J V
+        return [p, v, acc]
+    return Piece(derivs, (0.0, cum[-1]), (), label)
+
+
+class Chain:
+    """Pieces joined end to start (``closed``: the last one ends where the first starts)."""
+
+    def __init__(self, pieces, closed):
+        self.pieces, self.closed = list(pieces), bool(closed)
+
+    def reversed(self):
+        return Chain([p.reversed() for p in reversed(self.pieces)], self.closed)
+
+    def samples(self, tol):
+        """Adaptive samples of the source itself (``d = 0``), one ``Samples`` per piece."""
+        return [sample_offset(p, +1, 0.0, tol) for p in self.pieces]
+
+    def signed_area(self):
+        """Shoelace area of 64 samples per piece (its sign gives the orientation)."""
+        pts = np.vstack([p.frames(np.linspace(p.domain[0], p.domain[1], 65))[0][:-1]
+                         for p in self.pieces])
+        x, y = pts[:, 0], pts[:, 1]
+        return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def chain_pieces(pieces, gap):
+    """Group pieces into chains by matching end points within ``gap`` (reversing as needed).
+
+    Closed chains are oriented counter-clockwise, so that for them *left* is the inside."""
+    todo = list(pieces)
+    chains = []
+    while todo:
+        run = [todo.pop(0)]
+        for forward in (True, False):
+            grown = True
+            while grown:
+                grown = False
+                tip = run[-1].end() if forward else run[0].start()
+                for k, p in enumerate(todo):
+                    for cand in (p, p.reversed()):
+                        ok = (np.linalg.norm(cand.start() - tip) <= gap if forward
+                              else np.linalg.norm(cand.end() - tip) <= gap)
+                        if ok:
+                            todo.pop(k)
+                            if forward:
+                                run.append(cand)
+                            else:
+                                run.insert(0, cand)
+                            grown = True
+                            break
+                    if grown:
+                        break
+        closed = np.linalg.norm(run[-1].end() - run[0].start()) <= gap
+        if closed and len(run) == 1 and np.linalg.norm(run[0].point(
+                0.5 * sum(run[0].domain)) - run[0].start()) <= gap:
+            closed = False  # a degenerate piece
+        chain = Chain(run, closed)
+        if closed and chain.signed_area() < 0:
+            chain = chain.reversed()
+        chains.append(chain)
+    return chains
