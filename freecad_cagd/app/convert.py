@@ -1,0 +1,236 @@
+"""Conversion between OpenCASCADE geometry (``Part``) and the core spline kernel.
+
+* ``surface_from_part`` / ``curve_from_part``: ``Part.BSplineSurface`` /
+  ``Part.BSplineCurve`` (rational or not, any knots, periodic ones through a
+  non-periodic copy: ``setNotPeriodic`` keeps the parametrisation, the kernel
+  clamps the resulting knot vector), Bezier ones, and any other bounded
+  geometry through ``toBSpline()``.
+* ``surface_to_part`` / ``curve_to_part``: back with ``buildFromPolesMultsKnots``.
+* ``face_data(face)``: the face's NURBS surface (``face.toNurbs()``, which
+  handles planes, cylinders, cones, spheres, tori, revolution and extrusion
+  surfaces) with its trimming loops in parameter space: the p-curves of the
+  edges of each wire (``face.curveOnSurface(edge)``), densely sampled, chained
+  end to end, the outer loop first and counter-clockwise, holes clockwise.
+  ``contains(u, v)`` is the even-odd point-in-polygon rule on those loops.
+"""
+import numpy as np
+
+import FreeCAD
+import Part
+
+from freecad_cagd.core.bspline_curve import BSplineCurve
+from freecad_cagd.core.bspline_surface import BSplineSurface
+from freecad_cagd.core.errors import InputError
+from freecad_cagd.core.knots import distinct_knots, flat_knots
+
+
+# ------------------------------------------------------------------ surfaces
+
+def _as_part_bspline_surface(surface):
+    """A non-periodic ``Part.BSplineSurface`` copy of ``surface``."""
+    if isinstance(surface, Part.BSplineSurface):
+        surf = surface.copy()
+    elif hasattr(surface, "toBSpline"):
+        try:
+            surf = surface.toBSpline()
+        except Exception as exc:  # OCC raises for unbounded surfaces (e.g. an infinite plane)
+            raise InputError("cannot convert %s to a B-spline surface: %s" % (surface.TypeId, exc))
+    else:
+        raise InputError("not a Part surface: %r" % (surface,))
+    if surf.isUPeriodic():
+        surf.setUNotPeriodic()
+    if surf.isVPeriodic():
+        surf.setVNotPeriodic()
+    return surf
+
+
+def surface_from_part(part_surface):
+    """The core ``BSplineSurface`` of a ``Part`` surface (same parametrisation)."""
+    surf = _as_part_bspline_surface(part_surface)
+    poles = np.array([[tuple(p) for p in row] for row in surf.getPoles()], dtype=float)
+    weights = np.array(surf.getWeights(), dtype=float)
+    return BSplineSurface(surf.UDegree, surf.VDegree,
+                          flat_knots(surf.getUKnots(), surf.getUMultiplicities()),
+                          flat_knots(surf.getVKnots(), surf.getVMultiplicities()),
+                          poles, weights if surf.isURational() or surf.isVRational() else None)
+
+
+def surface_to_part(surface):
+    """A ``Part.BSplineSurface`` equal to the core ``surface``."""
+    ku, mu = distinct_knots(surface.knots_u)
+    kv, mv = distinct_knots(surface.knots_v)
+    poles = [[FreeCAD.Vector(*map(float, p)) for p in row] for row in surface.poles]
+    part = Part.BSplineSurface()
+    part.buildFromPolesMultsKnots(poles, mu, mv, ku, kv, False, False,
+                                  surface.degree_u, surface.degree_v, surface.weights.tolist())
+    return part
+
+
+# ------------------------------------------------------------------ curves
+
+def _as_part_bspline_curve(curve):
+    """A non-periodic B-spline copy (``Part.BSplineCurve`` or ``Geom2d``) of ``curve`` or an edge."""
+    if isinstance(curve, Part.Edge):
+        edge = curve
+        curve = edge.Curve
+        if not isinstance(curve, Part.BSplineCurve):
+            curve = curve.toBSpline(edge.FirstParameter, edge.LastParameter)
+    if isinstance(curve, (Part.BSplineCurve, Part.Geom2d.BSplineCurve2d)):
+        bsp = curve.copy()
+    elif hasattr(curve, "toBSpline"):
+        try:
+            bsp = curve.toBSpline()
+        except Exception as exc:  # unbounded lines etc.
+            raise InputError("cannot convert %s to a B-spline curve: %s" % (getattr(curve, "TypeId", curve), exc))
+    else:
+        raise InputError("not a Part curve: %r" % (curve,))
+    if bsp.isPeriodic():
+        bsp.setNotPeriodic()
+    return bsp
+
+
+def curve_from_part(part_curve):
+    """The core ``BSplineCurve`` of a Part curve (3D, or 2D ``Geom2d``), or of an edge."""
+    bsp = _as_part_bspline_curve(part_curve)
+    dim = 2 if isinstance(bsp, Part.Geom2d.BSplineCurve2d) else 3
+    poles = np.array([tuple(p)[:dim] for p in bsp.getPoles()], dtype=float)
+    weights = np.array(bsp.getWeights(), dtype=float)
+    return BSplineCurve(bsp.Degree, flat_knots(bsp.getKnots(), bsp.getMultiplicities()), poles,
+                        weights if bsp.isRational() else None)
+
+
+def curve_to_part(curve):
+    """A ``Part.BSplineCurve`` (3D) or ``Part.Geom2d.BSplineCurve2d`` (2D) equal to ``curve``."""
+    knots, mults = distinct_knots(curve.knots)
+    if curve.dimension == 2:
+        part = Part.Geom2d.BSplineCurve2d()
+        poles = [FreeCAD.Base.Vector2d(*map(float, p)) for p in curve.poles]
+    else:
+        part = Part.BSplineCurve()
+        poles = [FreeCAD.Vector(*map(float, p)) for p in curve.poles]
+    part.buildFromPolesMultsKnots(poles, mults, knots, False, curve.degree, curve.weights.tolist())
+    return part
+
+
+# ------------------------------------------------------------------ faces and their trimming loops
+
+def _edge_polyline(face, edge, samples):
+    """Parameter-space points of ``edge`` on ``face`` from its p-curve, in the edge's direction."""
+    pcurve = face.curveOnSurface(edge)
+    if pcurve is None:
+        raise InputError("edge without a p-curve on its face")
+    curve2d, first, last = pcurve
+    straight = isinstance(curve2d, (Part.Geom2d.Line2dSegment, Part.Geom2d.Line2d))
+    ts = np.linspace(first, last, 2 if straight else samples)
+    pts = np.array([(q.x, q.y) for q in map(curve2d.value, ts)], dtype=float)
+    return pts[::-1] if edge.Orientation == "Reversed" else pts
+
+
+def _chain(pieces):
+    """Join polylines end to end into one closed loop (each piece flipped when that fits better)."""
+    loop = [pieces[0]]
+    rest = list(pieces[1:])
+    while rest:
+        end = loop[-1][-1]
+        gaps = [(min(np.linalg.norm(p[0] - end), np.linalg.norm(p[-1] - end)), i) for i, p in enumerate(rest)]
+        _, i = min(gaps)
+        piece = rest.pop(i)
+        if np.linalg.norm(piece[-1] - end) < np.linalg.norm(piece[0] - end):
+            piece = piece[::-1]
+        loop.append(piece[1:])
+    pts = np.vstack(loop)
+    if np.linalg.norm(pts[-1] - pts[0]) > 0:
+        pts = np.vstack([pts, pts[:1]])
+    return pts
+
+
+def signed_area(loop):
+    """Shoelace area of a closed polyline (positive when counter-clockwise)."""
+    x, y = loop[:, 0], loop[:, 1]
+    return 0.5 * float(np.sum(x[:-1] * y[1:] - x[1:] * y[:-1]))
+
+
+def points_in_loops(loops, u, v):
+    """Even-odd rule: is each point ``(u, v)`` inside the region bounded by ``loops``?"""
+    u, v = np.broadcast_arrays(np.asarray(u, dtype=float), np.asarray(v, dtype=float))
+    flat_u, flat_v = u.ravel(), v.ravel()
+    inside = np.zeros(flat_u.size, dtype=bool)
+    for loop in loops:
+        x0, y0, x1, y1 = loop[:-1, 0], loop[:-1, 1], loop[1:, 0], loop[1:, 1]
+        for start in range(0, flat_u.size, 2048):
+            pu = flat_u[start:start + 2048, None]
+            pv = flat_v[start:start + 2048, None]
+            straddles = (y0 > pv) != (y1 > pv)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                x_cross = x0 + (pv - y0) * (x1 - x0) / (y1 - y0)
+            crossings = np.count_nonzero(straddles & (pu < x_cross), axis=1)
+            inside[start:start + 2048] ^= (crossings % 2).astype(bool)
+    return inside.reshape(u.shape)
+
+
+class FaceData:
+    """A face as the kernel sees it: ``surface`` (core BSplineSurface), ``nurbs_face``
+    (the Part face after ``toNurbs``), ``loops`` (closed ``(k, 2)`` parameter polylines,
+    outer first and counter-clockwise, holes clockwise), ``is_natural`` (the face is
+    its whole parameter rectangle) and ``contains(u, v)``."""
+
+    def __init__(self, surface, nurbs_face, loops, is_natural):
+        self.surface = surface
+        self.nurbs_face = nurbs_face
+        self.loops = loops
+        self.is_natural = is_natural
+
+    @property
+    def domain(self):
+        return self.surface.domain
+
+    def contains(self, u, v):
+        """True where ``(u, v)`` (scalars or arrays) lies in the trimmed face."""
+        (u0, u1), (v0, v1) = self.surface.domain
+        u, v = np.broadcast_arrays(np.asarray(u, dtype=float), np.asarray(v, dtype=float))
+        in_box = (u >= u0) & (u <= u1) & (v >= v0) & (v <= v1)
+        if self.is_natural:
+            result = in_box
+        else:
+            result = in_box & points_in_loops(self.loops, u, v)
+        return bool(result) if result.ndim == 0 else result
+
+    def __repr__(self):
+        return "FaceData(%r, loops=%d, natural=%s)" % (self.surface, len(self.loops), self.is_natural)
+
+
+def _shift_into(loop, lo, hi):
+    """Shift a loop of a periodic direction by whole periods into ``[lo, hi]``."""
+    period = hi - lo
+    centre = 0.5 * (loop.min() + loop.max())
+    return loop - period * np.floor((centre - lo) / period) if not lo <= centre <= hi else loop
+
+
+def face_data(face, samples_per_edge=200):
+    """``FaceData`` of a Part face (see the module docstring)."""
+    if not isinstance(face, Part.Face):
+        raise InputError("face_data needs a Part.Face, got %r" % (face,))
+    nurbs = face.toNurbs().Faces[0]
+    part_surface = nurbs.Surface
+    surface = surface_from_part(part_surface)
+    (u0, u1), (v0, v1) = surface.domain
+    loops = []
+    for wire in nurbs.Wires:
+        pieces = [_edge_polyline(nurbs, e, samples_per_edge) for e in wire.OrderedEdges]
+        loop = _chain(pieces)
+        if part_surface.isUPeriodic():
+            loop[:, 0] = _shift_into(loop[:, 0], u0, u1)
+        if part_surface.isVPeriodic():
+            loop[:, 1] = _shift_into(loop[:, 1], v0, v1)
+        loops.append(loop)
+    outer = nurbs.OuterWire
+    order = sorted(range(len(loops)), key=lambda i: not nurbs.Wires[i].isSame(outer))
+    loops = [loops[i] for i in order]
+    loops = [loop if (signed_area(loop) > 0) == (i == 0) else loop[::-1] for i, loop in enumerate(loops)]
+    scale = max(u1 - u0, v1 - v0)
+    box_area = (u1 - u0) * (v1 - v0)
+    tol = 1e-9 * scale
+    on_box = (len(loops) == 1 and abs(abs(signed_area(loops[0])) - box_area) <= 1e-9 * box_area
+              and bool(np.all((np.abs(loops[0][:, 0] - u0) <= tol) | (np.abs(loops[0][:, 0] - u1) <= tol)
+                              | (np.abs(loops[0][:, 1] - v0) <= tol) | (np.abs(loops[0][:, 1] - v1) <= tol))))
+    return FaceData(surface, nurbs, loops, on_box)
