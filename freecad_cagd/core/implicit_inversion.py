@@ -1,0 +1,132 @@
+"""Inversion formulas ``s = U(x, y, z)``, ``t = V(x, y, z)`` of a Bezier patch.
+
+* Bilinear patch ``P = a + b s + c t + d s t`` (polynomial): dotting
+  ``P - a = b s + c t + d s t`` with ``c x d`` (orthogonal to ``c`` and ``d``)
+  and with ``b x d`` gives the exact rational (here linear) inversion
+
+      s = (P - a).(c x d) / b.(c x d),   t = (P - a).(b x d) / c.(b x d),
+
+  valid on the whole surface when ``det(b, c, d) != 0`` (non-planar patch).
+* Otherwise, from a matrix representation: at a point of the surface the
+  Dixon matrix ``D(x, y, z)`` is singular and its left/right kernels are the
+  monomials ``s^i t^j`` / ``a^k b^l`` at the parameters (``implicit_dixon``),
+  read from the last singular vectors, then polished by Gauss-Newton on
+  ``|P(s, t) - p|^2`` (projected Newton). Stated accuracy: the maximum
+  parameter error measured on a grid of the patch.
+"""
+import numpy as np
+
+
+class Inversion:
+    """``self(points (k, 3)) -> (k, 2)`` local parameters; ``method``, ``formulas``, ``accuracy``."""
+
+    def __init__(self, method, func, formulas=None):
+        self.method, self._func, self.formulas = method, func, formulas
+        self.accuracy = None
+
+    def __call__(self, points):
+        return self._func(np.atleast_2d(np.asarray(points, float)))
+
+    def measure(self, patch, samples=7):
+        """Max parameter error on a ``samples x samples`` grid; stored in ``accuracy``."""
+        g = np.linspace(0.0, 1.0, samples)
+        S, T = np.meshgrid(g, g, indexing="ij")
+        params = np.c_[S.ravel(), T.ravel()]
+        found = self(patch.evaluate(params[:, 0], params[:, 1]))
+        self.accuracy = float(np.max(np.abs(found - params)))
+        return self.accuracy
+
+    def to_dict(self):
+        return {"method": self.method, "formulas": self.formulas, "accuracy": self.accuracy}
+
+
+def bilinear_coefficients(patch):
+    """``(a, b, c, d)`` of ``P = a + b s + c t + d s t`` for a polynomial degree-(1,1) patch."""
+    P = patch.poles
+    a = P[0, 0]
+    return a, P[1, 0] - a, P[0, 1] - a, P[1, 1] - P[1, 0] - P[0, 1] + a
+
+
+def bilinear_inversion(patch):
+    """Exact inversion of a non-planar polynomial bilinear patch, or ``None``."""
+    if patch.degree != (1, 1) or patch.is_rational:
+        return None
+    a, b, c, d = bilinear_coefficients(patch)
+    cd, bd = np.cross(c, d), np.cross(b, d)
+    k1, k2 = float(np.dot(b, cd)), float(np.dot(c, bd))
+    scale = np.linalg.norm(b) * np.linalg.norm(c) * np.linalg.norm(d)
+    if scale == 0 or abs(k1) <= 1e-12 * scale:
+        return None
+    n1, n2 = cd / k1, bd / k2
+
+    def invert(points):
+        rel = points - a
+        return np.c_[rel @ n1, rel @ n2]
+
+    formulas = ["s = %r*(x - %r) + %r*(y - %r) + %r*(z - %r)" % (n1[0], a[0], n1[1], a[1], n1[2], a[2]),
+                "t = %r*(x - %r) + %r*(y - %r) + %r*(z - %r)" % (n2[0], a[0], n2[1], a[1], n2[2], a[2])]
+    return Inversion("exact (bilinear: dot products with c x d and b x d)", invert, formulas)
+
+
+def polish(patch, points, params, iterations=8, step=1e-6):
+    """Gauss-Newton on ``|P(s, t) - p|^2`` from ``params`` (vectorised)."""
+    st = np.array(params, float)
+    for _ in range(iterations):
+        base = patch.evaluate(st[:, 0], st[:, 1])
+        ds = (patch.evaluate(st[:, 0] + step, st[:, 1]) - patch.evaluate(st[:, 0] - step, st[:, 1])) / (2 * step)
+        dt = (patch.evaluate(st[:, 0], st[:, 1] + step) - patch.evaluate(st[:, 0], st[:, 1] - step)) / (2 * step)
+        J = np.stack([ds, dt], axis=-1)  # (k, 3, 2)
+        r = points - base
+        JtJ = np.einsum("kai,kaj->kij", J, J)
+        Jtr = np.einsum("kai,ka->ki", J, r)
+        det = JtJ[:, 0, 0] * JtJ[:, 1, 1] - JtJ[:, 0, 1] ** 2
+        ok = np.abs(det) > 1e-300
+        delta = np.zeros_like(st)
+        delta[ok, 0] = (JtJ[ok, 1, 1] * Jtr[ok, 0] - JtJ[ok, 0, 1] * Jtr[ok, 1]) / det[ok]
+        delta[ok, 1] = (JtJ[ok, 0, 0] * Jtr[ok, 1] - JtJ[ok, 0, 1] * Jtr[ok, 0]) / det[ok]
+        st = st + delta
+        if np.max(np.abs(delta)) < 1e-15:
+            break
+    return st
+
+
+def _grid_seed(patch, points, samples=9):
+    g = np.linspace(0.0, 1.0, samples)
+    S, T = np.meshgrid(g, g, indexing="ij")
+    grid = patch.evaluate(S.ravel(), T.ravel())
+    nearest = np.argmin(((points[:, None, :] - grid[None, :, :]) ** 2).sum(axis=2), axis=1)
+    return np.c_[S.ravel()[nearest], T.ravel()[nearest]]
+
+
+def dixon_kernel_inversion(patch, float_mats, rows, cols):
+    """Inversion from the kernels of the Dixon matrix at the point, polished by Gauss-Newton."""
+    D0, Dx, Dy, Dz = float_mats
+    r_one, r_t = rows.index((0, 0)), rows.index((0, 1))
+    c_one, c_s = cols.index((0, 0)), cols.index((1, 0))
+
+    def invert(points):
+        seeds = np.empty((len(points), 2))
+        fallback = _grid_seed(patch, points)
+        for k, (x, y, z) in enumerate(points):
+            M = D0 + x * Dx + y * Dy + z * Dz
+            try:
+                u, _, vt = np.linalg.svd(M)
+            except np.linalg.LinAlgError:
+                seeds[k] = fallback[k]
+                continue
+            left, right = u[:, -1], vt[-1]
+            if abs(left[r_one]) > 1e-12 and abs(right[c_one]) > 1e-12:
+                seeds[k] = (right[c_s] / right[c_one], left[r_t] / left[r_one])
+            else:
+                seeds[k] = fallback[k]
+        bad = ~np.all(np.isfinite(seeds), axis=1) | (np.abs(seeds - 0.5) > 2.0).any(axis=1)
+        seeds[bad] = fallback[bad]
+        return polish(patch, points, seeds)
+
+    return Inversion("Dixon-matrix kernel (s = v[a]/v[1], t = u[t]/u[1]) + Gauss-Newton polish", invert)
+
+
+def newton_inversion(patch):
+    """Inversion by Gauss-Newton seeded from the nearest of a 9 x 9 grid of patch points."""
+    return Inversion("projected Newton seeded from a 9x9 grid",
+                     lambda points: polish(patch, points, _grid_seed(patch, points), iterations=20))

@@ -1,0 +1,161 @@
+"""Exact multivariate polynomials for implicitization (python-flint ``fmpq_mpoly``).
+
+One representation is used by every ``implicit_*`` module: a flint
+``fmpq_mpoly`` in a named context; at the boundaries a plain dict
+``{exponent tuple: Fraction}`` (what ``core.topology.analyze`` takes) and a
+string. Also: parsing of (rational) parametrisations typed by the user, float
+evaluation of many points at once, and the *normalised* residual used for every
+error report of this package::
+
+    res(H, p) = |H(p)| / sum_a |c_a| |p^a|,
+
+i.e. |H| relative to the size of its terms at ``p`` (0 on the surface, at most
+1 anywhere, independent of the scale of ``H``).
+"""
+from fractions import Fraction
+
+import numpy as np
+import flint
+
+from .errors import InputError
+
+
+def context(names):
+    """The flint context of polynomials over Q in ``names`` (lexicographic order)."""
+    return flint.fmpq_mpoly_ctx.get(tuple(names), "lex")
+
+
+def fq(value):
+    """``value`` (int, Fraction, float taken exactly, sympy Rational) as ``flint.fmpq``."""
+    if isinstance(value, flint.fmpq):
+        return value
+    if isinstance(value, float):
+        value = Fraction(value)
+    if hasattr(value, "p") and hasattr(value, "q") and not isinstance(value, Fraction):
+        return flint.fmpq(int(value.p), int(value.q))
+    value = Fraction(value)
+    return flint.fmpq(value.numerator, value.denominator)
+
+
+def to_fraction(value):
+    return Fraction(int(value.p), int(value.q))
+
+
+def to_dict(poly):
+    """``{exponents: Fraction}`` of a flint polynomial."""
+    return {tuple(int(e) for e in m): to_fraction(c) for m, c in zip(poly.monoms(), poly.coeffs())}
+
+
+def from_dict(coeffs, ctx):
+    return ctx.from_dict({tuple(m): fq(c) for m, c in coeffs.items() if c != 0})
+
+
+def primitive(poly):
+    """``poly`` scaled to integer coefficients with gcd 1 and a positive leading coefficient."""
+    if poly.is_zero():
+        return poly
+    coeffs = poly.coeffs()
+    den = 1
+    for c in coeffs:
+        den = den * int(c.q) // flint.fmpz(den).gcd(int(c.q)) if den else int(c.q)
+    nums = [int(c.p) * (den // int(c.q)) for c in coeffs]
+    g = 0
+    for n in nums:
+        g = int(flint.fmpz(g).gcd(n))
+    scale = flint.fmpq(den, g if coeffs[0] > 0 else -g)
+    return poly * scale
+
+
+def radical(poly):
+    """Product of the distinct irreducible factors (square-free part) and their multiplicities."""
+    _, factors = poly.factor_squarefree()
+    result = poly.context().constant(1)
+    mults = []
+    for f, e in factors:
+        if not f.is_constant():
+            result = result * f
+            mults.append(int(e))
+    return result, mults
+
+
+def total_degree(poly):
+    return max((sum(int(e) for e in m) for m in poly.monoms()), default=0)
+
+
+def poly_str(poly):
+    """Readable form ``3*x^2*y - 1/2`` (flint's own printing)."""
+    return str(poly)
+
+
+def compile_eval(poly):
+    """A vectorised float evaluator ``f(points (k, n)) -> (values, term magnitudes)``."""
+    exps = np.array([[int(e) for e in m] for m in poly.monoms()], dtype=np.int64)
+    coeffs = np.array([float(c) for c in poly.coeffs()])
+    if exps.size == 0:
+        exps = np.zeros((0, poly.context().nvars()), dtype=np.int64)
+    scale = max(float(np.max(np.abs(coeffs))), 1e-300) if coeffs.size else 1.0
+    coeffs = coeffs / scale
+
+    def evaluate(points):
+        pts = np.atleast_2d(np.asarray(points, dtype=float))
+        terms = coeffs[None, :] * np.prod(pts[:, None, :] ** exps[None, :, :], axis=2)
+        return terms.sum(axis=1), np.abs(terms).sum(axis=1)
+
+    return evaluate
+
+
+def normalised_residuals(poly, points):
+    """``|H(p)| / sum |c_a p^a|`` for each row of ``points`` (see module docstring)."""
+    values, sizes = compile_eval(poly)(points)
+    return np.abs(values) / np.maximum(sizes, 1e-300)
+
+
+def parse_rational(texts, params):
+    """Numerators and common denominator of the parametrisation ``texts`` in ``params``.
+
+    Returns ``(ctx, numerators, denominator)`` in the flint context of ``params``
+    with ``gcd(numerators, denominator) = 1``. ``InputError`` for text that is
+    not a rational function of ``params`` only, for a zero denominator, or for
+    a constant parametrisation.
+    """
+    import sympy
+    symbols = sympy.symbols(list(params))
+    local = {str(s): s for s in symbols}
+    exprs = []
+    for text in texts:
+        try:
+            expr = sympy.sympify(text, locals=local, rational=True)
+        except (sympy.SympifyError, SyntaxError, TypeError) as exc:
+            raise InputError("cannot read %r as an expression: %s" % (text, exc))
+        if not expr.free_symbols <= set(symbols):
+            raise InputError("%r uses %s; the parameters are %s" % (
+                text, ", ".join(sorted(map(str, expr.free_symbols - set(symbols)))), ", ".join(params)))
+        num, den = sympy.fraction(sympy.together(expr))
+        try:
+            pn, pd = sympy.Poly(num, *symbols), sympy.Poly(den, *symbols)
+        except sympy.PolynomialError:
+            raise InputError("%r is not a rational function of %s" % (text, ", ".join(params)))
+        if not pn.domain.is_QQ and not pn.domain.is_ZZ or not pd.domain.is_QQ and not pd.domain.is_ZZ:
+            raise InputError("%r must have rational coefficients" % text)
+        if pd.is_zero:
+            raise InputError("%r has a zero denominator" % text)
+        exprs.append((pn, pd))
+    ctx = context(params)
+
+    def conv(p):
+        return ctx.from_dict({m: fq(c) for m, c in p.terms()}) if not p.is_zero else ctx.constant(0)
+
+    nums, dens = [conv(n) for n, _ in exprs], [conv(d) for _, d in exprs]
+    common = dens[0]
+    for d in dens[1:]:
+        common = common * (d // common.gcd(d))
+    numerators = [n * (common // d) for n, d in zip(nums, dens)]
+    g = common
+    for n in numerators:
+        g = g.gcd(n)
+    if not g.is_constant():
+        numerators = [n // g for n in numerators]
+        common = common // g
+    if all((n // common).is_constant() and (n // common) * common == n for n in numerators):
+        raise InputError("the parametrisation is constant: it describes a point, not a curve or surface")
+    return ctx, numerators, common

@@ -1,0 +1,255 @@
+"""Implicitization front end: choose the method, verify by evaluation, report.
+
+* plane curves: ``res_t`` + square-free part + tracing index (``implicit_curves``);
+  polynomial ones also give the notes' non-expanded Newton form;
+* space curves: lexicographic Gröbner basis (``implicit_groebner``);
+* surfaces: the Newton-sums method when two coordinates lead with ``t1^n1``,
+  ``t2^n2`` (``implicit_newton``), else the Dixon resultant (``implicit_dixon``);
+  if that vanishes identically (base points) the exact kernel of the composition
+  matrix (``implicit_linear``); Gröbner on request;
+* Bezier patches: Dixon (bilinear and bicubic alike), with inversion formulas
+  (``implicit_inversion``); Dokken's approximate implicitization on request.
+
+Every result is checked by evaluation ("filter by evaluation"): ``H`` must not
+be zero and its normalised residual on sample points of the parametrisation is
+reported (``residual_max``, ``residual_mean``).
+"""
+import time
+
+import numpy as np
+
+from .errors import InputError
+from . import implicit_poly as ip
+
+
+class Implicitization:
+    """An implicit equation with its provenance and error (``to_dict`` = the CLI JSON)."""
+
+    def __init__(self, equation, variables, method, index=1, inversion=None, extra=None):
+        self.equation = equation
+        self.variables = tuple(variables)
+        self.method = method
+        self.index = index
+        self.inversion = inversion
+        self.extra = dict(extra or {})
+        self.degree = ip.total_degree(equation)
+        self.residual_max = self.residual_mean = None
+        self.seconds = None
+
+    def measure(self, points):
+        res = ip.normalised_residuals(self.equation, points)
+        self.residual_max, self.residual_mean = float(res.max()), float(res.mean())
+        return self
+
+    def to_dict(self):
+        out = {"equation": ip.poly_str(self.equation), "variables": list(self.variables),
+               "degree": self.degree, "method": self.method, "tracing_index": self.index,
+               "residual_max": self.residual_max, "residual_mean": self.residual_mean,
+               "seconds": self.seconds,
+               "inversion": self.inversion.to_dict() if self.inversion is not None else None}
+        out.update(self.extra)
+        return out
+
+
+def _sample_points(numerators, denominator, nparams, count=12, seed=7):
+    """Points of the parametrisation at random parameters in [-1, 1] (away from poles)."""
+    rng = np.random.default_rng(seed)
+    pts = []
+    while len(pts) < count:
+        par = [float(v) for v in rng.uniform(-1.0, 1.0, nparams)]
+        w = float(denominator(*[ip.fq(v) for v in par])) if not denominator.is_constant() else float(
+            denominator.leading_coefficient())
+        if abs(w) < 1e-3:
+            continue
+        pts.append([float(n(*[ip.fq(v) for v in par])) / w if not n.is_constant()
+                    else float(n.leading_coefficient() if not n.is_zero() else 0) / w for n in numerators])
+    return np.array(pts)
+
+
+def _check_nonzero(H):
+    if H.is_zero() or H.is_constant():
+        raise InputError("degenerate parametrisation: the implicit equation is a constant")
+
+
+def implicitize_plane_curve(numerators, denominator):
+    """Plane rational curve (flint polys in ``(t,)``) -> ``Implicitization`` in ``x, y``."""
+    from .implicit_curves import plane_curve, proper_reparametrisation
+    from .implicit_newton import curve_newton
+    start = time.perf_counter()
+    p1, p2 = numerators
+    if p1.is_constant() and p2.is_constant():
+        raise InputError("the parametrisation is constant")
+    f, index, _ = plane_curve(p1, denominator, p2, denominator)
+    _check_nonzero(f)
+    extra = {}
+    reparam = proper_reparametrisation([p1, p2, denominator]) if index > 1 else None
+    if reparam:
+        extra["proper_reparametrisation"] = {"substitution": "t^%d -> t" % reparam[0],
+                                             "x": "(%s)/(%s)" % (reparam[1][0], reparam[1][2]),
+                                             "y": "(%s)/(%s)" % (reparam[1][1], reparam[1][2])}
+    elif index > 1:
+        extra["proper_reparametrisation"] = None
+    if denominator.is_constant() and not p2.is_constant():
+        c = denominator.leading_coefficient()
+        Hc, form = curve_newton(p1 * (1 / c), p2 * (1 / c))
+        extra["non_expanded"] = {"form": "x^n + r_1(y) x^(n-1) + ... + r_n(y)",
+                                 "newton_sums": [str(s) for s in form.sums],
+                                 "r": [str(r) for r in form.coeffs]}
+    result = Implicitization(f, ("x", "y"), "resultant res_t(q x - p1, q y - p2) + square-free part",
+                             index=index, extra=extra)
+    result.measure(_sample_points(numerators, denominator, 1))
+    result.seconds = time.perf_counter() - start
+    return result
+
+
+def implicitize_space_curve(numerators, denominator, params):
+    """Space curve: the generators of its implicit ideal (Gröbner); the first one is ``equation``."""
+    import sympy
+    from .implicit_groebner import groebner_implicit
+    start = time.perf_counter()
+    syms = sympy.symbols(list(params))
+    to_sym = lambda p: sympy.sympify(str(p).replace("^", "**"), locals={str(s): s for s in syms})
+    gens = groebner_implicit([to_sym(n) for n in numerators], [to_sym(denominator)] * 3, params, "xyz")
+    ctx = ip.context(("x", "y", "z"))
+    polys = [ctx.from_dict({m: ip.fq(c) for m, c in g.terms()}) for g in gens]
+    pts = _sample_points(numerators, denominator, 1)
+    result = Implicitization(polys[0], ("x", "y", "z"), "lex Groebner basis (z q - 1 when rational)",
+                             extra={"equations": [str(p) for p in polys]})
+    res = np.max([ip.normalised_residuals(p, pts) for p in polys], axis=0)
+    result.residual_max, result.residual_mean = float(res.max()), float(res.mean())
+    result.seconds = time.perf_counter() - start
+    return result
+
+
+def _poly_grid(poly):
+    """Coefficient table ``[i][j]`` of a flint poly in ``(s, t)``."""
+    ds, dt = [int(d) for d in poly.degrees()] if not poly.is_zero() else (0, 0)
+    return ds, dt, {tuple(int(e) for e in m): ip.to_fraction(c) for m, c in zip(poly.monoms(), poly.coeffs())}
+
+
+def tensor_power_form(numerators, denominator):
+    """``X, Y, Z, W`` power-form tables of a common bidegree (for the Dixon matrices)."""
+    tables = [_poly_grid(p) for p in list(numerators) + [denominator]]
+    m = max(max(t[0] for t in tables), 1)
+    n = max(max(t[1] for t in tables), 1)
+    return [[[t[2].get((i, j), 0) for j in range(n + 1)] for i in range(m + 1)] for t in tables]
+
+
+def dixon_implicit(X, Y, Z, W):
+    """``(H, mats, rows, cols, multiplicities)`` by the Dixon resultant; ``BasePointsError`` if it vanishes."""
+    from .implicit_dixon import dixon_matrices, integer_pencil, pencil_polynomial, check_no_base_points
+    mats, rows, cols = dixon_matrices(X, Y, Z, W)
+    ints = integer_pencil(mats)
+    check_no_base_points(ints)
+    ctx = ip.context(("x", "y", "z"))
+    det = pencil_polynomial(ints, ctx.gens())
+    H, mults = ip.radical(det)
+    return ip.primitive(H), mats, rows, cols, mults
+
+
+def implicitize_surface(numerators, denominator, method="auto"):
+    """Rational surface (flint polys in ``(s, t)``) -> ``Implicitization`` in ``x, y, z``.
+
+    ``method``: "auto", "newton", "dixon", "linear" or "groebner".
+    """
+    from .implicit_dixon import BasePointsError
+    from .implicit_newton import surface_newton, NotApplicableError
+    start = time.perf_counter()
+    tried = []
+    H = None
+    extra = {}
+    index = 1
+    if method in ("auto", "newton") and denominator.is_constant():
+        c = denominator.leading_coefficient()
+        try:
+            Hn, form = surface_newton([p * (1 / c) for p in numerators])
+            H, used = ip.primitive(ip.radical(Hn)[0]), "Newton sums (non-expanded, notes)"
+            extra["non_expanded"] = {"newton_sums": [str(s) for s in form.sums],
+                                     "matrix_size": len(form.matrix)}
+        except NotApplicableError as exc:
+            tried.append("newton: %s" % exc)
+            if method == "newton":
+                raise InputError(str(exc))
+    if H is None and method in ("auto", "dixon"):
+        try:
+            H, mats, _, _, mults = dixon_implicit(*tensor_power_form(numerators, denominator))
+            index = max(mults) if mults else 1
+            used = "Dixon resultant (det of the %dx%d Dixon matrix) + square-free part" % (
+                mats[0].nrows(), mats[0].nrows())
+        except BasePointsError as exc:
+            tried.append("dixon: %s" % exc)
+            if method == "dixon":
+                raise InputError(str(exc))
+    if H is None and method in ("auto", "linear"):
+        from .implicit_linear import exact_kernel_implicit
+        X = tensor_power_form(numerators, denominator)
+        bound = 2 * (len(X[0]) - 1) * (len(X[0][0]) - 1)
+        H = ip.primitive(exact_kernel_implicit(numerators, denominator, bound, ("x", "y", "z")))
+        used = "exact kernel of the composition matrix (base points present)"
+    if H is None and method == "groebner":
+        import sympy
+        from .implicit_groebner import groebner_implicit
+        names = denominator.context().names()
+        syms = sympy.symbols(list(names))
+        to_sym = lambda p: sympy.sympify(str(p).replace("^", "**"), locals=dict(zip(names, syms)))
+        g = groebner_implicit([to_sym(n) for n in numerators], [to_sym(denominator)] * 3, names, "xyz")[0]
+        ctx = ip.context(("x", "y", "z"))
+        H, used = ctx.from_dict({m: ip.fq(c) for m, c in g.terms()}), "lex Groebner basis"
+    if H is None:
+        raise InputError("unknown implicitization method %r" % method)
+    _check_nonzero(H)
+    if tried:
+        extra["not_applicable"] = tried
+    result = Implicitization(H, ("x", "y", "z"), used, index=index, extra=extra)
+    result.measure(_sample_points(numerators, denominator, 2))
+    result.seconds = time.perf_counter() - start
+    return result
+
+
+def implicitize_patch(patch, method="auto", samples=7):
+    """Implicit equation and inversion of a ``core.bezier.BezierPatch`` (exact in its float data).
+
+    ``method``: "auto"/"dixon" (exact, Dixon; the kernel method if base points),
+    or "approximate:D" for Dokken's approximate implicitization of degree ``D``.
+    """
+    from .implicit_dixon import BasePointsError, float_pencil
+    from .implicit_inversion import bilinear_inversion, dixon_kernel_inversion, newton_inversion
+    start = time.perf_counter()
+    g = np.linspace(0.0, 1.0, samples)
+    S, T = np.meshgrid(g, g, indexing="ij")
+    pts = patch.evaluate(S.ravel(), T.ravel())
+    if np.ptp(pts, axis=0).max() == 0:
+        raise InputError("degenerate patch: all its points coincide")
+    extra = {"patch_degree": list(patch.degree), "rational": patch.is_rational}
+    if str(method).startswith("approximate"):
+        from .implicit_linear import approximate_implicit
+        degree = int(str(method).split(":")[1]) if ":" in str(method) else 2
+        H, sigma, errors = approximate_implicit(patch, degree)
+        extra["singular_value"] = sigma
+        result = Implicitization(H, ("x", "y", "z"), "approximate (Dokken SVD, degree %d)" % degree,
+                                 inversion=bilinear_inversion(patch) or newton_inversion(patch), extra=extra)
+    else:
+        X, Y, Z, W = patch.power_form()
+        inversion = bilinear_inversion(patch)
+        try:
+            H, mats, rows, cols, mults = dixon_implicit(X, Y, Z, W)
+            used = "Dixon resultant (%dx%d)" % (mats[0].nrows(), mats[0].nrows())
+            if inversion is None:
+                inversion = dixon_kernel_inversion(patch, float_pencil(mats), rows, cols)
+        except BasePointsError:
+            from .implicit_linear import exact_kernel_implicit
+            ctx = ip.context(("s", "t"))
+            polys = [ip.from_dict({(i, j): c for i, row in enumerate(F) for j, c in enumerate(row)}, ctx)
+                     for F in (X, Y, Z, W)]
+            H = exact_kernel_implicit(polys[:3], polys[3], 2 * patch.degree[0] * patch.degree[1],
+                                      ("x", "y", "z"))
+            H, mults = ip.radical(ip.primitive(H))
+            used = "exact kernel of the composition matrix (base points present)"
+            inversion = inversion or newton_inversion(patch)
+        _check_nonzero(H)
+        result = Implicitization(H, ("x", "y", "z"), used, inversion=inversion, extra=extra)
+        result.extra["expected_degree"] = 2 * patch.degree[0] * patch.degree[1]
+    result.measure(pts)
+    result.inversion.measure(patch)
+    result.seconds = time.perf_counter() - start
+    return result
