@@ -109,8 +109,9 @@ def approximate_implicit(patch, degree, samples=15):
             term = _conv2(term, powers[k][e])
         cols.append((term / unscale).ravel())
     D = np.array(cols).T
-    _, sing, vt = np.linalg.svd(D, full_matrices=False)
-    b = vt[-1]
+    _, sing, vt = np.linalg.svd(D, full_matrices=True)
+    b = vt[-1]  # with fewer rows than unknowns, a kernel vector (singular value 0)
+    sigma = float(sing[-1]) if D.shape[0] >= D.shape[1] else 0.0
     ctx = context(("x", "y", "z"))
     x, y, z = ctx.gens()
     shifted = [(g - fq(float(c))) * fq(1.0 / radius) for g, c in zip((x, y, z), centre)]
@@ -121,4 +122,4 @@ def approximate_implicit(patch, degree, samples=15):
     s = np.linspace(0.0, 1.0, samples)
     sample_pts = patch.evaluate(*np.meshgrid(s, s, indexing="ij")).reshape(-1, 3)
     res = normalised_residuals(H, sample_pts)
-    return H, float(sing[-1]), {"max": float(res.max()), "mean": float(res.mean())}
+    return H, sigma, {"max": float(res.max()), "mean": float(res.mean())}

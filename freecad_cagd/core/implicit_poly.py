@@ -82,9 +82,22 @@ def total_degree(poly):
     return max((sum(int(e) for e in m) for m in poly.monoms()), default=0)
 
 
-def poly_str(poly):
-    """Readable form ``3*x^2*y - 1/2`` (flint's own printing)."""
-    return str(poly)
+def poly_str(poly, max_digits=30):
+    """Readable form: exact (``3*x^2*y - 1/2``) for small rationals, else normalised floats.
+
+    Equations specialised from float data have huge exact coefficients; they are
+    printed scaled to a largest coefficient of 1, with 17 significant digits.
+    """
+    coeffs = poly.coeffs()
+    if all(len(str(c)) <= max_digits for c in coeffs):
+        return str(poly)
+    names = poly.context().names()
+    scale = max(abs(float(c)) for c in coeffs)
+    terms = []
+    for m, c in zip(poly.monoms(), poly.coeffs()):
+        mono = "*".join(n if int(e) == 1 else "%s^%d" % (n, int(e)) for n, e in zip(names, m) if int(e))
+        terms.append("%.17g" % (float(c) / scale) + ("*" + mono if mono else ""))
+    return " + ".join(terms).replace("+ -", "- ")
 
 
 def compile_eval(poly):
