@@ -4,7 +4,7 @@
   ``Part.BSplineCurve`` (rational or not, any knots, periodic ones through a
   non-periodic copy: ``setNotPeriodic`` keeps the parametrisation, the kernel
   clamps the resulting knot vector), Bezier ones, and any other bounded
-  geometry through ``toBSpline()``.
+  geometry exactly through ``toNurbs()`` (curves) or ``Part.Face(surface).toNurbs()``.
 * ``surface_to_part`` / ``curve_to_part``: back with ``buildFromPolesMultsKnots``.
 * ``face_data(face)``: the face's NURBS surface (``face.toNurbs()``, which
   handles planes, cylinders, cones, spheres, tori, revolution and extrusion
@@ -26,15 +26,23 @@ from freecad_cagd.core.knots import distinct_knots, flat_knots
 
 # ------------------------------------------------------------------ surfaces
 
+def _bezier_knots(degree):
+    return [0.0, 1.0], [degree + 1, degree + 1]
+
+
 def _as_part_bspline_surface(surface):
-    """A non-periodic ``Part.BSplineSurface`` copy of ``surface``."""
+    """A non-periodic ``Part.BSplineSurface`` copy of ``surface`` (exact conversion)."""
     if isinstance(surface, Part.BSplineSurface):
         surf = surface.copy()
-    elif hasattr(surface, "toBSpline"):
-        try:
-            surf = surface.toBSpline()
-        except Exception as exc:  # OCC raises for unbounded surfaces (e.g. an infinite plane)
-            raise InputError("cannot convert %s to a B-spline surface: %s" % (surface.TypeId, exc))
+    elif isinstance(surface, Part.BezierSurface):
+        (ku, mu), (kv, mv) = _bezier_knots(surface.UDegree), _bezier_knots(surface.VDegree)
+        surf = Part.BSplineSurface()
+        surf.buildFromPolesMultsKnots(surface.getPoles(), mu, mv, ku, kv, False, False,
+                                      surface.UDegree, surface.VDegree, surface.getWeights())
+    elif hasattr(surface, "bounds") and hasattr(surface, "getDN"):
+        if max(abs(b) for b in surface.bounds()) >= 1e99:      # OCC's "infinite"
+            raise InputError("cannot convert the unbounded surface %s to a B-spline surface" % surface.TypeId)
+        surf = Part.Face(surface).toNurbs().Faces[0].Surface   # exact for elementary surfaces
     else:
         raise InputError("not a Part surface: %r" % (surface,))
     if surf.isUPeriodic():
@@ -69,19 +77,27 @@ def surface_to_part(surface):
 # ------------------------------------------------------------------ curves
 
 def _as_part_bspline_curve(curve):
-    """A non-periodic B-spline copy (``Part.BSplineCurve`` or ``Geom2d``) of ``curve`` or an edge."""
+    """A non-periodic B-spline copy (``Part.BSplineCurve`` or ``Geom2d``) of ``curve`` or an edge.
+
+    Other curves go through ``toNurbs()`` (exact rational conics; ``toBSpline()`` would
+    approximate them) or, lacking it, ``toBSpline()``.
+    """
+    first = last = None
     if isinstance(curve, Part.Edge):
-        edge = curve
-        curve = edge.Curve
-        if not isinstance(curve, Part.BSplineCurve):
-            curve = curve.toBSpline(edge.FirstParameter, edge.LastParameter)
+        curve, first, last = curve.Curve, curve.FirstParameter, curve.LastParameter
     if isinstance(curve, (Part.BSplineCurve, Part.Geom2d.BSplineCurve2d)):
         bsp = curve.copy()
-    elif hasattr(curve, "toBSpline"):
+        if first is not None and (first, last) != (bsp.FirstParameter, bsp.LastParameter):
+            bsp.segment(first, last)
+    elif hasattr(curve, "toNurbs") or hasattr(curve, "toBSpline"):
+        if first is None and max(abs(curve.FirstParameter), abs(curve.LastParameter)) >= 1e99:
+            raise InputError("cannot convert the unbounded curve %s to a B-spline curve" % curve.TypeId)
+        convert = curve.toNurbs if hasattr(curve, "toNurbs") else curve.toBSpline
         try:
-            bsp = curve.toBSpline()
+            bsp = convert() if first is None else convert(first, last)
         except Exception as exc:  # unbounded lines etc.
-            raise InputError("cannot convert %s to a B-spline curve: %s" % (getattr(curve, "TypeId", curve), exc))
+            raise InputError("cannot convert %s to a B-spline curve: %s"
+                             % (getattr(curve, "TypeId", curve), exc))
     else:
         raise InputError("not a Part curve: %r" % (curve,))
     if bsp.isPeriodic():
@@ -93,7 +109,7 @@ def curve_from_part(part_curve):
     """The core ``BSplineCurve`` of a Part curve (3D, or 2D ``Geom2d``), or of an edge."""
     bsp = _as_part_bspline_curve(part_curve)
     dim = 2 if isinstance(bsp, Part.Geom2d.BSplineCurve2d) else 3
-    poles = np.array([tuple(p)[:dim] for p in bsp.getPoles()], dtype=float)
+    poles = np.array([(p.x, p.y, p.z)[:dim] if dim == 3 else (p.x, p.y) for p in bsp.getPoles()], dtype=float)
     weights = np.array(bsp.getWeights(), dtype=float)
     return BSplineCurve(bsp.Degree, flat_knots(bsp.getKnots(), bsp.getMultiplicities()), poles,
                         weights if bsp.isRational() else None)
