@@ -1,0 +1,489 @@
+"""Section of Bezier patches by planes ``n . x = d``: the curve ``F = N - d W = 0`` on [0,1]^2.
+
+``F(s, t) = n . (X, Y, Z)(s, t) - d W(s, t)`` is built exactly from the homogeneous
+Bernstein coefficients of the patch (notes, section 4); its Bernstein coefficients
+are ``W_ij (h_ij - d)`` with ``h_ij = n . P_ij``, so a patch whose control heights are
+all strictly on one side of ``d`` is skipped (convex hull property).
+
+Two paths, chosen per (patch, plane) with the critical values of the height
+function (:mod:`freecad_cagd.core.height_critical`):
+
+* *regular offsets* (``d`` farther than ``eps`` from every critical value): the
+  patch is cut into cells by its split lines; in each cell the section is a set of
+  disjoint smooth arcs between simple boundary crossings (Morse theory). The
+  crossings are roots of univariate polynomials ``F(x_k, t)``, ``F(s, y_l)``; each
+  arc is traced from its crossing by a predictor-corrector march (tangent
+  ``(-F_t, F_s)``, Newton corrector along ``grad F``, step halved when the angle
+  or the correction is too large), vectorised with numpy over all arcs of all
+  planes at once, and ends at the nearest crossing of the cell where it leaves.
+  A consistency check (every crossing of a cell reached from exactly its partner)
+  sends doubtful cases to the exact path.
+* *near-critical offsets* and degenerate patches: the exact topology engine
+  :func:`freecad_cagd.core.topology.analyze` on ``F`` in the box [0,1]^2 (tangent
+  points, saddles, tangencies with the edges), after dividing out the factors
+  ``s``, ``1 - s``, ``t``, ``1 - t`` of an edge lying in the plane (that edge is
+  then a section curve itself).
+
+All output polylines are then densified: for each segment the midpoint is
+projected onto ``F = 0`` and lifted; with 3-D sagitta ``e`` the segment is cut into
+``ceil(sqrt(e / (tol/2)))`` parts (sagitta falls with the square of the length),
+the new points again Newton-projected onto ``F = 0``. Output points therefore lie
+on the surface (they are surface points) and on the plane up to rounding.
+"""
+import numpy as np
+
+from .height_critical import HeightFunction, batch_real_roots, eval2
+
+
+class Piece:
+    """A section curve piece of one patch: ``uv`` local parameters (k, 2), ``xyz`` (k, 3).
+
+    ``closed`` for a loop; ``ends`` = (kind, kind) of its end points in
+    {"boundary", "interior", "singular"} (for joining)."""
+
+    def __init__(self, uv, xyz, closed=False):
+        self.uv, self.xyz, self.closed = uv, xyz, closed
+
+
+class PatchSectionResult:
+    """Per (patch, plane): ``pieces`` [Piece], ``isolated`` [(s, t, xyz)],
+    ``singular`` [(s, t, xyz, branches)], ``messages`` [str], ``exact`` (bool: which path)."""
+
+    def __init__(self):
+        self.pieces, self.isolated, self.singular, self.messages = [], [], [], []
+        self.exact = False
+
+
+class PatchGeometry:
+    """Power-form coefficients of a patch, stacked [X, Y, Z, W] (4, p+1, q+1), from ``Pw``."""
+
+    def __init__(self, Pw):
+        from .height_critical import power_coefficients
+        self.Pw = np.asarray(Pw, dtype=float)
+        self.C = power_coefficients(np.moveaxis(self.Pw, -1, 0))
+        self.degree = (self.Pw.shape[0] - 1, self.Pw.shape[1] - 1)
+
+    def lift(self, uv):
+        """3-D points of local parameters ``uv`` (k, 2)."""
+        uv = np.asarray(uv, dtype=float).reshape(-1, 2)
+        vals = np.stack([eval2(c, uv[:, 0], uv[:, 1]) for c in self.C], axis=-1)
+        return vals[:, :3] / vals[:, 3:4]
+
+
+# -- vectorised polynomial evaluation (one coefficient array per row) ------------------
+def _powers(x, n):
+    """x^0..x^(n-1) and their derivatives, rows (k, n)."""
+    k = np.arange(n)
+    p = np.ones((x.size, n))
+    for i in range(1, n):
+        p[:, i] = p[:, i - 1] * x
+    dp = np.zeros((x.size, n))
+    dp[:, 1:] = p[:, :-1] * k[1:]
+    return p, dp
+
+
+def _eval_rows(Fc, q, grad=True):
+    """F, F_s, F_t for row-wise coefficient arrays ``Fc`` (k, P, Q) at points ``q`` (k, 2)."""
+    S, dS = _powers(q[:, 0], Fc.shape[1])
+    T, dT = _powers(q[:, 1], Fc.shape[2])
+    FT = np.einsum("kpq,kq->kp", Fc, T)
+    f = np.einsum("kp,kp->k", S, FT)
+    if not grad:
+        return f
+    fs = np.einsum("kp,kp->k", dS, FT)
+    ft = np.einsum("kp,kpq,kq->k", S, Fc, dT)
+    return f, fs, ft
+
+
+def _lift_rows(Cx, q):
+    """3-D points for rows of coefficients ``Cx`` (k, 4, P, Q) at ``q`` (k, 2)."""
+    S, _ = _powers(q[:, 0], Cx.shape[2])
+    T, _ = _powers(q[:, 1], Cx.shape[3])
+    v = np.einsum("kp,kcpq,kq->kc", S, Cx, T)
+    return v[:, :3] / v[:, 3:4]
+
+
+def _project(Fc, q, iterations=3, max_move=None):
+    """Newton projection of ``q`` onto ``F = 0`` along the gradient (rows)."""
+    q = q.copy()
+    for _ in range(iterations):
+        f, fs, ft = _eval_rows(Fc, q)
+        g2 = fs * fs + ft * ft
+        g2 = np.where(g2 > 1e-300, g2, np.inf)
+        step = np.stack([f * fs / g2, f * ft / g2], axis=-1)
+        if max_move is not None:
+            norm = np.hypot(step[:, 0], step[:, 1])
+            bad = norm > max_move
+            step[bad] = 0.0
+        q -= step
+    return q
+
+
+# -- regular offsets: crossings and traced arcs ------------------------------------------
+class _Start:
+    __slots__ = ("task", "cell", "crossing")
+
+    def __init__(self, task, cell, crossing):
+        self.task, self.cell, self.crossing = task, cell, crossing
+
+
+def _all_crossings(tasks):
+    """Crossings of F = 0 with the cell grids of all tasks (batched univariate roots).
+
+    Per task: list of ((s, t), [cells]), or None when a grid segment lies in the curve
+    or a crossing sits on a grid node (the exact path is needed then)."""
+    rows, spans = [], []
+    for geo, hf, d, xs, ys in tasks:
+        lines = hf.line_cache(xs, ys)
+        spans.append((len(rows), len(xs), len(ys)))
+        rows.extend(lines[0] - d * lines[1])
+    roots = batch_real_roots(np.array(rows)) if rows else []
+    out = []
+    for (geo, hf, d, xs, ys), (r0, nxl, nyl) in zip(tasks, spans):
+        nx, ny = nxl - 1, nyl - 1
+        cr = []
+        for k in range(nxl + nyl):
+            r = roots[r0 + k]
+            if r is None:
+                cr = None
+                break
+            vertical = k < nxl
+            grid = ys if vertical else xs
+            pos = np.searchsorted(grid, r)
+            if r.size and (np.min(np.abs(r[:, None] - np.asarray(grid)[None, :])) < 1e-12):
+                cr = None
+                break
+            for val, cell in zip(r, pos - 1):
+                if vertical:
+                    cells = [(a, int(cell)) for a in (k - 1, k) if 0 <= a < nx]
+                    cr.append(((xs[k], float(val)), cells))
+                else:
+                    l = k - nxl
+                    cells = [(int(cell), b) for b in (l - 1, l) if 0 <= b < ny]
+                    cr.append(((float(val), ys[l]), cells))
+        out.append(cr)
+    return out
+
+
+def _near_targets(targets, a, b):
+    """Per row, the smallest distance of ``targets`` (k, m, 2; NaN = none) to segment a-b."""
+    ab = b - a
+    L2 = np.einsum("kc,kc->k", ab, ab)
+    w = np.einsum("kmc,kc->km", targets - a[:, None, :], ab) / np.where(L2 > 0, L2, 1.0)[:, None]
+    w = np.clip(w, 0.0, 1.0)
+    dist = np.linalg.norm(targets - (a[:, None, :] + w[..., None] * ab[:, None, :]), axis=2)
+    return np.nanmin(np.where(np.isnan(dist), np.inf, dist), axis=1)
+
+
+def _trace_batch(Fc, boxes, p0, inward, targets, hmax=0.05, max_iter=4000):
+    """March arcs of F = 0 from ``p0`` (k, 2) into ``boxes`` (k, 4: s0, s1, t0, t1).
+
+    ``targets`` (k, m, 2): the other crossings of each arc's cell (NaN padded); a step
+    whose chord passes within a quarter step of one is retried shorter, so an arc
+    that leaves the cell and comes back within one step is not stepped over.
+    Returns (paths: list of (m, 2) arrays ending with the last inside point,
+    exits (k, 2) first point outside, ok (k,) bool)."""
+    K = p0.shape[0]
+    pos = p0.copy()
+    f, fs, ft = _eval_rows(Fc, pos)
+    tau = np.stack([-ft, fs], axis=-1)
+    tau /= np.linalg.norm(tau, axis=1)[:, None]
+    tau[np.einsum("kc,kc->k", tau, inward) < 0] *= -1
+    h = np.full(K, hmax * 0.25)
+    active = np.ones(K, bool)
+    ok = np.ones(K, bool)
+    exits = np.zeros((K, 2))
+    paths = [[p0[k].copy()] for k in range(K)]
+    cos_max = np.cos(0.12)
+    for _ in range(max_iter):
+        idx = np.nonzero(active)[0]
+        if idx.size == 0:
+            break
+        sub = Fc[idx]
+        pred = pos[idx] + h[idx, None] * tau[idx]
+        q = _project(sub, pred, iterations=4)
+        corr = np.linalg.norm(q - pred, axis=1)
+        f, fs, ft = _eval_rows(sub, q)
+        gn = np.hypot(fs, ft)
+        tn = np.stack([-ft, fs], axis=-1) / np.where(gn > 0, gn, 1.0)[:, None]
+        dots = np.einsum("kc,kc->k", tn, tau[idx])
+        tn[dots < 0] *= -1
+        dots = np.abs(dots)
+        dist = np.linalg.norm(q - pos[idx], axis=1)
+        good = ((np.abs(f) <= 1e-10 * gn) & (gn > 0) & (dots >= cos_max) & (corr <= 0.08 * h[idx])
+                & (dist > 0.3 * h[idx]) & (dist < 1.7 * h[idx]))
+        near = _near_targets(targets[idx], pos[idx], q)
+        b = boxes[idx]
+        inside_q = (q[:, 0] >= b[:, 0]) & (q[:, 0] <= b[:, 1]) & (q[:, 1] >= b[:, 2]) & (q[:, 1] <= b[:, 3])
+        good &= ~(inside_q & (near < 0.25 * dist))
+        acc = idx[good]
+        rej = idx[~good]
+        h[rej] *= 0.5
+        dead = rej[h[rej] < 1e-11]
+        ok[dead] = False
+        active[dead] = False
+        if acc.size:
+            qa = q[good]
+            b = boxes[acc]
+            outside = (qa[:, 0] < b[:, 0]) | (qa[:, 0] > b[:, 1]) | (qa[:, 1] < b[:, 2]) | (qa[:, 1] > b[:, 3])
+            for j, k in enumerate(acc):
+                if outside[j]:
+                    exits[k] = qa[j]
+                    active[k] = False
+                else:
+                    paths[k].append(qa[j].copy())
+            pos[acc] = qa
+            tau[acc] = tn[good]
+            h[acc] = np.minimum(h[acc] * 1.5, hmax)
+    ok[active] = False
+    return [np.array(p) for p in paths], exits, ok
+
+
+def _segment_distance(points, a, b):
+    """Distances of ``points`` (m, 2) to the segment a-b."""
+    ab = b - a
+    L2 = float(ab @ ab)
+    if L2 == 0.0:
+        return np.linalg.norm(points - a, axis=1)
+    w = np.clip((points - a) @ ab / L2, 0.0, 1.0)
+    return np.linalg.norm(points - (a + w[:, None] * ab), axis=1)
+
+
+def regular_sections(tasks):
+    """Sections at regular offsets for many (patch, plane) tasks at once.
+
+    ``tasks``: list of (geometry: PatchGeometry, height: HeightFunction, d, xs, ys).
+    Returns a list (one per task) of lists of param polylines (m, 2) (coarse), or None
+    for a task that needs the exact path."""
+    results = [[] for _ in tasks]
+    failed = [False] * len(tasks)
+    starts, rows, boxes, p0, inward, targets = [], [], [], [], [], []
+    task_crossings = _all_crossings(tasks)
+    for ti, (geo, hf, d, xs, ys) in enumerate(tasks):
+        Fc = hf.N - d * hf.W
+        cr = task_crossings[ti]
+        if cr is None:
+            failed[ti] = True
+            continue
+        for ci, (pt, cells) in enumerate(cr):
+            for cell in cells:
+                a, b = cell
+                box = (xs[a], xs[a + 1], ys[b], ys[b + 1])
+                if pt[0] == box[0]:
+                    dirn = (1.0, 0.0)
+                elif pt[0] == box[1]:
+                    dirn = (-1.0, 0.0)
+                elif pt[1] == box[2]:
+                    dirn = (0.0, 1.0)
+                else:
+                    dirn = (0.0, -1.0)
+                starts.append(_Start(ti, cell, ci))
+                targets.append([q for cj, (q, cc) in enumerate(cr) if cj != ci and cell in cc])
+                rows.append(Fc)
+                boxes.append(box)
+                p0.append(pt)
+                inward.append(dirn)
+    if starts:
+        Fcs = np.array(rows)
+        width = max(1, max(len(t) for t in targets))
+        tarr = np.full((len(targets), width, 2), np.nan)
+        for k, t in enumerate(targets):
+            if t:
+                tarr[k, :len(t)] = t
+        paths, exits, ok = _trace_batch(Fcs, np.array(boxes, float), np.array(p0, float), np.array(inward),
+                                        tarr)
+        partner = {}
+        for k, st in enumerate(starts):
+            if failed[st.task]:
+                continue
+            if not ok[k]:
+                failed[st.task] = True
+                continue
+            cr = task_crossings[st.task]
+            cands = [ci for ci, (_, cells) in enumerate(cr) if st.cell in cells and ci != st.crossing]
+            if not cands:
+                failed[st.task] = True
+                continue
+            last = paths[k][-1]
+            dist = [_segment_distance(np.array([cr[ci][0]]), last, exits[k])[0] for ci in cands]
+            j = int(np.argmin(dist))
+            step = np.linalg.norm(exits[k] - last)
+            if dist[j] > max(1e-6, 0.5 * step):
+                failed[st.task] = True
+                continue
+            partner[(st.task, st.cell, st.crossing)] = (cands[j], k)
+        for (ti, cell, ci), (cj, k) in partner.items():
+            if failed[ti]:
+                continue
+            back = partner.get((ti, cell, cj))
+            if back is None or back[0] != ci:
+                failed[ti] = True
+                continue
+            if ci < cj:
+                end = np.array(task_crossings[ti][cj][0], float)
+                results[ti].append(np.vstack([paths[k], end[None, :]]))
+    return [None if failed[i] else results[i] for i in range(len(tasks))]
+
+
+# -- densification -----------------------------------------------------------------------
+def densify(polylines, Fcs, Cxs, tol, closed_flags=None):
+    """Dense 3-D/param polylines: per segment, sagitta-driven subdivision (see module notes).
+
+    ``polylines``: list of (m, 2) param arrays; ``Fcs``/``Cxs``: per polyline the F and
+    [X, Y, Z, W] coefficient arrays. Returns list of (uv (k, 2), xyz (k, 3))."""
+    if not polylines:
+        return []
+    seg_a, seg_b, seg_F, seg_C, owner = [], [], [], [], []
+    for i, pl in enumerate(polylines):
+        m = len(pl) - 1
+        if m < 1:
+            continue
+        seg_a.append(pl[:-1])
+        seg_b.append(pl[1:])
+        seg_F.append(np.broadcast_to(Fcs[i], (m,) + Fcs[i].shape))
+        seg_C.append(np.broadcast_to(Cxs[i], (m,) + Cxs[i].shape))
+        owner.append(np.full(m, i))
+    out = [(pl, None) for pl in polylines]
+    if not seg_a:
+        return [(pl, _lift_rows(np.broadcast_to(Cxs[i], (len(pl),) + Cxs[i].shape), pl))
+                for i, pl in enumerate(polylines)]
+    A = np.vstack(seg_a)
+    B = np.vstack(seg_b)
+    Fr = np.concatenate(seg_F)
+    Cr = np.concatenate(seg_C)
+    own = np.concatenate(owner)
+    seglen = np.linalg.norm(B - A, axis=1)
+    mid = _project(Fr, 0.5 * (A + B), iterations=3, max_move=None)
+    moved = np.linalg.norm(mid - 0.5 * (A + B), axis=1)
+    mid = np.where((moved <= seglen)[:, None], mid, 0.5 * (A + B))
+    A3, B3, M3 = _lift_rows(Cr, A), _lift_rows(Cr, B), _lift_rows(Cr, mid)
+    sag = np.linalg.norm(M3 - 0.5 * (A3 + B3), axis=1)
+    nsub = np.clip(np.ceil(np.sqrt(sag / (0.25 * tol))), 1, 4000).astype(int)
+    # new interior points on the parabola through A, mid, B, then projected
+    reps = nsub - 1
+    total = int(reps.sum())
+    if total:
+        sidx = np.repeat(np.arange(A.shape[0]), reps)
+        offs = np.arange(total) - np.repeat(np.cumsum(reps) - reps, reps) + 1
+        w = offs / np.repeat(nsub, reps)
+        a, b, m = A[sidx], B[sidx], mid[sidx]
+        pts = (((1 - w) * (1 - 2 * w))[:, None] * a + (4 * w * (1 - w))[:, None] * m
+               + (w * (2 * w - 1))[:, None] * b)
+        slen = seglen[sidx]
+        new = _project(Fr[sidx], pts, iterations=3, max_move=None)
+        movedn = np.linalg.norm(new - pts, axis=1)
+        new = np.where((movedn <= slen)[:, None], new, pts)
+        new3 = _lift_rows(Cr[sidx], new)
+    else:
+        sidx = np.zeros(0, int)
+        w = np.zeros(0)
+        new = np.zeros((0, 2))
+        new3 = np.zeros((0, 3))
+    # assemble: each segment's start A (fraction 0) then its new points (fraction w)
+    key = np.concatenate([np.arange(A.shape[0], dtype=float), sidx + (w if total else 0.0)])
+    order = np.argsort(key, kind="stable")
+    allp = np.vstack([A, new])[order]
+    all3 = np.vstack([A3, new3])[order]
+    allown = np.concatenate([own, own[sidx]])[order]
+    bounds = np.searchsorted(allown, np.arange(len(polylines) + 1))
+    last_seg = {o: k for k, o in enumerate(own)}
+    for i, pl in enumerate(polylines):
+        if i not in last_seg:
+            out[i] = (pl, _lift_rows(np.broadcast_to(Cxs[i], (len(pl),) + Cxs[i].shape), pl))
+            continue
+        lo, hi = bounds[i], bounds[i + 1]
+        k = last_seg[i]
+        out[i] = (np.vstack([allp[lo:hi], B[k:k + 1]]), np.vstack([all3[lo:hi], B3[k:k + 1]]))
+    return out
+
+
+# -- exact path -----------------------------------------------------------------------
+def _bern_edge_factor(Fb):
+    """Split ``F``'s Bernstein array into edge lines lying in the curve and the cofactor.
+
+    Returns (edges, Fb'): ``edges`` subset of {"s0","s1","t0","t1"}; ``Fb'`` Bernstein
+    coefficients of F divided by s, 1-s, t, 1-t for those edges (degree lowered)."""
+    edges = []
+    changed = True
+    while changed and Fb.size:
+        changed = False
+        scale = np.max(np.abs(Fb)) if Fb.size else 0.0
+        if scale == 0.0:
+            return edges, Fb
+        eps = 1e-13 * scale
+        p, q = Fb.shape[0] - 1, Fb.shape[1] - 1
+        if p > 0 and np.all(np.abs(Fb[0, :]) <= eps):
+            Fb = Fb[1:, :] * (p / np.arange(1, p + 1))[:, None]
+            edges.append("s0")
+            changed = True
+        elif p > 0 and np.all(np.abs(Fb[-1, :]) <= eps):
+            Fb = Fb[:-1, :] * (p / np.arange(p, 0, -1))[:, None]
+            edges.append("s1")
+            changed = True
+        elif q > 0 and np.all(np.abs(Fb[:, 0]) <= eps):
+            Fb = Fb[:, 1:] * (q / np.arange(1, q + 1))[None, :]
+            edges.append("t0")
+            changed = True
+        elif q > 0 and np.all(np.abs(Fb[:, -1]) <= eps):
+            Fb = Fb[:, :-1] * (q / np.arange(q, 0, -1))[None, :]
+            edges.append("t1")
+            changed = True
+    return edges, Fb
+
+
+_EDGE_LINES = {"s0": ((0.0, 0.0), (0.0, 1.0)), "s1": ((1.0, 0.0), (1.0, 1.0)),
+               "t0": ((0.0, 0.0), (1.0, 0.0)), "t1": ((0.0, 1.0), (1.0, 1.0))}
+
+
+def exact_section(hf, d, param_tol, analyze=None):
+    """Section of one patch at offset ``d`` through the exact topology engine.
+
+    Returns (polylines (param), isolated [(s, t)], singular [((s, t), branches)], messages)."""
+    from .height_critical import power_coefficients
+    if analyze is None:
+        from .topology import analyze
+    Fb = hf.Nb - d * hf.Wb
+    scale = max(np.max(np.abs(hf.Nb)), abs(d) * np.max(np.abs(hf.Wb)), 1e-300)
+    if np.all(np.abs(Fb) <= 1e-13 * scale):
+        return [], [], [], ["a patch lies in the plane (its section is a region; not drawn)"]
+    edges, Fb2 = _bern_edge_factor(Fb)
+    polylines = [np.array(_EDGE_LINES[e], float) for e in edges]
+    isolated, singular = [], []
+    if Fb2.size > 1 or (Fb2.size == 1 and Fb2.flat[0] == 0.0):
+        Fp = power_coefficients(Fb2)
+        poly = {(i, j): float(c) for (i, j), c in np.ndenumerate(Fp) if c != 0.0}
+        if poly and any(k != (0, 0) for k in poly):
+            topo = analyze(poly, box=(0.0, 1.0, 0.0, 1.0))
+            for _eid, pl in topo.trace(param_tol):
+                pl = np.asarray(pl, float)
+                if len(pl) >= 2:
+                    polylines.append(pl)
+            isolated = [tuple(p) for p in topo.isolated_points]
+            singular = [(tuple(p), k) for p, k in topo.singular_points]
+    if edges:
+        polylines = _split_edges_at(polylines, len(edges))
+    return polylines, isolated, singular, []
+
+
+def _split_edges_at(polylines, n_edges):
+    """Cut the straight edge pieces (first ``n_edges``) at end points of the other pieces on them."""
+    ends = [pl[0] for pl in polylines[n_edges:]] + [pl[-1] for pl in polylines[n_edges:]]
+    out = []
+    for a, b in polylines[:n_edges]:
+        ab = b - a
+        ws = [0.0, 1.0]
+        for e in ends:
+            w = float((e - a) @ ab / (ab @ ab))
+            if 1e-9 < w < 1 - 1e-9 and np.linalg.norm(a + w * ab - e) < 1e-9:
+                ws.append(w)
+        ws = sorted(set(ws))
+        pts = a + np.array(ws)[:, None] * ab
+        for k in range(len(pts) - 1):
+            seg = np.linspace(pts[k], pts[k + 1], 9)
+            out.append(seg)
+    return out + polylines[n_edges:]
+
+
+def height_of(Pw, normal):
+    """The :class:`HeightFunction` of a patch (convenience for callers)."""
+    return HeightFunction(Pw, normal)

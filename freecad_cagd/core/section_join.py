@@ -1,0 +1,200 @@
+"""Joining section pieces into wires, and cutting them to a face's trimming region.
+
+Pieces come from many patches (and faces). Their end points lie on patch edges or
+face edges, where the neighbouring patch's piece ends too: the same root of the
+same univariate edge polynomial, computed twice, so equal up to rounding. Joining
+is done in 3-D (it also closes wires across periodic seams and across faces that
+share an edge):
+
+1. end points closer than ``join_tol`` are merged into one *node* (union-find on
+   the pairs found after sorting by x); the node's point is the mean, and every
+   piece ending there gets exactly that point (no duplicate, no gap at seams);
+2. a node with two piece ends, not a singular point of the section, is passed
+   through; any other node ends a chain: 1 end (open wire), 3 or more ends or a
+   known singular point (branches meet: a singular point of the section);
+3. chains are walked from ends and then from what is left (closed loops).
+
+Isolated points are merged the same way and dropped when a curve passes through.
+"""
+import numpy as np
+
+
+class Component:
+    """A connected section wire: ``kind`` in {"closed", "open", "point"}, ``points`` (k, 3)."""
+
+    def __init__(self, kind, points):
+        self.kind = kind
+        self.points = np.asarray(points, dtype=float).reshape(-1, 3)
+
+    @property
+    def length(self):
+        if len(self.points) < 2:
+            return 0.0
+        return float(np.sum(np.linalg.norm(np.diff(self.points, axis=0), axis=1)))
+
+    def to_dict(self):
+        return {"kind": self.kind, "points": self.points.tolist(), "length": self.length}
+
+
+def cluster_points(points, tol):
+    """Labels (n,) grouping ``points`` (n, 3) whose distance chains stay below ``tol``."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 3)
+    n = len(pts)
+    parent = np.arange(n)
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    order = np.argsort(pts[:, 0], kind="stable")
+    xs = pts[order, 0]
+    for a in range(n):
+        b = a + 1
+        while b < n and xs[b] - xs[a] <= tol:
+            i, j = order[a], order[b]
+            if np.linalg.norm(pts[i] - pts[j]) <= tol:
+                ri, rj = find(i), find(j)
+                if ri != rj:
+                    parent[max(ri, rj)] = min(ri, rj)
+            b += 1
+    roots = np.array([find(i) for i in range(n)], dtype=int)
+    _, labels = np.unique(roots, return_inverse=True)
+    return labels
+
+
+def _point_to_polyline(p, pl):
+    a, b = pl[:-1], pl[1:]
+    ab = b - a
+    L2 = np.einsum("ij,ij->i", ab, ab)
+    w = np.clip(np.einsum("ij,ij->i", p - a, ab) / np.where(L2 > 0, L2, 1.0), 0.0, 1.0)
+    return float(np.min(np.linalg.norm(a + w[:, None] * ab - p, axis=1)))
+
+
+def join_pieces(pieces, isolated=(), singular=(), join_tol=1e-7):
+    """Wires from ``pieces`` [(xyz (k, 3), closed)], isolated points and singular points.
+
+    Returns (components [Component], singular_points [(x, y, z)])."""
+    open_pieces = [np.asarray(p, float) for p, closed in pieces if not closed and len(p) >= 2]
+    closed_pieces = [np.asarray(p, float) for p, closed in pieces if closed and len(p) >= 3]
+    components = []
+    for p in closed_pieces:
+        q = p if np.linalg.norm(p[0] - p[-1]) <= join_tol else np.vstack([p, p[:1]])
+        q[-1] = q[0]
+        components.append(Component("closed", q))
+    # merge singular points given by the per-patch analyses
+    sing = np.asarray(list(singular), float).reshape(-1, 3)
+    if len(sing):
+        lab = cluster_points(sing, join_tol)
+        sing = np.array([sing[lab == k].mean(axis=0) for k in range(lab.max() + 1)])
+    singular_out = [tuple(s) for s in sing]
+    if open_pieces:
+        ends = np.array([p[0] for p in open_pieces] + [p[-1] for p in open_pieces])
+        m = len(open_pieces)
+        labels = cluster_points(ends, join_tol)
+        nodes = np.array([ends[labels == k].mean(axis=0) for k in range(labels.max() + 1)])
+        for i, p in enumerate(open_pieces):
+            p[0] = nodes[labels[i]]
+            p[-1] = nodes[labels[m + i]]
+        incident = [[] for _ in nodes]  # (piece, at_start)
+        for i in range(m):
+            incident[labels[i]].append((i, True))
+            incident[labels[m + i]].append((i, False))
+        is_sing = np.zeros(len(nodes), bool)
+        for k, node in enumerate(nodes):
+            if len(incident[k]) != 2:
+                is_sing[k] = len(incident[k]) >= 3
+            if len(sing) and np.min(np.linalg.norm(sing - node, axis=1)) <= join_tol:
+                is_sing[k] = True
+        for k in np.nonzero(is_sing)[0]:
+            if not len(sing) or np.min(np.linalg.norm(sing - nodes[k], axis=1)) > join_tol:
+                singular_out.append(tuple(nodes[k]))
+        passthrough = [len(inc) == 2 and not is_sing[k] for k, inc in enumerate(incident)]
+        used = np.zeros(m, bool)
+
+        def walk(i, forward):
+            """Chain starting with piece i (oriented), following pass-through nodes."""
+            chain = [open_pieces[i] if forward else open_pieces[i][::-1]]
+            used[i] = True
+            end_node = labels[m + i] if forward else labels[i]
+            while passthrough[end_node]:
+                nxt = [(j, st) for j, st in incident[end_node] if not used[j]]
+                if not nxt:
+                    break
+                j, at_start = nxt[0]
+                used[j] = True
+                chain.append(open_pieces[j] if at_start else open_pieces[j][::-1])
+                end_node = labels[m + j] if at_start else labels[j]
+            return chain, end_node
+
+        # chains from nodes that are not pass-through
+        for k, inc in enumerate(incident):
+            if passthrough[k]:
+                continue
+            for i, at_start in inc:
+                if used[i]:
+                    continue
+                chain, _ = walk(i, at_start)
+                components.append(Component("open", _concat(chain)))
+        for i in range(m):  # what remains forms loops through pass-through nodes
+            if used[i]:
+                continue
+            start_node = labels[i]
+            chain, end_node = walk(i, True)
+            pts = _concat(chain)
+            kind = "closed" if end_node == start_node else "open"
+            components.append(Component(kind, pts))
+    curves = [c.points for c in components]
+    iso = np.asarray(list(isolated), float).reshape(-1, 3)
+    if len(iso):
+        lab = cluster_points(iso, join_tol)
+        for k in range(lab.max() + 1):
+            p = iso[lab == k].mean(axis=0)
+            if any(len(c) >= 2 and _point_to_polyline(p, c) <= join_tol for c in curves):
+                continue
+            if any(np.linalg.norm(np.asarray(s) - p) <= join_tol for s in singular_out):
+                continue
+            components.append(Component("point", p[None, :]))
+    return components, singular_out
+
+
+def _concat(chain):
+    out = [chain[0]]
+    for c in chain[1:]:
+        out.append(c[1:])
+    return np.vstack(out)
+
+
+def clip_to_region(uv, inside, refine):
+    """Parts of the parameter polyline ``uv`` (k, 2) inside a trimming region.
+
+    ``inside(points) -> bool array``; ``refine(a, b) -> point`` returns the boundary
+    crossing between an inside point ``a`` and an outside point ``b`` (on the curve).
+    Returns a list of (uv (m, 2), start_cut, end_cut) with cut flags for ends made here."""
+    flags = np.asarray(inside(uv), bool)
+    if flags.all():
+        return [(uv, False, False)]
+    out = []
+    k = len(uv)
+    i = 0
+    while i < k:
+        if not flags[i]:
+            i += 1
+            continue
+        j = i
+        while j + 1 < k and flags[j + 1]:
+            j += 1
+        seg = [uv[i:j + 1]]
+        start_cut = end_cut = False
+        if i > 0:
+            seg.insert(0, np.asarray(refine(uv[i], uv[i - 1]))[None, :])
+            start_cut = True
+        if j < k - 1:
+            seg.append(np.asarray(refine(uv[j], uv[j + 1]))[None, :])
+            end_cut = True
+        piece = np.vstack(seg)
+        if len(piece) >= 2:
+            out.append((piece, start_cut, end_cut))
+        i = j + 1
+    return out
