@@ -12,7 +12,7 @@ import Part
 from freecad_cagd.core import BezierPatch, BSplineSurface, InputError
 from freecad_cagd.core.knots import distinct_knots
 
-from test_kernel_curves import REL, assert_rel_close, random_knots
+from test_kernel_curves import assert_rel_close, random_knots
 
 
 def random_surface(rng, rational):

@@ -38,7 +38,8 @@ def tensor_values(U, p, V, q, Pw, u, v, n=0):
     iu = ku[:, None] - p + np.arange(p + 1)
     iv = kv[:, None] - q + np.arange(q + 1)
     P = Pw[iu[:, :, None], iv[:, None, :]]                  # (K, p+1, q+1, d)
-    out = np.einsum("kai,kbj,kij...->abk...", Nu, Nv, P)
+    rows = np.einsum("kai,kij...->kaj...", Nu, P)            # contract u first, then v
+    out = np.einsum("kbj,kaj...->abk...", Nv, rows)
     return out.reshape((n + 1, n + 1) + shape + Pw.shape[2:])
 
 
