@@ -1,0 +1,210 @@
+"""The "CAGD Implicit database" document object (``make_implicit_database``).
+
+A FeaturePython object linked to source faces (``Source``, a link-sub list, or
+``SourceShape`` for a shape that is not in the document). On recompute it
+splits each face (after ``toNurbs``) into its Bezier patches and builds the
+database of ``core.implicit_database`` (generic specialisation filtered by
+evaluation, or direct implicitization), stored as JSON text in ``Entries`` (so
+it survives save and reopen) with one ``Report`` line per patch. Because the
+object depends on its source, FreeCAD recomputes it when those faces change.
+``export_json`` / ``import_json`` move the entries to and from files.
+"""
+import json
+import os
+
+import FreeCAD
+import Part
+
+from freecad_cagd.core.errors import InputError
+from freecad_cagd.core import implicit_database as db
+
+TYPE_NAME = "CAGD Implicit database"
+
+
+def patches_of_face(face):
+    """The Bezier patches of a face's NURBS surface; ``InputError`` when it cannot be converted."""
+    from freecad_cagd.app.convert import face_data
+    try:
+        data = face_data(face)
+    except InputError:
+        raise
+    except Exception as exc:
+        raise InputError("the face cannot be converted to a B-spline surface: %s" % exc)
+    return data.surface.bezier_patches()
+
+
+def _faces_of_source(obj):
+    faces = []
+    for linked, subs in obj.Source:
+        shape = linked.Shape
+        names = [s for s in subs if s.startswith("Face")] or ["Face%d" % (i + 1) for i in range(len(shape.Faces))]
+        faces.extend((linked.Name + "." + n, shape.getElement(n)) for n in names)
+    if not faces and not obj.SourceShape.isNull():
+        faces = [("Face%d" % (i + 1), f) for i, f in enumerate(obj.SourceShape.Faces)]
+    return faces
+
+
+def _progress(total):
+    base = getattr(FreeCAD, "Base", None)
+    if base is None or not hasattr(base, "ProgressIndicator") or total < 2:
+        return None, lambda: None
+    bar = base.ProgressIndicator()
+    bar.start("CAGD implicit database", int(total))
+
+    def step(done, _total):
+        try:
+            bar.next(True)
+        except RuntimeError:
+            return False
+        return True
+    return step, bar.stop
+
+
+def report_lines(entries):
+    """One line per patch: patch, type, implicit degree, method, time, error (mean / max)."""
+    lines = []
+    for e in entries:
+        lines.append("%s patch %s | %s | degree %d | %s | %.2f ms | error mean %.3g max %.3g" % (
+            getattr(e, "face", ""), tuple(e.index), e.type, e.degree, e.method, 1e3 * e.seconds,
+            e.error_mean, e.error_max))
+    return lines
+
+
+class ImplicitDatabase:
+    """Proxy of the "CAGD Implicit database" object."""
+
+    def __init__(self, obj):
+        obj.Proxy = self
+        self._add_properties(obj)
+
+    @staticmethod
+    def _add_properties(obj):
+        props = obj.PropertiesList
+        add = [("App::PropertyLinkSubList", "Source", "Faces implicitized (their patches)"),
+               ("Part::PropertyPartShape", "SourceShape", "Shape used when no Source link is given"),
+               ("App::PropertyString", "Entries", "The database as JSON (per patch: H, inversion, error)"),
+               ("App::PropertyStringList", "Report", "patch | type | degree | method | time | error"),
+               ("App::PropertyInteger", "PatchCount", "Number of patches"),
+               ("App::PropertyFloat", "MeanError", "Mean of the per-patch mean normalised |H|"),
+               ("App::PropertyFloat", "MaxError", "Max normalised |H| over all sample points"),
+               ("App::PropertyString", "CacheDir", "Folder of the cached generic equations")]
+        for kind, name, doc in add:
+            if name not in props:
+                obj.addProperty(kind, name, "Implicit database", doc)
+        for name in ("Entries", "Report", "PatchCount", "MeanError", "MaxError"):
+            obj.setEditorMode(name, 1)
+
+    def execute(self, obj):
+        faces = _faces_of_source(obj)
+        if not faces:
+            if obj.Entries:
+                return  # imported database without a source: keep its entries
+            raise InputError("the implicit database has no source faces")
+        items = []
+        for label, face in faces:
+            items.extend((label, p) for p in patches_of_face(face))
+        step, stop = _progress(len(items))
+        try:
+            entries = db.build_database(items, cache_dir=obj.CacheDir or None, progress=step)
+        finally:
+            stop()
+        self.store(obj, entries)
+
+    @staticmethod
+    def store(obj, entries):
+        obj.Entries = db.database_to_json(entries)
+        obj.Report = report_lines(entries)
+        obj.PatchCount = len(entries)
+        obj.MeanError = sum(e.error_mean for e in entries) / len(entries) if entries else 0.0
+        obj.MaxError = max((e.error_max for e in entries), default=0.0)
+
+    def onDocumentRestored(self, obj):
+        self._add_properties(obj)
+
+    def __getstate__(self):
+        return {"type": "ImplicitDatabase", "version": db.VERSION}
+
+    def __setstate__(self, state):
+        return None
+
+    def dumps(self):
+        return self.__getstate__()
+
+    def loads(self, state):
+        return None
+
+
+def entries_of(obj):
+    """The ``PatchEntry`` list stored in a database object."""
+    return db.database_from_json(obj.Entries) if obj.Entries else []
+
+
+def _source_links(faces_or_shape):
+    """(links for Source, shape for SourceShape) from the accepted inputs."""
+    if isinstance(faces_or_shape, Part.Shape):
+        if not faces_or_shape.Faces:
+            raise InputError("the shape has no faces")
+        return [], faces_or_shape
+    items = faces_or_shape if isinstance(faces_or_shape, (list, tuple)) else [faces_or_shape]
+    links = []
+    for item in items:
+        if isinstance(item, tuple) and len(item) == 2 and hasattr(item[0], "Shape"):
+            subs = [item[1]] if isinstance(item[1], str) else list(item[1])
+            links.append((item[0], subs))
+        elif hasattr(item, "Shape") and hasattr(item, "Name"):
+            links.append((item, []))
+        elif isinstance(item, Part.Face):
+            return [], Part.makeCompound([i for i in items if isinstance(i, Part.Face)])
+        else:
+            raise InputError("make_implicit_database needs document objects, (object, 'FaceN') pairs, "
+                             "faces or a shape; got %r" % (item,))
+    if not links:
+        raise InputError("no source faces given")
+    return links, None
+
+
+def make_implicit_database(faces_or_shape, doc=None, name="ImplicitDatabase", cache_dir=None):
+    """Create and compute a "CAGD Implicit database" object for the faces.
+
+    ``faces_or_shape``: a document object, a list of objects or ``(object, "FaceN")``
+    pairs, Part faces, or a Part shape. Nothing is left in the document when it fails.
+    """
+    doc = doc or FreeCAD.ActiveDocument or FreeCAD.newDocument()
+    links, shape = _source_links(faces_or_shape)
+    obj = doc.addObject("App::FeaturePython", name)
+    try:
+        ImplicitDatabase(obj)
+        obj.Label = name
+        if cache_dir:
+            obj.CacheDir = cache_dir
+        if links:
+            obj.Source = links
+        else:
+            obj.SourceShape = shape
+        obj.Proxy.execute(obj)
+        obj.purgeTouched()
+    except Exception:
+        doc.removeObject(obj.Name)
+        raise
+    return obj
+
+
+def export_json(obj, path):
+    """Write the object's entries to ``path`` (JSON)."""
+    with open(path, "w") as fh:
+        fh.write(json.dumps(json.loads(obj.Entries), indent=1))
+    return path
+
+
+def import_json(path, doc=None, name="ImplicitDatabase"):
+    """A database object holding the entries of a JSON file (no source link)."""
+    if not os.path.isfile(path):
+        raise InputError("%s: no such file" % path)
+    with open(path) as fh:
+        entries = db.database_from_json(fh.read())
+    doc = doc or FreeCAD.ActiveDocument or FreeCAD.newDocument()
+    obj = doc.addObject("App::FeaturePython", name)
+    ImplicitDatabase(obj)
+    ImplicitDatabase.store(obj, entries)
+    obj.purgeTouched()
+    return obj

@@ -1,0 +1,238 @@
+"""The per-patch implicit database (notes: "Un ejemplo real en CANDEMAT").
+
+Per patch *type* a generic implicit equation and inversion formulas with
+symbolic control values are computed once and cached on disk; per patch only
+their specialisation (evaluation of the cached coefficient functions),
+a filter by evaluation and the error remain.
+
+Type "bilinear" (polynomial degree (1, 1), the patches of ``sample:die``): with
+``P = a + b s + c t + d s t`` (``a = P00``, ``b = P10 - P00``, ``c = P01 - P00``,
+``d = P11 - P10 - P01 + P00``), ``L1 = (X - a).(c x d)``, ``L2 = (X - a).(b x d)``
+and ``k = det(b, c, d)`` the inversion is ``s = L1 / k``, ``t = -L2 / k``
+(``implicit_inversion``) and substituting into ``(X - a - b s - c t - d s t).(b x c) = 0``
+gives the generic quadric
+
+    H(X) = k (X - a).(b x c) + L1 L2 = 0,
+
+whose 10 coefficients in ``x, y, z`` are polynomials in the 12 control values
+(cached as Python arithmetic text, compiled once per session). Other types (bidegree
+``(p, q)``, rational or not) have no closed generic form here: their entry is
+the exact Dixon implicitization of the patch (``implicitize.implicitize_patch``).
+
+Filter by evaluation: a specialisation is rejected when it is identically zero,
+has the wrong degree, or does not vanish on the patch (normalised residual
+above ``1e-6`` on a 7 x 7 grid, e.g. a planar bilinear patch where ``k = 0``);
+the patch is then implicitized directly. Error of each entry: mean and max of
+the normalised ``|H|`` over the sample points.
+"""
+import json
+import os
+import time
+
+import numpy as np
+import sympy
+
+from .implicit_poly import context, fq, normalised_residuals, poly_str
+
+VERSION = 1
+REJECT_RESIDUAL = 1e-6
+_GENERIC = {}
+
+
+def default_cache_dir():
+    return os.path.join(os.path.expanduser("~"), ".cache", "freecad_cagd")
+
+
+def patch_type(patch):
+    """Type key: "bilinear", or "bezier(p,q)" / "rational-bezier(p,q)"."""
+    p, q = patch.degree
+    if (p, q) == (1, 1) and not patch.is_rational:
+        return "bilinear"
+    return "%sbezier(%d,%d)" % ("rational-" if patch.is_rational else "", p, q)
+
+
+def _derive_bilinear():
+    """Generic bilinear implicit equation and inversion (sympy, control values symbolic)."""
+    ctrl = sympy.symbols("x00 y00 z00 x10 y10 z10 x01 y01 z01 x11 y11 z11")
+    P = {key: sympy.Matrix(ctrl[3 * k:3 * k + 3]) for k, key in enumerate(("00", "10", "01", "11"))}
+    X = sympy.Matrix(sympy.symbols("x y z"))
+    a, b, c = P["00"], P["10"] - P["00"], P["01"] - P["00"]
+    d = P["11"] - P["10"] - P["01"] + P["00"]
+    k = sympy.Matrix.hstack(b, c, d).det()
+    L1 = (X - a).dot(c.cross(d))
+    L2 = (X - a).dot(b.cross(d))
+    H = sympy.Poly(sympy.expand(k * (X - a).dot(b.cross(c)) + L1 * L2), *X)
+    return {"symbols": [str(s) for s in ctrl],
+            "coefficients": {",".join(map(str, m)): sympy.pycode(cf) for m, cf in H.terms()},
+            "inversion": {"s": str(L1 / k), "t": str(-L2 / k)}}
+
+
+def generic_entry(kind, cache_dir=None):
+    """The compiled generic data of type ``kind`` (only "bilinear"), cached in memory and on disk."""
+    if kind in _GENERIC:
+        return _GENERIC[kind]
+    folder = cache_dir or default_cache_dir()
+    path = os.path.join(folder, "implicit_generic_v%d_%s.json" % (VERSION, kind))
+    data = None
+    if os.path.isfile(path):
+        try:
+            with open(path) as fh:
+                data = json.load(fh)
+        except (OSError, ValueError):
+            data = None
+    if data is None:
+        data = _derive_bilinear()
+        try:
+            os.makedirs(folder, exist_ok=True)
+            with open(path, "w") as fh:
+                json.dump(data, fh)
+        except OSError:
+            pass  # an unwritable cache only costs the derivation next time
+    monos = [tuple(int(v) for v in key.split(",")) for key in data["coefficients"]]
+    # the cached coefficient polynomials are plain Python arithmetic (sympy.pycode): compile them
+    func = eval(compile("lambda %s: [%s]" % (", ".join(data["symbols"]), ", ".join(
+        "(%s)" % e for e in data["coefficients"].values())), path, "eval"), {})
+    compiled = {"monomials": monos, "func": func, "path": path, "inversion": data["inversion"]}
+    _GENERIC[kind] = compiled
+    return compiled
+
+
+class PatchEntry:
+    """One patch of the database (``to_dict``/``from_dict`` for JSON and document storage)."""
+
+    FIELDS = ("index", "type", "degree", "method", "seconds", "error_mean", "error_max", "status",
+              "coefficients", "inversion", "Pw", "domain", "equation")
+
+    def __init__(self, **kw):
+        for f in self.FIELDS:
+            setattr(self, f, kw.get(f))
+
+    def to_dict(self):
+        out = {f: getattr(self, f) for f in self.FIELDS}
+        out["coefficients"] = [[list(m), c] for m, c in self.coefficients]
+        return out
+
+    @classmethod
+    def from_dict(cls, data):
+        data = dict(data)
+        data["coefficients"] = [(tuple(m), float(c)) for m, c in data["coefficients"]]
+        return cls(**data)
+
+    def equation_poly(self):
+        """``H`` as a flint polynomial (float coefficients taken exactly)."""
+        ctx = context(("x", "y", "z"))
+        return ctx.from_dict({m: fq(c) for m, c in self.coefficients if c != 0.0})
+
+    def patch(self):
+        from .bezier import BezierPatch
+        return BezierPatch(np.array(self.Pw, float), domain=self.domain, index=self.index)
+
+    def inverse(self):
+        """The inversion as a callable ``Inversion`` (exact formulas when stored, else rebuilt)."""
+        from .implicit_inversion import bilinear_inversion
+        from .implicitize import implicitize_patch
+        patch = self.patch()
+        return bilinear_inversion(patch) or implicitize_patch(patch).inversion
+
+
+def _normalised(coeff_map):
+    scale = max((abs(c) for _, c in coeff_map), default=0.0)
+    return [(m, c / scale) for m, c in coeff_map] if scale > 0 else list(coeff_map)
+
+
+def _grid(patch, samples=7):
+    g = np.linspace(0.0, 1.0, samples)
+    S, T = np.meshgrid(g, g, indexing="ij")
+    return patch.evaluate(S.ravel(), T.ravel())
+
+
+def specialise_bilinear(patch, cache_dir=None):
+    """``(coefficients, status)`` of the generic bilinear equation at this patch."""
+    gen = generic_entry("bilinear", cache_dir)
+    values = [float(v) for corner in ((0, 0), (1, 0), (0, 1), (1, 1)) for v in patch.poles[corner]]
+    coeffs = list(zip(gen["monomials"], gen["func"](*values)))
+    scale = max(abs(c) for _, c in coeffs)
+    if scale == 0.0:
+        return coeffs, "rejected: identically zero"
+    if max(abs(c) for m, c in coeffs if sum(m) == 2) <= 1e-12 * scale:
+        return coeffs, "rejected: wrong degree"
+    return _normalised(coeffs), "ok"
+
+
+def make_entry(patch, cache_dir=None):
+    """The database entry of one patch: generic specialisation if possible, else direct."""
+    from .implicitize import implicitize_patch
+    kind = patch_type(patch)
+    if kind == "bilinear":
+        generic_entry(kind, cache_dir)  # computed once (and cached): not part of the patch's time
+    start = time.perf_counter()
+    pts = _grid(patch)
+    status = None
+    if kind == "bilinear":
+        coeffs, status = specialise_bilinear(patch, cache_dir)
+        method = "generic bilinear quadric (cached), specialised"
+        if status == "ok":
+            ctx = context(("x", "y", "z"))
+            H = ctx.from_dict({m: fq(c) for m, c in coeffs if c != 0.0})
+            res = normalised_residuals(H, pts)
+            if res.max() > REJECT_RESIDUAL:
+                status = "rejected: does not vanish on the patch (max residual %.2g)" % res.max()
+    inversion = None
+    if status != "ok":
+        result = implicitize_patch(patch)
+        H = result.equation
+        coeffs = _normalised([(tuple(int(e) for e in m), float(c)) for m, c in zip(H.monoms(), H.coeffs())])
+        method = result.method + ("" if status is None else " (generic %s)" % status)
+        inversion = result.inversion.to_dict()
+        status = "ok"
+    else:
+        from .implicit_inversion import bilinear_inversion, newton_inversion
+        inv = bilinear_inversion(patch) or newton_inversion(patch)
+        inv.measure(patch)
+        inversion = inv.to_dict()
+    ctx = context(("x", "y", "z"))
+    H = ctx.from_dict({m: fq(c) for m, c in coeffs if c != 0.0})
+    res = normalised_residuals(H, pts)
+    return PatchEntry(index=list(patch.index), type=kind, degree=max(sum(m) for m, c in coeffs if c != 0),
+                      method=method, seconds=time.perf_counter() - start, error_mean=float(res.mean()),
+                      error_max=float(res.max()), status=status,
+                      coefficients=[(tuple(int(e) for e in m), float(c)) for m, c in coeffs if c != 0],
+                      inversion=inversion, Pw=np.asarray(patch.Pw).tolist(),
+                      domain=[list(d) for d in patch.domain], equation=poly_str(H))
+
+
+def build_database(patches, cache_dir=None, progress=None):
+    """Entries for ``patches`` (iterable of ``(face_index, BezierPatch)``); ``progress(done, total)``
+    returning False cancels (``InterruptedError``)."""
+    patches = list(patches)
+    entries = []
+    for k, (face, patch) in enumerate(patches):
+        entry = make_entry(patch, cache_dir)
+        entry.face = face
+        entries.append(entry)
+        if progress is not None and progress(k + 1, len(patches)) is False:
+            raise InterruptedError("implicit database cancelled")
+    return entries
+
+
+def database_to_json(entries, indent=None):
+    return json.dumps({"format": "freecad_cagd implicit database", "version": VERSION,
+                       "entries": [dict(e.to_dict(), face=getattr(e, "face", None)) for e in entries]},
+                      indent=indent)
+
+
+def database_from_json(text):
+    from .errors import InputError
+    try:
+        data = json.loads(text)
+    except ValueError as exc:
+        raise InputError("not an implicit database JSON: %s" % exc)
+    if not isinstance(data, dict) or data.get("format") != "freecad_cagd implicit database":
+        raise InputError("not an implicit database JSON (missing format tag)")
+    entries = []
+    for item in data.get("entries", []):
+        face = item.pop("face", None)
+        entry = PatchEntry.from_dict(item)
+        entry.face = face
+        entries.append(entry)
+    return entries
