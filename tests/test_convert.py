@@ -166,7 +166,7 @@ def _check_face(face, natural, n_loops, rng):
         assert loop.shape[1] == 2 and len(loop) >= 4
         np.testing.assert_allclose(loop[0], loop[-1], atol=1e-9)
         assert (signed_area(loop) > 0) == (i == 0)
-        for u, v in loop[rng.choice(len(loop), 8, replace=False)]:
+        for u, v in loop[rng.choice(len(loop), min(8, len(loop)), replace=False)]:
             dist = Part.Vertex(V(*data.surface.evaluate(u, v))).distToShape(boundary)[0]
             assert dist < 1e-6 * size
     # contains() against OpenCASCADE's own domain test, away from the (sampled) boundary

@@ -220,3 +220,29 @@ def test_bad_operations_are_rejected():
         curve.insert_knot(curve.domain[1] + 1.0)
     with pytest.raises(InputError, match="multiplicity"):
         curve.insert_knot(np.mean(curve.domain), curve.degree + 1)
+
+
+def test_unclamped_knots_are_clamped_without_changing_the_curve():
+    """OCC accepts non-periodic unclamped knot vectors; the kernel clamps them (same curve on the domain)."""
+    rng = np.random.default_rng(21)
+    for degree in (2, 3, 4):
+        n = degree + 5
+        knots = np.arange(n + degree + 1, dtype=float) + rng.uniform(0, 0.4, n + degree + 1)
+        poles, weights = rng.uniform(-1, 1, (n, 3)), rng.uniform(0.5, 2, n)
+        curve = BSplineCurve(degree, knots, poles, weights)
+        assert curve.domain == (knots[degree], knots[n])
+        assert np.all(curve.knots[:degree + 1] == knots[degree]) and np.all(curve.knots[-degree - 1:] == knots[n])
+        part = Part.BSplineCurve()
+        part.buildFromPolesMultsKnots([FreeCAD.Vector(*p) for p in poles], [1] * (n + degree + 1), knots.tolist(),
+                                      False, degree, weights.tolist())
+        for u in np.r_[curve.domain, rng.uniform(*curve.domain, 10)]:
+            ref = occ_derivatives(part, u)
+            assert_rel_close(curve.derivatives(u, 2), ref)
+
+
+def test_homogeneous_convention():
+    curve = CASES[1]
+    np.testing.assert_allclose(curve.Pw[:, :3], curve.poles * curve.weights[:, None], rtol=1e-15)
+    np.testing.assert_array_equal(curve.Pw[:, 3], curve.weights)
+    assert curve.is_rational and not CASES[0].is_rational
+    np.testing.assert_array_equal(CASES[0].weights, 1.0)

@@ -131,13 +131,23 @@ def curve_to_part(curve):
 # ------------------------------------------------------------------ faces and their trimming loops
 
 def _edge_polyline(face, edge, samples):
-    """Parameter-space points of ``edge`` on ``face`` from its p-curve, in the edge's direction."""
+    """Parameter-space points of ``edge`` on ``face`` from its p-curve, in the edge's direction.
+
+    Straight p-curves (lines, degree-1 B-splines) are exact polylines through their
+    breakpoints; others are sampled at ``max(samples, 8 * poles)`` parameters.
+    """
     pcurve = face.curveOnSurface(edge)
     if pcurve is None:
         raise InputError("edge without a p-curve on its face")
     curve2d, first, last = pcurve
-    straight = isinstance(curve2d, (Part.Geom2d.Line2dSegment, Part.Geom2d.Line2d))
-    ts = np.linspace(first, last, 2 if straight else samples)
+    if isinstance(curve2d, (Part.Geom2d.Line2dSegment, Part.Geom2d.Line2d)):
+        ts = np.array([first, last])
+    elif isinstance(curve2d, Part.Geom2d.BSplineCurve2d) and curve2d.Degree == 1:
+        knots = np.array(curve2d.getKnots())
+        ts = np.r_[first, knots[(knots > first) & (knots < last)], last]
+    else:
+        count = max(samples, 8 * curve2d.NbPoles) if hasattr(curve2d, "NbPoles") else samples
+        ts = np.linspace(first, last, count)
     pts = np.array([(q.x, q.y) for q in map(curve2d.value, ts)], dtype=float)
     return pts[::-1] if edge.Orientation == "Reversed" else pts
 
