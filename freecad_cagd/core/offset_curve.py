@@ -38,7 +38,7 @@ class Piece:
     sampler always puts a sample there. ``reversed()`` runs it the other way.
     """
 
-    def __init__(self, derivs, domain, breaks=(), label=None):
+    def __init__(self, derivs, domain, breaks=(), label=None, batch=None):
         a, b = float(domain[0]), float(domain[1])
         if not (math.isfinite(a) and math.isfinite(b) and a < b):
             raise InputError("a curve piece needs a parameter interval a < b, got %r" % (domain,))
@@ -46,13 +46,20 @@ class Piece:
         self.domain = (a, b)
         self.breaks = tuple(sorted(float(t) for t in breaks if a < t < b))
         self.label = label
+        self.batch = batch
+        self.cache = {}
+        self.min_samples = 16  # equal steps between breaks the sampler starts from
 
     def derivs(self, t):
         return np.asarray(self._derivs(float(t)), dtype=float)[:3, :2]
 
     def frames(self, ts):
         """Arrays ``P, D1, D2`` (each (k, 2)) at the parameters ``ts``."""
-        data = np.array([self.derivs(t) for t in np.atleast_1d(ts)]).reshape(-1, 3, 2)
+        ts = np.atleast_1d(np.asarray(ts, dtype=float))
+        if self.batch is not None:
+            data = np.asarray(self.batch(ts), dtype=float).reshape(-1, 3, 2)
+        else:
+            data = np.array([self.derivs(t) for t in ts]).reshape(-1, 3, 2)
         return data[:, 0], data[:, 1], data[:, 2]
 
     def point(self, t):
@@ -61,8 +68,14 @@ class Piece:
     def reversed(self):
         a, b = self.domain
         sign = np.array([[1.0], [-1.0], [1.0]])
-        return Piece(lambda t: sign * self.derivs(a + b - t), (a, b),
-                     [a + b - t for t in self.breaks], self.label)
+        batch = None
+        if self.batch is not None:
+            def batch(ts):
+                return sign * np.asarray(self.batch(a + b - np.asarray(ts)), dtype=float).reshape(-1, 3, 2)
+        rev = Piece(lambda t: sign * self.derivs(a + b - t), (a, b),
+                    [a + b - t for t in self.breaks], self.label, batch)
+        rev.min_samples = self.min_samples
+        return rev
 
     def start(self):
         return self.point(self.domain[0])
@@ -72,9 +85,41 @@ class Piece:
 
 
 def piece_from_bspline(curve, label=None):
-    """The piece of a B-spline/NURBS curve object (``.domain``, ``.knots``, ``derivatives(u, 2)``)."""
+    """The piece of a B-spline/NURBS curve object (``.domain``, ``.knots``, ``.degree``,
+    ``derivatives(u, 2)`` vectorised over ``u``). Its knots are sampling breaks."""
     knots = getattr(curve, "knots", ())
-    return Piece(lambda t: np.asarray(curve.derivatives(t, 2))[:, :2], curve.domain, knots, label)
+    degree = int(getattr(curve, "degree", 3))
+
+    def batch(ts):  # derivatives(u_array, 2) has shape (3, k, dim)
+        return np.moveaxis(np.asarray(curve.derivatives(np.asarray(ts, dtype=float), 2)), 0, 1)[..., :2]
+    piece = Piece(lambda t: np.asarray(curve.derivatives(t, 2))[:, :2], curve.domain, knots, label, batch)
+    piece.min_samples = 1 if degree == 1 else 4 * degree  # per knot span; a line needs one step
+    return piece
+
+
+def split_at_corners(curve):
+    """The B-spline cut at its interior knots of multiplicity >= degree (only C0 there).
+
+    For such a knot ``u`` with last index ``j`` in the flat knot vector the pole
+    ``j - p`` lies on the curve at ``u``, so each part is the clamped curve over the
+    poles between two such knots (its knot vector: ``u_a`` and ``u_b`` repeated ``p + 1``
+    times around the knots strictly between them)."""
+    from .bspline_curve import BSplineCurve
+    U, p, Pw = np.asarray(curve.knots, dtype=float), int(curve.degree), np.asarray(curve.Pw)
+    values, counts = np.unique(U[p:len(U) - p], return_counts=True)
+    lo, hi = U[p], U[len(U) - p - 1]
+    breaks = [u for u, m in zip(values, counts) if lo < u < hi and m >= p]
+    if not breaks:
+        return [curve]
+    ends = [lo] + breaks + [hi]
+    parts = []
+    for ua, ub in zip(ends[:-1], ends[1:]):
+        ia = int(np.nonzero(U == ua)[0][-1]) - p if ua != lo else 0
+        ib = int(np.nonzero(U == ub)[0][-1]) - p if ub != hi else len(Pw) - 1
+        inner = U[(U > ua) & (U < ub)]
+        knots = np.concatenate([[ua] * (p + 1), inner, [ub] * (p + 1)])
+        parts.append(BSplineCurve.from_homogeneous(p, knots, Pw[ia:ib + 1]))
+    return parts
 
 
 def piece_from_expressions(x_expr, y_expr, domain, var="t", label=None):
@@ -88,12 +133,14 @@ def piece_from_expressions(x_expr, y_expr, domain, var="t", label=None):
     if (xs.free_symbols | ys.free_symbols) - {t}:
         raise InputError("the parametrisation may only use the parameter %s" % var)
     exprs = [xs, ys, sympy.diff(xs, t), sympy.diff(ys, t), sympy.diff(xs, t, 2), sympy.diff(ys, t, 2)]
-    fn = sympy.lambdify(t, exprs, "math")
+    fn = sympy.lambdify(t, exprs, "numpy")
 
-    def derivs(u):
-        v = fn(u)
-        return [[v[0], v[1]], [v[2], v[3]], [v[4], v[5]]]
-    return Piece(derivs, domain, (), label)
+    def batch(ts):
+        ts = np.asarray(ts, dtype=float)
+        v = [np.broadcast_to(np.asarray(c, dtype=float), ts.shape) for c in fn(ts)]
+        return np.stack([np.stack([v[0], v[1]], -1), np.stack([v[2], v[3]], -1),
+                         np.stack([v[4], v[5]], -1)], axis=1)
+    return Piece(lambda u: batch(np.array([u]))[0], domain, (), label, batch)
 
 
 def frame_quantities(D1, D2):
@@ -132,35 +179,51 @@ def _chord_error(a, m, b):
     return np.hypot(*(m - a - u[:, None] * ab).T)
 
 
-def sample_offset(piece, side, distance, tol, min_samples=16):
+def sample_offset(piece, side, distance, tol, min_samples=None):
     """Adaptive samples of the offset of ``piece`` (``distance = 0``: of the piece itself).
 
     Starts from ``min_samples`` equal steps between consecutive breaks and halves
-    every interval whose offset midpoint is farther than ``tol / 4`` from its chord
-    (a second check at the quarter points catches symmetric S-shapes)."""
+    every interval whose offset midpoint or quarter points (these catch symmetric
+    S-shapes) are farther than ``tol / 4`` from its chord; only the halves of split
+    intervals are probed again. Results are cached on the piece."""
     if not tol > 0:
         raise InputError("tolerance must be > 0")
+    if min_samples is None:
+        min_samples = piece.min_samples
+    key = (side, float(distance), float(tol), min_samples)
+    if key in piece.cache:
+        return piece.cache[key]
     a, b = piece.domain
     nodes = [a] + list(piece.breaks) + [b]
     t = np.unique(np.concatenate([np.linspace(nodes[i], nodes[i + 1], min_samples + 1)
                                   for i in range(len(nodes) - 1)]))
     P, D1, D2 = piece.frames(t)
     s = Samples(piece, t, P, D1, D2, side, distance)
+    fresh = np.ones(len(t) - 1, dtype=bool)
+    min_step = 1e-13 * (b - a + abs(a) + abs(b))
     for _ in range(MAX_LEVELS):
-        t0, t1 = s.t[:-1], s.t[1:]
+        idx = np.nonzero(fresh)[0]
+        if len(idx) == 0:
+            break
+        t0, t1 = s.t[idx], s.t[idx + 1]
         probes = np.concatenate([0.5 * (t0 + t1), 0.75 * t0 + 0.25 * t1, 0.25 * t0 + 0.75 * t1])
         Pm, D1m, D2m = piece.frames(probes)
         m = Samples(piece, probes, Pm, D1m, D2m, side, distance)
-        n = len(t0)
+        n = len(idx)
         err = np.zeros(n)
         for k in range(3):
-            err = np.maximum(err, _chord_error(s.O[:-1], m.O[k * n:(k + 1) * n], s.O[1:]))
-        bad = (err > 0.25 * tol) & (t1 - t0 > 1e-13 * (b - a + abs(a) + abs(b)))
+            err = np.maximum(err, _chord_error(s.O[idx], m.O[k * n:(k + 1) * n], s.O[idx + 1]))
+        bad = (err > 0.25 * tol) & (t1 - t0 > min_step)
         if not bad.any():
             break
-        idx = np.nonzero(bad)[0]
-        order = np.argsort(np.concatenate([s.t, probes[idx]]), kind="stable")
-        s = _merge(s, m, idx, order)
+        split = idx[bad]
+        order = np.argsort(np.concatenate([s.t, probes[:n][bad]]), kind="stable")
+        s = _merge(s, m, np.nonzero(bad)[0], order)
+        flag = np.zeros(len(fresh), dtype=bool)
+        flag[split] = True
+        # each split interval becomes two fresh halves, the others are done
+        fresh = np.repeat(flag, np.where(flag, 2, 1))
+    piece.cache[key] = s
     return s
 
 

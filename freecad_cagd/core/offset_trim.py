@@ -36,6 +36,7 @@ from .offset_curve import offset_point, sample_offset
 SIDES = {"left": (1,), "right": (-1,), "both": (1, -1)}
 JOINS = ("sharp", "round")
 CORNER_ANGLE = 1e-9  # turning angle (rad) above which consecutive pieces meet in a corner
+ARC_ALONE = math.radians(10.0)  # join arcs turning at least this much are output as arcs
 
 
 # ---------------------------------------------------------------- raw offset paths
@@ -474,34 +475,51 @@ def _assemble(paths, kept):
 
 
 def _chain_of(paths, kept, seq, succ, closed):
-    """Split the pieces of one chain at corners and at run changes into parts."""
-    parts, corners, sides = [], [], set()
+    """The parts of one chain: maximal smooth stretches between corners (trim points and
+    miter points); arcs turning by ARC_ALONE or more stay parts of their own (exact arcs)."""
+    pieces, sides = [], set()  # (points, kind, corner before it)
     for n, idx in enumerate(seq):
         sub = kept[idx]
         runs = paths[sub.path_id].runs
         sides.update(runs[r][2] for r in sub.runs if runs[r][2])
-        corner_before = n > 0 and succ[seq[n - 1]][1]
-        if corner_before:
-            corners.append(sub.pts[0])
+        corner = n > 0 and succ[seq[n - 1]][1]
         start = 0
         for i in range(1, len(sub.runs) + 1):
             if i < len(sub.runs) and sub.runs[i] == sub.runs[start]:
                 continue
-            key = (sub.path_id, int(sub.runs[start]))
+            kind = runs[sub.runs[start]][0]
             pts = sub.pts[start:i + 1]
-            if parts and parts[-1][2] == key and not (start == 0 and corner_before):
-                parts[-1] = (np.vstack([parts[-1][0], pts[1:]]), parts[-1][1], key)
+            if kind == "miter" and len(pts) == 3:
+                pieces.append((pts[:2], "line", corner and start == 0))
+                pieces.append((pts[1:], "line", True))
             else:
-                parts.append((pts, runs[key[1]][0], key))
+                pieces.append((pts, kind, corner and start == 0))
             start = i
+    seam_corner = closed and succ[seq[-1]][1]
+    parts, corners = [], []
+    for pts, kind, corner in pieces:
+        alone = kind == "arc" and _turning(pts) >= ARC_ALONE
+        if parts and not corner and not alone and not parts[-1][2]:
+            parts[-1] = (np.vstack([parts[-1][0], pts[1:]]), parts[-1][1], False)
+        else:
+            if corner:
+                corners.append(pts[0])
+            parts.append((pts, kind, alone))
     if closed:
-        seam_corner = succ[seq[-1]][1]
-        if seam_corner:
-            corners.append(kept[seq[0]].pts[0])
-        elif len(parts) > 1 and parts[0][2] == parts[-1][2]:
+        if seam_corner or pieces[0][2]:
+            corners.append(parts[0][0][0])
+        elif len(parts) > 1 and not parts[0][2] and not parts[-1][2]:
             first = parts.pop(0)
-            parts[-1] = (np.vstack([parts[-1][0], first[0][1:]]), first[1], first[2])
+            parts[-1] = (np.vstack([parts[-1][0], first[0][1:]]), parts[-1][1], False)
     return OffsetChain([(p, k) for p, k, _ in parts], corners, closed, sides)
+
+
+def _turning(pts):
+    """Absolute angle between the first and the last segment of a polyline."""
+    if len(pts) < 3:
+        return 0.0
+    t0, t1 = pts[1] - pts[0], pts[-1] - pts[-2]
+    return abs(_turn(t0 / np.linalg.norm(t0), t1 / np.linalg.norm(t1)))
 
 
 # ---------------------------------------------------------------- the whole offset
