@@ -1,0 +1,96 @@
+"""``CAGD_Implicitize``: implicit database of the selected faces, and its report table.
+
+The command records one ``make_implicit_database`` call (``doCommand``, one undo
+transaction); progress comes from the app's ``Base.ProgressIndicator``. The
+report (patch, type, implicit degree, method, time, error) is shown in a
+non-modal table.
+"""
+import json
+
+import FreeCAD
+import FreeCADGui
+
+from .resources import icon
+from .transaction import run_commands, show_error
+
+COLUMNS = ("Patch", "Type", "Implicit degree", "Method", "Time (ms)", "Error mean", "Error max")
+_DIALOGS = []
+
+
+def selection_links():
+    """``[(object name, [face names])]`` of the current selection (faces only, or whole objects)."""
+    links = []
+    for sel in FreeCADGui.Selection.getSelectionEx():
+        obj = sel.Object
+        if not hasattr(obj, "Shape"):
+            continue
+        faces = [n for n in sel.SubElementNames if n.startswith("Face")]
+        links.append((obj.Name, faces))
+    return links
+
+
+def implicitize(links, doc=None):
+    """Run the recorded command for ``links``; returns the new database object or None."""
+    doc = doc or FreeCAD.ActiveDocument
+    items = ", ".join("(App.ActiveDocument.getObject(%r), %r)" % (name, faces) for name, faces in links)
+    before = set(o.Name for o in doc.Objects)
+    ok = run_commands("CAGD Implicitize", [
+        "import freecad_cagd.app",
+        "_cagd_db = freecad_cagd.app.make_implicit_database([%s])" % items,
+    ], doc=doc)
+    if not ok:
+        return None
+    new = [o for o in doc.Objects if o.Name not in before]
+    return new[0] if new else None
+
+
+def report_rows(obj):
+    """The report table's rows from a database object."""
+    rows = []
+    for e in json.loads(obj.Entries)["entries"]:
+        rows.append(("%s %s" % (e.get("face") or "", tuple(e["index"])), e["type"], str(e["degree"]),
+                     e["method"], "%.2f" % (1e3 * e["seconds"]), "%.3g" % e["error_mean"],
+                     "%.3g" % e["error_max"]))
+    return rows
+
+
+def show_report(obj):
+    """A non-modal dialog with the report table; returns it."""
+    from PySide import QtGui
+    dialog = QtGui.QDialog(FreeCADGui.getMainWindow())
+    dialog.setWindowTitle("CAGD implicit database: %s" % obj.Label)
+    layout = QtGui.QVBoxLayout(dialog)
+    rows = report_rows(obj)
+    table = QtGui.QTableWidget(len(rows), len(COLUMNS), dialog)
+    table.setHorizontalHeaderLabels(list(COLUMNS))
+    for r, row in enumerate(rows):
+        for c, text in enumerate(row):
+            table.setItem(r, c, QtGui.QTableWidgetItem(text))
+    table.resizeColumnsToContents()
+    layout.addWidget(table)
+    dialog.resize(900, 400)
+    dialog.show()
+    _DIALOGS.append(dialog)
+    return dialog
+
+
+class ImplicitizeCommand:
+    def GetResources(self):
+        return {"Pixmap": icon("CAGD_Implicitize"), "MenuText": "Implicitize",
+                "ToolTip": "Implicit equations and inversion formulas of the selected faces' patches "
+                           "(a CAGD Implicit database object)"}
+
+    def IsActive(self):
+        return FreeCAD.ActiveDocument is not None and bool(FreeCADGui.Selection.getSelectionEx())
+
+    def Activated(self):
+        links = selection_links()
+        if not links:
+            show_error("CAGD Implicitize", "select one or more faces (or shapes) first")
+            return
+        obj = implicitize(links)
+        if obj is not None:
+            show_report(obj)
+
+
+FreeCADGui.addCommand("CAGD_Implicitize", ImplicitizeCommand())
