@@ -66,7 +66,7 @@ class PlaneSection:
                "singular_points": [list(p) for p in self.singular_points]}
         if self.messages:
             out["messages"] = list(self.messages)
-        out.update(self.summary())
+        out["counts"] = self.summary()
         return out
 
 
