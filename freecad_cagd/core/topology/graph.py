@@ -1,0 +1,214 @@
+"""The topology graph of a curve in a box: ``CurveTopology``.
+
+Built from the fine graph of ``decomposition.Decomposition`` by contracting the
+pass-through vertices (non-critical points of a fibre, inside the box, one
+branch on each side): the remaining vertices are critical points (x-extreme
+"extreme", vertical-inflection "regular", "singular", "isolated") and box
+crossings ("boundary"); each edge is a chain of fine arcs. Components are the
+connected components of that graph (isolated points are components of their own).
+"""
+import numpy as np
+
+from .tracing import FloatPoly, trace_arc
+
+KINDS = ("regular", "extreme", "singular", "isolated", "boundary")
+
+
+class Vertex:
+    """A vertex: ``id, x, y, kind, branches`` (half-branches inside the box),
+    ``on_boundary``, ``at_infinity`` (on a side standing in for an infinite one),
+    ``sides``, ``multiplicity`` (of y on its fibre), ``total_branches`` (whole plane)."""
+
+    def __init__(self, vid, x, y, kind, branches, on_boundary, at_infinity, sides,
+                 multiplicity, total_branches):
+        self.id, self.x, self.y, self.kind = vid, x, y, kind
+        self.branches, self.on_boundary, self.at_infinity = branches, on_boundary, at_infinity
+        self.sides, self.multiplicity, self.total_branches = sides, multiplicity, total_branches
+
+    def to_dict(self):
+        return {"id": self.id, "x": self.x, "y": self.y, "kind": self.kind,
+                "branches": self.branches, "on_boundary": self.on_boundary,
+                "at_infinity": self.at_infinity}
+
+
+class Edge:
+    """An edge ``id`` from vertex ``start`` to vertex ``end`` (a chain of fine arcs)."""
+
+    def __init__(self, eid, start, end, chain):
+        self.id, self.start, self.end, self.chain = eid, start, end, chain
+
+    def to_dict(self):
+        return {"id": self.id, "start": self.start, "end": self.end}
+
+
+class CurveTopology:
+    """Vertices, edges, components, isolated and singular points of f = 0 in a box."""
+
+    def __init__(self, decomposition, poly_dict, box, infinite_sides, messages=()):
+        self.shear = decomposition.a
+        self.box = box
+        self.messages = list(messages)
+        self._fine = decomposition
+        self._float_poly = FloatPoly(poly_dict)
+        self._traces = {}
+        self._build(decomposition, infinite_sides)
+
+    # ----------------------------------------------------------- contraction
+    def _build(self, dec, infinite_sides):
+        a = dec.a
+        fine_v, fine_e = dec.vertices, dec.edges
+        incident = {v.id: [] for v in fine_v}
+        for k, e in enumerate(fine_e):
+            incident[e.start.id].append((k, True))
+            incident[e.end.id].append((k, False))
+
+        def passing(v):
+            p = v.point
+            return not p.critical and not p.sides and v.left == 1 and v.right == 1
+
+        kept = [v for v in fine_v if not passing(v)]
+        self.vertices = []
+        vid = {}
+        for v in kept:
+            vid[v.id] = self._make_vertex(len(self.vertices), v, dec, a, infinite_sides)
+            self.vertices.append(vid[v.id])
+        used = set()
+        self.edges = []
+
+        def walk(k, forward):
+            chain = []
+            while True:
+                used.add(k)
+                chain.append((k, forward))
+                e = fine_e[k]
+                w = e.end if forward else e.start
+                if not passing(w) or w.id in vid:
+                    return chain, w
+                (k1, f1), (k2, f2) = incident[w.id]
+                k, forward = (k2, f2) if k1 == k else (k1, f1)
+
+        for v in kept:
+            for k, forward in incident[v.id]:
+                if k in used:
+                    continue
+                chain, w = walk(k, forward)
+                self.edges.append(Edge(len(self.edges), vid[v.id].id, vid[w.id].id, chain))
+        # closed chains of pass-through vertices only (cannot happen for a real
+        # oval, which has x-extremes; kept for safety): promote one vertex
+        for k, e in enumerate(fine_e):
+            if k in used:
+                continue
+            v = e.start
+            vid[v.id] = self._make_vertex(len(self.vertices), v, dec, a, infinite_sides, "regular")
+            self.vertices.append(vid[v.id])
+            chain, w = walk(k, True)
+            self.edges.append(Edge(len(self.edges), vid[v.id].id, vid[w.id].id, chain))
+        self._components()
+
+    @staticmethod
+    def _make_vertex(index, v, dec, a, infinite_sides, kind=None):
+        p = v.point
+        y = float(p.y.mid())
+        X = float(dec.fibres[v.fibre].value.mid())
+        x = X + a * y
+        branches = v.left + v.right
+        total = None
+        if p.critical and p.total is not None and None not in p.total:
+            total = p.total[0] + p.total[1]
+        if kind is None:
+            if p.critical and p.singular:
+                kind = "isolated" if total == 0 or (total is None and branches == 0) else "singular"
+            elif p.sides:
+                kind = "boundary"
+            elif p.critical and p.total is not None and 0 in p.total:
+                kind = "extreme"
+            else:
+                kind = "regular"
+        on_boundary = bool(p.sides)
+        at_infinity = bool(p.sides & set(infinite_sides))
+        return Vertex(index, x, y, kind, branches, on_boundary, at_infinity, sorted(p.sides),
+                      p.multiplicity, total if total is not None else branches)
+
+    def _components(self):
+        parent = list(range(len(self.vertices)))
+
+        def find(i):
+            while parent[i] != i:
+                parent[i] = parent[parent[i]]
+                i = parent[i]
+            return i
+
+        for e in self.edges:
+            parent[find(e.start)] = find(e.end)
+        groups = {}
+        for v in self.vertices:
+            groups.setdefault(find(v.id), []).append(v.id)
+        self.components = sorted(groups.values())
+
+    # ---------------------------------------------------------------- output
+    @property
+    def isolated_points(self):
+        return [(v.x, v.y) for v in self.vertices if v.kind == "isolated"]
+
+    @property
+    def singular_points(self):
+        return [((v.x, v.y), v.total_branches) for v in self.vertices
+                if v.kind in ("singular", "isolated")]
+
+    def trace(self, tol=1e-7):
+        """[(edge_id, ndarray (k, 2))]: each edge's polyline, from its start vertex to its
+        end vertex, within ``tol`` of the curve (linear interpolation included)."""
+        if not tol > 0:
+            from freecad_cagd.core.errors import InputError
+            raise InputError("tolerance must be > 0, got %r" % (tol,))
+        if tol not in self._traces:
+            self._traces[tol] = self._trace(tol)
+        return self._traces[tol]
+
+    def _trace(self, tol):
+        dec, a = self._fine, self.shear
+        x0, x1, y0, y1 = (float(v) for v in self.box)
+        hmax = 0.02 * max(x1 - x0, y1 - y0)
+        fine = {}
+
+        def fine_polyline(k):
+            if k not in fine:
+                e = dec.edges[k]
+                fs, fe = dec.fibres[e.start.fibre], dec.fibres[e.end.fibre]
+                gamma, yb = e.sample
+                ys = float(yb.mid())
+                sample = (float(gamma) + a * ys, ys)
+                start = (float(fs.value.mid()) + a * float(e.start.point.y.mid()),
+                         float(e.start.point.y.mid()))
+                end = (float(fe.value.mid()) + a * float(e.end.point.y.mid()),
+                       float(e.end.point.y.mid()))
+                fine[k] = trace_arc(self._float_poly, start, end, sample,
+                                    float(fs.value.mid()), float(fe.value.mid()), a, tol, hmax)
+            return fine[k]
+
+        out = []
+        for edge in self.edges:
+            parts = []
+            for k, forward in edge.chain:
+                pl = fine_polyline(k)
+                pl = pl if forward else pl[::-1]
+                parts.append(pl if not parts else pl[1:])
+            poly = np.vstack(parts)
+            sv, ev = self.vertices[edge.start], self.vertices[edge.end]
+            poly[0] = (sv.x, sv.y)
+            poly[-1] = (ev.x, ev.y)
+            out.append((edge.id, poly))
+        return out
+
+    def to_dict(self):
+        return {
+            "components": len(self.components),
+            "isolated_points": [list(p) for p in self.isolated_points],
+            "singular_points": [{"point": list(p), "branches": b} for p, b in self.singular_points],
+            "vertices": [v.to_dict() for v in self.vertices],
+            "edges": [e.to_dict() for e in self.edges],
+            "component_vertices": self.components,
+            "shear": self.shear,
+            "box": [float(v) for v in self.box],
+            "messages": self.messages,
+        }

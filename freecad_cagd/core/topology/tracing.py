@@ -1,0 +1,122 @@
+"""Tracing one arc of the curve, guided by the topology graph.
+
+The arc is known to run, monotonically in the sheared abscissa X = x - a y,
+from a start vertex (on the fibre X = X_start) through a regular sample point
+to an end vertex (on X = X_end). It is traced from the sample point towards
+each end by predictor-corrector along the unit tangent field of the notes,
+t = (f_y, -f_x) / |grad f|:
+
+* predictor p + h t, corrector Newton steps along the gradient
+  q <- q - f(q) grad f(q) / |grad f(q)|^2 (projection onto f = 0);
+* a step is accepted only if Newton converged, the corrector moved less than
+  h/4 (no jump to another branch), X moved strictly towards the end without
+  passing it (the arc is X-monotone), the tangent did not turn back, and the
+  chord's sag, estimated as h * angle(t_p, t_q) / 8, is below tol/2 (so linear
+  interpolation of the polyline stays within tol of the curve); otherwise h is
+  halved, and grown by 1.5 after easy steps;
+* when the end vertex is within reach (distance <= 1.2 h) it is appended
+  exactly: the polyline starts and ends exactly at its vertices.
+"""
+import math
+
+import numpy as np
+
+
+class FloatPoly:
+    """f and its gradient in double precision (coefficients scaled to max |c| = 1)."""
+
+    def __init__(self, int_dict):
+        deg_x = max(i for i, _ in int_dict)
+        deg_y = max(j for _, j in int_dict)
+        scale = max(abs(int(c)) for c in int_dict.values())
+        C = np.zeros((deg_x + 1, deg_y + 1))
+        for (i, j), c in int_dict.items():
+            C[i, j] = int(c) / scale
+        self.C = C
+        self.Cx = C[1:, :] * np.arange(1, deg_x + 1)[:, None]
+        self.Cy = C[:, 1:] * np.arange(1, deg_y + 1)[None, :]
+        self.ix = np.arange(deg_x + 1)
+        self.iy = np.arange(deg_y + 1)
+
+    def value_grad(self, x, y):
+        px = x ** self.ix
+        py = y ** self.iy
+        f = px @ self.C @ py
+        fx = px[:-1] @ self.Cx @ py if len(px) > 1 else 0.0
+        fy = px @ self.Cy @ py[:-1] if len(py) > 1 else 0.0
+        return f, fx, fy
+
+
+class TraceError(RuntimeError):
+    pass
+
+
+def _project(fp, q, tol):
+    """Newton projection of q onto f = 0 along the gradient; (point, ok)."""
+    x, y = q
+    for _ in range(12):
+        f, fx, fy = fp.value_grad(x, y)
+        g2 = fx * fx + fy * fy
+        if g2 == 0.0:
+            return (x, y), False
+        dx, dy = f * fx / g2, f * fy / g2
+        x, y = x - dx, y - dy
+        if math.hypot(dx, dy) <= 1e-3 * tol:
+            return (x, y), True
+    return (x, y), False
+
+
+def _tangent(fp, x, y):
+    _, fx, fy = fp.value_grad(x, y)
+    n = math.hypot(fx, fy)
+    if n == 0.0:
+        return None
+    return fy / n, -fx / n
+
+
+def half_trace(fp, start, target, x_target, sign, a, tol, hmax):
+    """Points from the regular point ``start`` to ``target`` (both included) along the arc
+    whose sheared abscissa X = x - a y moves in direction ``sign`` up to ``x_target``."""
+    p = start
+    t = _tangent(fp, *p)
+    if t is None:
+        raise TraceError("sample point is singular")
+    if (t[0] - a * t[1]) * sign < 0:
+        t = (-t[0], -t[1])
+    pts = [p]
+    h = min(hmax, 0.25 * math.hypot(target[0] - p[0], target[1] - p[1]) + 1e-300)
+    hmin = 1e-14 * max(1.0, abs(p[0]), abs(p[1]))
+    steps = 0
+    while True:
+        d = math.hypot(target[0] - p[0], target[1] - p[1])
+        if d <= 1.2 * h:
+            pts.append(target)
+            return pts
+        steps += 1
+        if steps > 2_000_000 or h < hmin:
+            raise TraceError("tracing stalled at (%.17g, %.17g)" % p)
+        pred = (p[0] + h * t[0], p[1] + h * t[1])
+        q, ok = _project(fp, pred, tol)
+        if ok and math.hypot(q[0] - pred[0], q[1] - pred[1]) <= 0.25 * h:
+            Xp, Xq = p[0] - a * p[1], q[0] - a * q[1]
+            tq = _tangent(fp, *q)
+            if tq is not None and (Xq - Xp) * sign > 0 and (x_target - Xq) * sign >= 0:
+                if tq[0] * t[0] + tq[1] * t[1] < 0:
+                    tq = (-tq[0], -tq[1])
+                cos = max(-1.0, min(1.0, tq[0] * t[0] + tq[1] * t[1]))
+                angle = math.acos(cos)
+                sag = h * angle / 8.0
+                if sag <= 0.5 * tol and angle < 0.5:
+                    p, t = q, tq
+                    pts.append(p)
+                    if sag < 0.1 * tol and angle < 0.1:
+                        h = min(hmax, 1.5 * h)
+                    continue
+        h *= 0.5
+
+
+def trace_arc(fp, start, end, sample, x_start, x_end, a, tol, hmax):
+    """(k, 2) polyline of one fine edge from ``start`` to ``end`` through ``sample``."""
+    left = half_trace(fp, sample, start, x_start, -1, a, tol, hmax)
+    right = half_trace(fp, sample, end, x_end, +1, a, tol, hmax)
+    return np.array(left[::-1] + right[1:], dtype=float)
