@@ -194,6 +194,13 @@ def test_disc_from_circle_wire():
     assert inside.any() and not inside.all()
     assert signed_area(data.loops[0]) == pytest.approx(np.pi, rel=1e-3)
     assert np.array_equal(inside, np.hypot(us - 0.2, vs + 0.1) < 1.0)
+    # the loop is within its chord tolerance (1e-6 of the domain size 2) of the circle, and not much finer
+    loop = data.loops[0]
+    mids = 0.5 * (loop[1:] + loop[:-1])
+    assert np.max(np.abs(np.hypot(mids[:, 0] - 0.2, mids[:, 1] + 0.1) - 1.0)) <= 2e-6
+    assert len(loop) < 5000
+    coarse = face_data(face, loop_tol=1e-3).loops[0]
+    assert len(coarse) < len(loop) / 10
 
 
 def test_plane_with_hole():

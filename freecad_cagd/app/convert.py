@@ -9,7 +9,8 @@
 * ``face_data(face)``: the face's NURBS surface (``face.toNurbs()``, which
   handles planes, cylinders, cones, spheres, tori, revolution and extrusion
   surfaces) with its trimming loops in parameter space: the p-curves of the
-  edges of each wire (``face.curveOnSurface(edge)``), densely sampled, chained
+  edges of each wire (``face.curveOnSurface(edge)``), sampled adaptively to a
+  chord tolerance (straight ones exactly), chained
   end to end, the outer loop first and counter-clockwise, holes clockwise.
   ``contains(u, v)`` is the even-odd point-in-polygon rule on those loops.
 """
@@ -130,24 +131,53 @@ def curve_to_part(curve):
 
 # ------------------------------------------------------------------ faces and their trimming loops
 
-def _edge_polyline(face, edge, samples):
+def _sample_adaptively(curve2d, first, last, start, tol, max_points=20000):
+    """Parameters on ``[first, last]`` whose polyline is within ``tol`` of the curve.
+
+    Starting from ``start`` uniform samples, every segment whose mid-parameter point is
+    farther than ``tol`` from its chord is halved, until none is (or ``max_points``).
+    """
+    def values(ts):
+        return np.array([(q.x, q.y) for q in map(curve2d.value, ts)], dtype=float)
+
+    ts = np.linspace(first, last, start)
+    pts = values(ts)
+    while len(ts) < max_points:
+        mid_t = 0.5 * (ts[:-1] + ts[1:])
+        mid = values(mid_t)
+        chord = pts[1:] - pts[:-1]
+        length = np.maximum(np.linalg.norm(chord, axis=1), 1e-300)
+        rel = mid - pts[:-1]
+        deviation = np.abs(chord[:, 0] * rel[:, 1] - chord[:, 1] * rel[:, 0]) / length
+        deviation = np.where(length > 1e-300, deviation, np.linalg.norm(rel, axis=1))
+        split = deviation > tol
+        if not split.any():
+            break
+        order = np.argsort(np.r_[ts, mid_t[split]], kind="stable")
+        ts = np.r_[ts, mid_t[split]][order]
+        pts = np.vstack([pts, mid[split]])[order]
+    return pts
+
+
+def _edge_polyline(face, edge, tol):
     """Parameter-space points of ``edge`` on ``face`` from its p-curve, in the edge's direction.
 
     Straight p-curves (lines, degree-1 B-splines) are exact polylines through their
-    breakpoints; others are sampled at ``max(samples, 8 * poles)`` parameters.
+    breakpoints; others are sampled adaptively to within ``tol`` (chord error).
     """
     pcurve = face.curveOnSurface(edge)
     if pcurve is None:
         raise InputError("edge without a p-curve on its face")
     curve2d, first, last = pcurve
     if isinstance(curve2d, (Part.Geom2d.Line2dSegment, Part.Geom2d.Line2d)):
-        ts = np.array([first, last])
+        ts = [first, last]
     elif isinstance(curve2d, Part.Geom2d.BSplineCurve2d) and curve2d.Degree == 1:
         knots = np.array(curve2d.getKnots())
         ts = np.r_[first, knots[(knots > first) & (knots < last)], last]
     else:
-        count = max(samples, 8 * curve2d.NbPoles) if hasattr(curve2d, "NbPoles") else samples
-        ts = np.linspace(first, last, count)
+        start = max(17, 4 * curve2d.NbPoles + 1) if hasattr(curve2d, "NbPoles") else 33
+        pts = _sample_adaptively(curve2d, first, last, start, tol)
+        return pts[::-1] if edge.Orientation == "Reversed" else pts
     pts = np.array([(q.x, q.y) for q in map(curve2d.value, ts)], dtype=float)
     return pts[::-1] if edge.Orientation == "Reversed" else pts
 
@@ -176,22 +206,62 @@ def signed_area(loop):
     return 0.5 * float(np.sum(x[:-1] * y[1:] - x[1:] * y[:-1]))
 
 
-def points_in_loops(loops, u, v):
-    """Even-odd rule: is each point ``(u, v)`` inside the region bounded by ``loops``?"""
-    u, v = np.broadcast_arrays(np.asarray(u, dtype=float), np.asarray(v, dtype=float))
-    flat_u, flat_v = u.ravel(), v.ravel()
-    inside = np.zeros(flat_u.size, dtype=bool)
-    for loop in loops:
-        x0, y0, x1, y1 = loop[:-1, 0], loop[:-1, 1], loop[1:, 0], loop[1:, 1]
-        for start in range(0, flat_u.size, 2048):
-            pu = flat_u[start:start + 2048, None]
-            pv = flat_v[start:start + 2048, None]
+class LoopIndex:
+    """Even-odd point-in-region test for closed polylines, with the edges binned in
+    horizontal strips so a point is only tested against the edges crossing its strip.
+
+    A point is inside when a ray towards ``+u`` crosses the loops' edges an odd number
+    of times (edges counted half-open in ``v``, so vertices are not counted twice).
+    """
+
+    def __init__(self, loops):
+        segments = np.concatenate([np.c_[loop[:-1], loop[1:]] for loop in loops])
+        segments = segments[segments[:, 1] != segments[:, 3]]          # horizontal edges never cross
+        self.x0, self.y0, self.x1, self.y1 = segments.T
+        lo, hi = np.minimum(self.y0, self.y1), np.maximum(self.y0, self.y1)
+        self.v_min, self.v_max = float(lo.min()), float(hi.max())
+        self.n_bins = int(np.clip(len(segments) // 8, 1, 1024))
+        self.height = (self.v_max - self.v_min) / self.n_bins
+        first = self._bin(lo)
+        last = self._bin(hi)
+        # edge e belongs to every strip first[e]..last[e]
+        counts = last - first + 1
+        edge_ids = np.repeat(np.arange(len(segments)), counts)
+        strip = np.repeat(first, counts) + (np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts))
+        order = np.argsort(strip, kind="stable")
+        self.edges = edge_ids[order]
+        self.starts = np.searchsorted(strip[order], np.arange(self.n_bins + 1))
+
+    def _bin(self, v):
+        return np.clip(((v - self.v_min) / self.height).astype(int), 0, self.n_bins - 1)
+
+    def contains(self, u, v):
+        """Boolean array: is each point ``(u, v)`` (flat arrays) inside?"""
+        inside = np.zeros(u.size, dtype=bool)
+        candidates = np.flatnonzero((v >= self.v_min) & (v <= self.v_max))
+        if candidates.size == 0:
+            return inside
+        bins = self._bin(v[candidates])
+        order = np.argsort(bins, kind="stable")
+        candidates, bins = candidates[order], bins[order]
+        cuts = np.flatnonzero(np.diff(bins)) + 1
+        for group in np.split(np.arange(candidates.size), cuts):
+            b = bins[group[0]]
+            e = self.edges[self.starts[b]:self.starts[b + 1]]
+            idx = candidates[group]
+            pu, pv = u[idx, None], v[idx, None]
+            y0, y1, x0, x1 = self.y0[e], self.y1[e], self.x0[e], self.x1[e]
             straddles = (y0 > pv) != (y1 > pv)
             with np.errstate(divide="ignore", invalid="ignore"):
                 x_cross = x0 + (pv - y0) * (x1 - x0) / (y1 - y0)
-            crossings = np.count_nonzero(straddles & (pu < x_cross), axis=1)
-            inside[start:start + 2048] ^= (crossings % 2).astype(bool)
-    return inside.reshape(u.shape)
+            inside[idx] = np.count_nonzero(straddles & (pu < x_cross), axis=1) % 2 == 1
+        return inside
+
+
+def points_in_loops(loops, u, v):
+    """Even-odd rule: is each point ``(u, v)`` inside the region bounded by ``loops``?"""
+    u, v = np.broadcast_arrays(np.asarray(u, dtype=float), np.asarray(v, dtype=float))
+    return LoopIndex(loops).contains(u.ravel(), v.ravel()).reshape(u.shape)
 
 
 class FaceData:
@@ -205,6 +275,7 @@ class FaceData:
         self.nurbs_face = nurbs_face
         self.loops = loops
         self.is_natural = is_natural
+        self._index = None
 
     @property
     def domain(self):
@@ -218,7 +289,9 @@ class FaceData:
         if self.is_natural:
             result = in_box
         else:
-            result = in_box & points_in_loops(self.loops, u, v)
+            if self._index is None:
+                self._index = LoopIndex(self.loops)
+            result = in_box & self._index.contains(u.ravel(), v.ravel()).reshape(u.shape)
         return bool(result) if result.ndim == 0 else result
 
     def __repr__(self):
@@ -232,17 +305,22 @@ def _shift_into(loop, lo, hi):
     return loop - period * np.floor((centre - lo) / period) if not lo <= centre <= hi else loop
 
 
-def face_data(face, samples_per_edge=200):
-    """``FaceData`` of a Part face (see the module docstring)."""
+def face_data(face, loop_tol=1e-6):
+    """``FaceData`` of a Part face (see the module docstring).
+
+    ``loop_tol``: largest distance between the sampled loops and the true p-curves,
+    relative to the size of the parameter domain.
+    """
     if not isinstance(face, Part.Face):
         raise InputError("face_data needs a Part.Face, got %r" % (face,))
     nurbs = face.toNurbs().Faces[0]
     part_surface = nurbs.Surface
     surface = surface_from_part(part_surface)
     (u0, u1), (v0, v1) = surface.domain
+    chord_tol = loop_tol * max(u1 - u0, v1 - v0)
     loops = []
     for wire in nurbs.Wires:
-        pieces = [_edge_polyline(nurbs, e, samples_per_edge) for e in wire.OrderedEdges]
+        pieces = [_edge_polyline(nurbs, e, chord_tol) for e in wire.OrderedEdges]
         loop = _chain(pieces)
         if part_surface.isUPeriodic():
             loop[:, 0] = _shift_into(loop[:, 0], u0, u1)
