@@ -246,3 +246,7 @@ def test_homogeneous_convention():
     np.testing.assert_array_equal(curve.Pw[:, 3], curve.weights)
     assert curve.is_rational and not CASES[0].is_rational
     np.testing.assert_array_equal(CASES[0].weights, 1.0)
+    again = BSplineCurve.from_homogeneous(curve.degree, curve.knots, curve.Pw)
+    np.testing.assert_array_equal(again.Pw, curve.Pw)           # taken as is, no rounding
+    with pytest.raises(InputError, match="weights must be positive"):
+        BSplineCurve.from_homogeneous(curve.degree, curve.knots, -curve.Pw)

@@ -4,7 +4,9 @@
   ``Part.BSplineCurve`` (rational or not, any knots, periodic ones through a
   non-periodic copy: ``setNotPeriodic`` keeps the parametrisation, the kernel
   clamps the resulting knot vector), Bezier ones, and any other bounded
-  geometry exactly through ``toNurbs()`` (curves) or ``Part.Face(surface).toNurbs()``.
+  geometry exactly through ``toNurbs()`` (curves; conics then carry OCC's rational
+  parametrisation, not the angle) or ``Part.Face(surface).toNurbs()``; 2D
+  (``Geom2d``) conics only have ``toBSpline()``, an approximation (~1e-8).
 * ``surface_to_part`` / ``curve_to_part``: back with ``buildFromPolesMultsKnots``.
 * ``face_data(face)``: the face's NURBS surface (``face.toNurbs()``, which
   handles planes, cylinders, cones, spheres, tori, revolution and extrusion
@@ -12,7 +14,8 @@
   edges of each wire (``face.curveOnSurface(edge)``), sampled adaptively to a
   chord tolerance (straight ones exactly), chained
   end to end, the outer loop first and counter-clockwise, holes clockwise.
-  ``contains(u, v)`` is the even-odd point-in-polygon rule on those loops.
+  ``contains(u, v)`` is the even-odd point-in-polygon rule on those loops
+  (``LoopIndex``).
 """
 import numpy as np
 
@@ -256,12 +259,6 @@ class LoopIndex:
                 x_cross = x0 + (pv - y0) * (x1 - x0) / (y1 - y0)
             inside[idx] = np.count_nonzero(straddles & (pu < x_cross), axis=1) % 2 == 1
         return inside
-
-
-def points_in_loops(loops, u, v):
-    """Even-odd rule: is each point ``(u, v)`` inside the region bounded by ``loops``?"""
-    u, v = np.broadcast_arrays(np.asarray(u, dtype=float), np.asarray(v, dtype=float))
-    return LoopIndex(loops).contains(u.ravel(), v.ravel()).reshape(u.shape)
 
 
 class FaceData:

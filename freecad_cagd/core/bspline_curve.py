@@ -15,7 +15,8 @@ any trailing shape, so a surface applies them to its rows or columns:
   (A3.3): ``P^(k)_i = (p-k+1) (P^(k-1)_{i+1} - P^(k-1)_i) / (u_{i+p+1} - u_{i+k})``,
   a degree ``p-k`` B-spline on ``u_k .. u_{m-k}`` (A3.4 evaluates it).
 * ``insert_knot`` (A5.1, Boehm), ``refine`` (A5.4, as repeated insertion),
-  ``bezier_decompose`` (every inner knot raised to multiplicity ``p``, A5.6),
+  ``bezier_decompose`` (the pieces of A5.6, obtained by raising every inner knot
+  to multiplicity ``p`` with one refinement),
   ``elevate`` (A5.9: decompose, elevate each Bezier piece, remove the
   superfluous knots on the fly).
 """
@@ -24,7 +25,7 @@ from math import comb
 import numpy as np
 
 from .errors import InputError
-from .homogeneous import from_homogeneous, rational_curve_derivatives, to_homogeneous
+from .homogeneous import as_homogeneous, from_homogeneous, rational_curve_derivatives, to_homogeneous
 from .knots import as_knot_vector, basis_derivatives, distinct_knots, find_span
 
 
@@ -280,9 +281,13 @@ class BSplineCurve:
 
     @classmethod
     def from_homogeneous(cls, degree, knots, Pw):
-        """The curve of homogeneous poles ``Pw`` ``(n, d+1)`` (weights in the last column)."""
-        Pw = np.asarray(Pw, dtype=float)
-        return cls(degree, knots, from_homogeneous(Pw), Pw[:, -1])
+        """The curve of homogeneous poles ``Pw`` ``(n, d+1)`` (weights in the last column), taken as is."""
+        Pw = as_homogeneous(Pw, (2, 3))
+        if Pw.ndim != 2:
+            raise InputError("curve homogeneous poles must be an (n, d+1) array, got shape %s" % (Pw.shape,))
+        curve = cls.__new__(cls)
+        curve._set(int(degree), as_knot_vector(knots, degree, Pw.shape[0]), Pw)
+        return curve
 
     def _set(self, degree, knots, Pw):
         self.degree = degree

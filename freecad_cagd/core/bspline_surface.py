@@ -13,7 +13,7 @@ import numpy as np
 
 from . import bspline_curve as nets
 from .errors import InputError
-from .homogeneous import from_homogeneous, rational_surface_derivatives, to_homogeneous
+from .homogeneous import as_homogeneous, from_homogeneous, rational_surface_derivatives, to_homogeneous
 from .knots import as_knot_vector, basis_derivatives, find_span
 
 
@@ -55,18 +55,25 @@ class BSplineSurface:
         P = np.asarray(poles, dtype=float)
         if P.ndim != 3 or P.shape[2] != 3:
             raise InputError("surface poles must be an (nu, nv, 3) array, got shape %s" % (P.shape,))
-        U = as_knot_vector(knots_u, degree_u, P.shape[0])
-        V = as_knot_vector(knots_v, degree_v, P.shape[1])
-        self.degree_u, self.degree_v = int(degree_u), int(degree_v)
-        U, Pw = nets.clamp(U, self.degree_u, to_homogeneous(P, weights))
-        V, Pw = _along_v(lambda net: nets.clamp(V, self.degree_v, net), Pw)
-        self.knots_u, self.knots_v, self.Pw = U, V, Pw
+        self._set(degree_u, degree_v, knots_u, knots_v, to_homogeneous(P, weights))
 
     @classmethod
     def from_homogeneous(cls, degree_u, degree_v, knots_u, knots_v, Pw):
-        """The surface of homogeneous poles ``Pw`` ``(nu, nv, 4)``."""
-        Pw = np.asarray(Pw, dtype=float)
-        return cls(degree_u, degree_v, knots_u, knots_v, from_homogeneous(Pw), Pw[..., -1])
+        """The surface of homogeneous poles ``Pw`` ``(nu, nv, 4)``, taken as is."""
+        Pw = as_homogeneous(Pw, (3,))
+        if Pw.ndim != 3:
+            raise InputError("surface homogeneous poles must be an (nu, nv, 4) array, got shape %s" % (Pw.shape,))
+        surface = cls.__new__(cls)
+        surface._set(degree_u, degree_v, knots_u, knots_v, Pw)
+        return surface
+
+    def _set(self, degree_u, degree_v, knots_u, knots_v, Pw):
+        U = as_knot_vector(knots_u, degree_u, Pw.shape[0])
+        V = as_knot_vector(knots_v, degree_v, Pw.shape[1])
+        self.degree_u, self.degree_v = int(degree_u), int(degree_v)
+        U, Pw = nets.clamp(U, self.degree_u, Pw)
+        V, Pw = _along_v(lambda net: nets.clamp(V, self.degree_v, net), Pw)
+        self.knots_u, self.knots_v, self.Pw = U, V, Pw
 
     @property
     def degree(self):

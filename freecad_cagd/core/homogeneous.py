@@ -35,6 +35,20 @@ def to_homogeneous(poles, weights=None):
     return np.concatenate([P * w[..., None], w[..., None]], axis=-1)
 
 
+def as_homogeneous(Pw, dims):
+    """``Pw`` as a float array checked: last axis of length ``d + 1`` with ``d`` in ``dims``,
+    finite entries, positive weights."""
+    Pw = np.array(Pw, dtype=float)
+    if Pw.ndim < 2 or Pw.shape[-1] - 1 not in dims:
+        raise InputError("homogeneous points need a last axis of length %s, got shape %s"
+                         % (" or ".join(str(d + 1) for d in dims), Pw.shape))
+    if not np.all(np.isfinite(Pw)):
+        raise InputError("poles must be finite numbers")
+    if not np.all(Pw[..., -1] > 0):
+        raise InputError("weights must be positive")
+    return Pw
+
+
 def from_homogeneous(Pw):
     """Cartesian points ``(..., d)`` of homogeneous points ``(..., d+1)``."""
     Pw = np.asarray(Pw, dtype=float)
