@@ -3,7 +3,7 @@
 Names are exported lazily (PEP 562) from the modules that hold them, so
 ``import freecad_cagd.app`` stays cheap and works headless.
 """
-import importlib
+from freecad_cagd.lazy_exports import lazy_exports
 
 import freecad_cagd  # noqa: F401  (makes FreeCAD importable from plain python3)
 import FreeCAD  # noqa: F401,E402  (must precede Part/Sketcher: importing Part first crashes 0.20)
@@ -28,11 +28,4 @@ _EXPORTS = {
 }
 
 
-def __getattr__(name):
-    if name not in _EXPORTS:
-        raise AttributeError("module 'freecad_cagd.app' has no attribute %r" % name)
-    return getattr(importlib.import_module(_EXPORTS[name]), name)
-
-
-def __dir__():
-    return sorted(list(globals()) + list(_EXPORTS))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())

@@ -2,7 +2,7 @@
 
 Names are exported lazily (PEP 562) from the modules that hold them.
 """
-import importlib
+from freecad_cagd.lazy_exports import lazy_exports
 
 _EXPORTS = {
     "InputError": "freecad_cagd.core.errors",
@@ -13,11 +13,4 @@ _EXPORTS = {
 }
 
 
-def __getattr__(name):
-    if name not in _EXPORTS:
-        raise AttributeError("module 'freecad_cagd.core' has no attribute %r" % name)
-    return getattr(importlib.import_module(_EXPORTS[name]), name)
-
-
-def __dir__():
-    return sorted(list(globals()) + list(_EXPORTS))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())
