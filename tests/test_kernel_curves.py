@@ -250,3 +250,21 @@ def test_homogeneous_convention():
     np.testing.assert_array_equal(again.Pw, curve.Pw)           # taken as is, no rounding
     with pytest.raises(InputError, match="weights must be positive"):
         BSplineCurve.from_homogeneous(curve.degree, curve.knots, -curve.Pw)
+
+
+def test_insertion_at_existing_knots_matches_occ():
+    checked = 0
+    for curve in CASES:
+        values, mults = distinct_knots(curve.knots)
+        inner = [(u, m) for u, m in zip(values[1:-1], mults[1:-1]) if m < curve.degree]
+        if not inner:
+            continue
+        u, m = inner[0]
+        ours = curve.insert_knot(u, curve.degree - m)
+        part = occ_curve(curve)
+        part.insertKnot(u, curve.degree - m, 0.0)
+        np.testing.assert_allclose(ours.knots, part.KnotSequence, rtol=0, atol=1e-14)
+        assert_rel_close(ours.poles, [tuple(p) for p in part.getPoles()])
+        assert_rel_close(ours.weights, part.getWeights())
+        checked += 1
+    assert checked >= 20
