@@ -13,8 +13,12 @@ Morse theory on the square ``[0, 1]^2``: as ``d`` moves, the set ``F_d = 0`` cha
 its topology only at *critical values* of ``h``:
 
 * interior critical points, ``h_s = h_t = 0``, i.e. the common zeros of
-  ``G1 = N_s W - N W_s`` and ``G2 = N_t W - N W_t`` (found with the resultant
-  ``Res_t(G1, G2)`` in python-flint, roots in ``s``, then the common roots in ``t``);
+  ``G1 = N_s W - N W_s`` and ``G2 = N_t W - N W_t``: after removing their gcd
+  (python-flint), by Bernstein subdivision of [0,1]^2 (a box is dropped when the
+  Bernstein coefficients of G1 or of G2 there have one strict sign: convex hull)
+  and Newton's method in the small boxes left. Only the critical *values* and an
+  s-coordinate near each point are used, so approximate points suffice (an offset
+  within ``eps`` of a critical value is treated by the exact engine anyway);
 * critical points of ``h`` restricted to the edges and to the *split lines*;
 * the values at the corners of the cells.
 
@@ -331,39 +335,94 @@ def _gcd_lines(g, ctx):
     return [], _univariate_real_roots_flint(swapped), False
 
 
-def _common_roots_t(g1, g2, s_c):
-    """t in [0, 1] with G1(s_c, t) = G2(s_c, t) = 0 (approximately)."""
-    c1 = np.array([poly_eval_1d(g1[:, j], s_c) for j in range(g1.shape[1])])
-    c2 = np.array([poly_eval_1d(g2[:, j], s_c) for j in range(g2.shape[1])])
-    r1 = real_roots(c1, slack=1e-9)
-    r2 = real_roots(c2, slack=1e-9)
-    if r1 is None and r2 is None:
-        return []
-    if r1 is None:
-        return list(r2)
-    if r2 is None:
-        return list(r1)
+def _power_to_bernstein_matrix(n):
+    return np.linalg.inv(bernstein_to_power_matrix(n))
+
+
+def _split_batch(b, axis):
+    """De Casteljau halving of a stack of Bernstein arrays ``b`` (k, n, m) along ``axis``
+    (1 = s, 2 = t): returns (left, right) stacks."""
+    b = np.moveaxis(b, axis, 1)
+    n = b.shape[1]
+    left, right = [b[:, 0]], [b[:, -1]]
+    work = b
+    for _ in range(n - 1):
+        work = 0.5 * (work[:, :-1] + work[:, 1:])
+        left.append(work[:, 0])
+        right.append(work[:, -1])
+    return np.moveaxis(np.stack(left, 1), 1, axis), np.moveaxis(np.stack(right[::-1], 1), 1, axis)
+
+
+def _keep(b):
+    """Boxes where the Bernstein coefficients (k, n, m) do not all have one strict sign."""
+    flat = b.reshape(b.shape[0], -1)
+    return ~(np.all(flat > 0, axis=1) | np.all(flat < 0, axis=1))
+
+
+def common_zeros(g1, g2, min_box=1.0 / 1024):
+    """Approximate common zeros in [0,1]^2 of two power-form polynomials.
+
+    Breadth-first Bernstein subdivision, vectorised over all boxes of a level (boxes
+    where G1 or G2 has one strict sign are dropped), down to boxes of ``min_box``;
+    then Newton from each remaining box centre (the box centre itself when Newton
+    does not settle in the box), duplicates merged."""
+    def bern(c):
+        return _power_to_bernstein_matrix(c.shape[0] - 1) @ c @ _power_to_bernstein_matrix(c.shape[1] - 1).T
+    b1, b2 = bern(g1)[None], bern(g2)[None]
+    lo = np.zeros((1, 2))
+    size = 1.0
+    while True:
+        keep = _keep(b1) & _keep(b2)
+        b1, b2, lo = b1[keep], b2[keep], lo[keep]
+        if not len(lo) or size <= min_box or len(lo) > 4096:
+            break
+        half = 0.5 * size
+        for axis, col in ((1, 0), (2, 1)):
+            l1, r1 = _split_batch(b1, axis)
+            l2, r2 = _split_batch(b2, axis)
+            shift = np.zeros(2)
+            shift[col] = half
+            b1, b2 = np.concatenate([l1, r1]), np.concatenate([l2, r2])
+            lo = np.concatenate([lo, lo + shift])
+        size = half
+    scale = np.abs(g1).max() + np.abs(g2).max()
+    c = lo + 0.5 * size
+    s, t = _polish(g1, g2, c[:, 0], c[:, 1])
+    ok = ((np.abs(s - c[:, 0]) <= 2 * size) & (np.abs(t - c[:, 1]) <= 2 * size)
+          & (np.abs(eval2(g1, s, t)) + np.abs(eval2(g2, s, t)) <= 1e-9 * scale))
+    s, t = np.where(ok, s, c[:, 0]), np.where(ok, t, c[:, 1])
     out = []
-    for t in r1:
-        if r2.size and np.min(np.abs(r2 - t)) <= 1e-5:
-            out.append(t)
+    for p in zip(s, t):
+        if all(np.hypot(p[0] - q[0], p[1] - q[1]) > 1e-6 for q in out):
+            out.append((float(p[0]), float(p[1])))
     return out
 
 
+def _from_flint(f, shape):
+    c = np.zeros(shape)
+    for mon, val in zip(f.monoms(), f.coeffs()):
+        c[mon[0], mon[1]] = float(val)
+    return c
+
+
 def _polish(g1, g2, s, t):
-    """2-D Newton on (G1, G2) = 0 from (s, t)."""
+    """2-D Newton on (G1, G2) = 0 from the points (s, t) (arrays); steps over 1e-2 stop a point."""
+    s = np.array(s, dtype=float)
+    t = np.array(t, dtype=float)
     d1s, d1t, d2s, d2t = _dds(g1), _ddt(g1), _dds(g2), _ddt(g2)
+    live = np.ones(s.shape, bool)
     for _ in range(6):
-        f = np.array([eval2(g1, s, t), eval2(g2, s, t)])
-        jac = np.array([[eval2(d1s, s, t), eval2(d1t, s, t)], [eval2(d2s, s, t), eval2(d2t, s, t)]])
-        try:
-            step = np.linalg.solve(jac, f)
-        except np.linalg.LinAlgError:
-            break
-        if not np.all(np.isfinite(step)) or np.hypot(*step) > 1e-2:
-            break
-        s, t = s - step[0], t - step[1]
-    return float(s), float(t)
+        f1, f2 = eval2(g1, s, t), eval2(g2, s, t)
+        a, b, c, d = eval2(d1s, s, t), eval2(d1t, s, t), eval2(d2s, s, t), eval2(d2t, s, t)
+        det = a * d - b * c
+        with np.errstate(all="ignore"):
+            ds = (d * f1 - b * f2) / det
+            dt = (a * f2 - c * f1) / det
+        step_ok = np.isfinite(ds) & np.isfinite(dt) & (np.hypot(ds, dt) <= 1e-2)
+        live &= step_ok
+        s = np.where(live, s - np.where(live, ds, 0.0), s)
+        t = np.where(live, t - np.where(live, dt, 0.0), t)
+    return s, t
 
 
 def _line_critical_values(hf, xs, ys):
@@ -411,13 +470,12 @@ def _critical_data(hf):
             xs += lx
             ys += ly
             f1, f2 = f1 / g, f2 / g
-        res = f1.resultant(f2, "t")
-        if not res.is_zero() and res.degrees()[0] > 0:
-            for s_c in _univariate_real_roots_flint(res):
-                for t_c in _common_roots_t(g1, g2, s_c):
-                    s_p, t_p = _polish(g1, g2, s_c, t_c)
-                    if 1e-12 < s_p < 1 - 1e-12 and 1e-12 < t_p < 1 - 1e-12:
-                        points.append((s_p, t_p, float(hf.value(s_p, t_p))))
+            g1 = _from_flint(f1, tuple(d + 1 for d in f1.degrees()))
+            g2 = _from_flint(f2, tuple(d + 1 for d in f2.degrees()))
+        if g1.shape[0] > 1 or g1.shape[1] > 1:
+            for s_p, t_p in common_zeros(g1, g2):
+                if 1e-12 < s_p < 1 - 1e-12 and 1e-12 < t_p < 1 - 1e-12:
+                    points.append((s_p, t_p, float(hf.value(s_p, t_p))))
     xs = sorted(set(xs + [p[0] for p in points]))
     ys = sorted(set(ys))
     xs = [x for k, x in enumerate(xs) if k == 0 or x - xs[k - 1] > 1e-9]
