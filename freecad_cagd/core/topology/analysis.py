@@ -4,8 +4,9 @@
    product of its distinct irreducible factors): same real curve.
 2. Infinite box sides are replaced by those of ``bounds.auto_box`` (the
    whole-plane topology; vertices there are flagged ``at_infinity``).
-3. For shears a = 0, 1, -1, 2, -2, ... the decomposition of F(X, Y) = f(X + aY, Y)
-   is attempted; a shear is rejected when lc_Y(F) vanishes in the box's X-range or
+3. The decomposition is attempted for f, then for f with x and y exchanged
+   (which keeps a bidegree-(3, 3) patch polynomial small), then for the shears
+   F(X, Y) = f(X + aY, Y), a = 1, -1, 2, -2, ...; a candidate is rejected when lc_Y(F) vanishes in the box's X-range or
    a critical fibre holds more than one critical point (generic position,
    section 4 of the notes). Ball computations restart at twice the precision
    whenever they cannot decide (``NeedPrecision``).
@@ -20,8 +21,8 @@ from freecad_cagd.core.errors import InputError
 from .bounds import auto_box
 from .decomposition import Decomposition, LeadingCoefficientVanishes, SideOnCurve
 from .fibres import NotGeneric
-from .graph import CurveTopology
-from .polynomial import as_coefficients, product, shear, squarefree_factors, to_mpoly
+from .graph import SWAPPED_SIDE, CurveTopology
+from .polynomial import X_GEN, Y_GEN, as_coefficients, product, shear, squarefree_factors, to_mpoly
 from .realroots import NeedPrecision, working_precision
 
 SHEARS = (0, 1, -1, 2, -2, 3, -3, 5, -5, 7, -7, 11, -11)
@@ -65,16 +66,15 @@ def analyze(poly, box=None):
             box = (min(box[0], auto_lo_hi[0]), max(box[1], auto_lo_hi[1]),
                    min(box[2], auto_lo_hi[2]), max(box[3], auto_lo_hi[3]))
     box = tuple(Fraction(v) for v in box)
-    int_dict = {m: int(c) for m, c in g.to_dict().items()}
     for _ in range(8):
         try:
-            dec = _decompose(g, box)
+            dec, swapped = _decompose(g, box)
         except SideOnCurve as exc:
             box = _move_side(box, exc.side)
             messages.append("box side %s lies on the curve: moved outwards to %s"
                             % (exc.side, float(box[("left", "right", "bottom", "top").index(exc.side)])))
             continue
-        return CurveTopology(dec, int_dict, box, infinite, messages)
+        return CurveTopology(dec, box, infinite, swapped, messages)
     raise InputError("box sides keep lying on the curve")
 
 
@@ -86,18 +86,26 @@ def _move_side(box, side):
 
 
 def _decompose(g, box):
+    """(Decomposition, swapped) for the first candidate in generic position."""
     last = None
-    for a in SHEARS:
-        F = shear(g, a)
+    transposed = g.compose(Y_GEN, X_GEN)
+    tbox = (box[2], box[3], box[0], box[1])
+    candidates = [(g, box, 0, False), (transposed, tbox, 0, True)]
+    candidates += [(shear(g, a), box, a, False) for a in SHEARS if a != 0]
+    for F, fbox, a, swapped in candidates:
         cache = {}
         for prec in PRECISIONS:
             try:
                 with working_precision(prec):
-                    return Decomposition(F, box, a, prec, cache)
+                    return Decomposition(F, fbox, a, prec, cache), swapped
             except NeedPrecision as exc:
                 last = exc
                 continue
             except (NotGeneric, LeadingCoefficientVanishes) as exc:
                 last = exc
                 break
+            except SideOnCurve as exc:
+                if swapped:  # report the side in the caller's coordinates
+                    raise SideOnCurve(SWAPPED_SIDE[exc.side])
+                raise
     raise ArithmeticError("no shear in %s put the curve in generic position (%s)" % (SHEARS, last))

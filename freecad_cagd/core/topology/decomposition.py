@@ -26,7 +26,7 @@ from fractions import Fraction
 import flint
 
 from .fibres import FactorData, arc_target, critical_half_branches, fibre_points
-from .polynomial import integer_poly, substitute_y, x_only_poly, y_coefficients
+from .polynomial import X_GEN, Y_GEN, integer_poly, substitute_y, x_only_poly, y_coefficients
 from .realroots import NeedPrecision, real_roots_exact, simplest_between, to_arb
 
 
@@ -95,6 +95,8 @@ class Decomposition:
 
     def __init__(self, F, box, a, prec, cache):
         self.a, self.box, self.prec = a, box, prec
+        self.int_dict = {m: int(c) for m, c in F.compose(X_GEN - a * Y_GEN, Y_GEN).to_dict().items()} \
+            if a else {m: int(c) for m, c in F.to_dict().items()}
         self.Fy = y_coefficients(F)
         self.dFy = y_coefficients(F.derivative(1))
         self.dFx = y_coefficients(F.derivative(0))

@@ -5,18 +5,20 @@ of the discriminant R(X) = Res_Y(F, F_Y) (a *critical* fibre) or of a box side's
 crossing polynomial (a *boundary* fibre), or both. On a critical fibre, with
 K = Q[X]/(q) (``NumberField``):
 
-* G = gcd(F(alpha, Y), F_Y(alpha, Y)) in K[Y], monic of degree k >= 1;
-* generic position holds iff G = (Y - beta)^k, beta = -G_{k-1}/k in K: the
-  fibre's only critical point is (alpha, beta), of multiplicity k + 1;
+* G = gcd(F(alpha, Y), F_Y(alpha, Y)) in K[Y], of degree k >= 1;
+* generic position holds iff G is a multiple of (Y - beta)^k, beta = -G_{k-1}/(k G_k)
+  in K: the fibre's only critical point is (alpha, beta), of multiplicity k + 1;
   otherwise ``NotGeneric`` (the caller shears again);
 * the other points are the real roots of the square-free quotient
-  F(alpha, Y) / (Y - beta)^(k+1), computed exactly in K[Y] and isolated with balls;
+  F(alpha, Y) / (Y - beta)^(k+1) (ball arithmetic), isolated with balls;
 * (alpha, beta) is singular iff F_X(alpha, beta) = 0 in K (exact).
 
 On a non-critical fibre all roots of F(alpha, Y) are simple and isolated directly.
 ``FactorData`` holds the exact part (once per factor, for all its roots);
 ``fibre_points`` the part done with balls at the working precision.
 """
+
+import flint
 
 from .numberfield import NumberField
 from .realroots import NeedPrecision, real_roots_balls
@@ -28,37 +30,55 @@ class NotGeneric(Exception):
 
 def eval_in(element, alpha):
     """An element of K (fmpq_poly) at the ball alpha."""
+    element = flint.fmpq_poly(element)
     return element.numer()(alpha) / element.denom()
 
 
 class FactorData:
-    """Exact data shared by all roots of one irreducible factor q."""
+    """Exact data shared by all roots of one irreducible factor q.
+
+    G = gcd(F, F_Y) in K[Y] up to a factor, G = g_k Y^k + g_(k-1) Y^(k-1) + ...;
+    with D = k g_k and N = g_(k-1), beta = -N/D. Generic position:
+    D^k G = g_k (D Y + N)^k. Singular: D^m F_X(alpha, -N/D) = 0 (m = deg F_X).
+    All identities are checked in K without inverting anything."""
 
     def __init__(self, q, Fy, dFy, dFx, critical):
-        self.K = NumberField(q)
-        K = self.K
+        self.K = K = NumberField(q)
         self.critical = critical
-        F = K.poly(Fy)
+        self.Fy = Fy
+        self.k, self.num, self.den, self.singular = 0, None, None, False
         if not critical:
-            self.quotient, self.beta, self.k, self.singular = F, None, 0, False
             return
-        G = K.gcd(F, K.poly(dFy))
+        G = K.gcd(K.poly(Fy), K.poly(dFy))
         k = len(G) - 1
         if k < 1:
             raise NotGeneric("critical factor without common root (leading coefficient vanishes)")
-        beta = K.reduce(-G[k - 1] / k)
-        if G != K.power_of_linear(beta, k):
-            raise NotGeneric("more than one critical point on a fibre")
-        quotient = F
-        for _ in range(k + 1):
-            quotient, remainder = K.divide_linear(quotient, beta)
-            if not remainder.is_zero():
-                raise ArithmeticError("deflation by the critical point left a remainder")
-        self.quotient, self.beta, self.k = quotient, beta, k
-        self.singular = K.is_zero(K.evaluate(K.poly(dFx), beta))
+        num, den = G[k - 1], K.reduce(G[k] * k)
+        if k > 1:
+            lhs = [K.reduce(c * den ** k) for c in G]
+            rhs = [K.reduce(G[k] * c) for c in K.linear_power(den, num, k)]
+            if any(not K.is_zero(u - v) for u, v in zip(lhs, rhs)):
+                raise NotGeneric("more than one critical point on a fibre")
+        self.k, self.num, self.den = k, num, den
+        self.dFx = dFx
+        self.singular = None  # decided at the first root (the same for all roots of q)
+
+    def is_singular(self, alpha, beta):
+        """F_X(alpha, beta) = 0? A ball excluding 0 decides at once (for every root of q,
+        since F_X(alpha, beta) is one element of K); else the exact test in K."""
+        if self.singular is None:
+            value = sum((c(alpha) * beta ** j for j, c in enumerate(self.dFx)), 0 * beta)
+            if not value.contains(0):
+                self.singular = False
+            else:
+                K = self.K
+                dFx = K.poly(self.dFx)
+                self.singular = not dFx or K.is_zero(K.evaluate_homogeneous(dFx, -self.num, self.den))
+        return self.singular
 
     def equals_beta(self, element):
-        return self.beta is not None and self.K.is_zero(self.beta - element)
+        """Is the critical point's Y equal to ``element`` of K?"""
+        return self.num is not None and self.K.is_zero(self.num + self.den * element)
 
 
 class FibrePoint:
@@ -75,13 +95,26 @@ class FibrePoint:
 
 
 def fibre_points(data, alpha):
-    """Sorted ``FibrePoint`` list of the fibre X = alpha and the index of its critical point."""
-    coeffs = [eval_in(c, alpha) for c in data.quotient]
+    """Sorted ``FibrePoint`` list of the fibre X = alpha and the index of its critical point.
+
+    On a critical fibre F(alpha, Y) is divided k + 1 times by (Y - beta) in ball
+    arithmetic (each remainder must contain 0); the quotient is square-free."""
+    coeffs = [c(alpha) for c in data.Fy]
+    if data.num is None:
+        return [FibrePoint(y) for y in real_roots_balls(coeffs)], None
+    beta = -eval_in(data.num, alpha) / eval_in(data.den, alpha)
+    for _ in range(data.k + 1):
+        n = len(coeffs) - 1
+        out = [None] * n
+        acc = coeffs[n]
+        for i in range(n, 0, -1):
+            out[i - 1] = acc
+            acc = coeffs[i - 1] + acc * beta
+        if not acc.contains(0):
+            raise ArithmeticError("deflation by the critical point left a remainder")
+        coeffs = out
     others = [FibrePoint(y) for y in real_roots_balls(coeffs)]
-    if data.beta is None:
-        return others, None
-    beta = eval_in(data.beta, alpha)
-    crit = FibrePoint(beta, True, data.singular, data.k + 1)
+    crit = FibrePoint(beta, True, data.is_singular(alpha, beta), data.k + 1)
     points = others + [crit]
     points.sort(key=lambda p: float(p.y.mid()))
     for a, b in zip(points, points[1:]):

@@ -12,6 +12,7 @@ import numpy as np
 from .tracing import FloatPoly, trace_arc
 
 KINDS = ("regular", "extreme", "singular", "isolated", "boundary")
+SWAPPED_SIDE = {"left": "bottom", "right": "top", "bottom": "left", "top": "right"}
 
 
 class Vertex:
@@ -44,12 +45,14 @@ class Edge:
 class CurveTopology:
     """Vertices, edges, components, isolated and singular points of f = 0 in a box."""
 
-    def __init__(self, decomposition, poly_dict, box, infinite_sides, messages=()):
+    def __init__(self, decomposition, box, infinite_sides, swapped=False, messages=()):
+        """``decomposition`` of f (or of f(y, x) when ``swapped``) in ``box`` (caller's x, y)."""
         self.shear = decomposition.a
+        self.swapped = swapped
         self.box = box
         self.messages = list(messages)
         self._fine = decomposition
-        self._float_poly = FloatPoly(poly_dict)
+        self._float_poly = FloatPoly(decomposition.int_dict)
         self._traces = {}
         self._build(decomposition, infinite_sides)
 
@@ -69,6 +72,8 @@ class CurveTopology:
         kept = [v for v in fine_v if not passing(v)]
         self.vertices = []
         vid = {}
+        if self.swapped:
+            infinite_sides = [SWAPPED_SIDE[s] for s in infinite_sides]
         for v in kept:
             vid[v.id] = self._make_vertex(len(self.vertices), v, dec, a, infinite_sides)
             self.vertices.append(vid[v.id])
@@ -103,6 +108,10 @@ class CurveTopology:
             self.vertices.append(vid[v.id])
             chain, w = walk(k, True)
             self.edges.append(Edge(len(self.edges), vid[v.id].id, vid[w.id].id, chain))
+        if self.swapped:
+            for vert in self.vertices:
+                vert.x, vert.y = vert.y, vert.x
+                vert.sides = sorted(SWAPPED_SIDE[s] for s in vert.sides)
         self._components()
 
     @staticmethod
@@ -168,6 +177,7 @@ class CurveTopology:
     def _trace(self, tol):
         dec, a = self._fine, self.shear
         x0, x1, y0, y1 = (float(v) for v in self.box)
+        order = [1, 0] if self.swapped else [0, 1]
         hmax = 0.02 * max(x1 - x0, y1 - y0)
         fine = {}
 
@@ -193,7 +203,7 @@ class CurveTopology:
                 pl = fine_polyline(k)
                 pl = pl if forward else pl[::-1]
                 parts.append(pl if not parts else pl[1:])
-            poly = np.vstack(parts)
+            poly = np.vstack(parts)[:, order]
             sv, ev = self.vertices[edge.start], self.vertices[edge.end]
             poly[0] = (sv.x, sv.y)
             poly[-1] = (ev.x, ev.y)

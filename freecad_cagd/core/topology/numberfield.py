@@ -1,14 +1,12 @@
 """Exact arithmetic on a critical fibre x = alpha: the number field K = Q[x]/(q).
 
 alpha is a root of the irreducible polynomial q, so every polynomial expression
-in alpha is an element of K: an fmpq_poly of degree < deg q, reduced mod q,
-inverted by the extended Euclidean algorithm (s a + t q = 1 => 1/a = s).
-Polynomials in y over K are lists of such elements (index = power of y).
-With them the fibre polynomial f(alpha, y) is handled exactly: gcd with
-f_y(alpha, y) (its degree k = multiplicity - 1 of the critical point), the
-generic-position test gcd = (y - beta)^k (one critical point on the fibre,
-section 4 of the notes) with beta = -c_{k-1}/k in K, exact deflation by
-(y - beta), and exact zero tests such as f_x(alpha, beta) = 0 (singular point).
+in alpha is an element of K: an fmpq_poly of degree < deg q, reduced mod q.
+Polynomials in y over K are lists of such elements (index = power of y). No
+element is ever inverted (inversion in K is slow for the large heights met
+here): the gcd in K[y] is computed by pseudo-remainders (a <- lc(b) a - lc(a)
+y^s b), removing the rational content of each remainder, so it is known up to
+a non-zero factor of K, which is all the callers need.
 """
 import flint
 
@@ -23,22 +21,12 @@ class NumberField:
         a = flint.fmpq_poly(a)
         return a % self.q if a.degree() >= self.q.degree() else a
 
-    def mul(self, a, b):
-        return self.reduce(a * b)
-
-    def inv(self, a):
-        g, s, _ = a.xgcd(self.q)
-        if g.degree() != 0:
-            raise ZeroDivisionError("not invertible in K")
-        return self.reduce(s / g[0])
-
     def is_zero(self, a):
         return self.reduce(a).is_zero()
 
-    # polynomials in y over K -------------------------------------------------
     def poly(self, coeffs):
-        out = [self.reduce(c) for c in coeffs]
-        return self.trim(out)
+        """A polynomial in y with coefficients reduced into K, trimmed."""
+        return self.trim([self.reduce(c) for c in coeffs])
 
     @staticmethod
     def trim(p):
@@ -46,53 +34,60 @@ class NumberField:
             p.pop()
         return p
 
-    def rem(self, a, b):
-        """a mod b in K[y] (b non-zero, trimmed)."""
+    @staticmethod
+    def _without_content(p):
+        """p times a rational so that its coefficients are coprime integers."""
+        g, l = flint.fmpz(0), flint.fmpz(1)
+        for c in p:
+            for v in c.coeffs():
+                if v != 0:
+                    g = g.gcd(v.p)
+                    l = l * v.q // l.gcd(v.q)
+        if g == 0 or (g == 1 and l == 1):
+            return p
+        s = flint.fmpq(l, g)
+        return [c * s for c in p]
+
+    def prem(self, a, b):
+        """A non-zero K-multiple of a mod b (pseudo-remainder)."""
         a = list(a)
-        inv_lead = self.inv(b[-1])
+        lb = b[-1]
         while len(a) >= len(b):
-            factor = self.mul(a[-1], inv_lead)
-            shift = len(a) - len(b)
+            la, shift = a[-1], len(a) - len(b)
+            a = [self.reduce(lb * c) for c in a]
             for i, c in enumerate(b):
-                a[shift + i] = self.reduce(a[shift + i] - factor * c)
+                a[shift + i] = self.reduce(a[shift + i] - la * c)
             a.pop()
             self.trim(a)
-        return a
-
-    def monic(self, a):
-        inv_lead = self.inv(a[-1])
-        return [self.mul(c, inv_lead) for c in a]
+        return self._without_content(a)
 
     def gcd(self, a, b):
-        """Monic gcd in K[y]."""
+        """gcd of a and b in K[y], up to a non-zero factor of K."""
         a, b = self.trim(list(a)), self.trim(list(b))
         while b:
-            a, b = b, self.rem(a, b)
-        return self.monic(a)
+            a, b = b, self.prem(a, b)
+        return a
 
-    def divide_linear(self, a, beta):
-        """Quotient of a by (y - beta) (synthetic division) and the remainder a(beta)."""
-        n = len(a) - 1
-        out = [None] * n
-        acc = a[n]
-        for i in range(n, 0, -1):
-            out[i - 1] = acc
-            acc = self.reduce(a[i - 1] + acc * beta)
-        return out, acc
-
-    def evaluate(self, a, value):
-        """a(value) for a in K[y], value in K (Horner)."""
+    def evaluate_homogeneous(self, p, num, den):
+        """den^deg(p) * p(num/den) = sum_j p_j num^j den^(deg p - j) in K (no inversion)."""
+        n = len(p) - 1
         acc = flint.fmpq_poly([])
-        for c in reversed(a):
-            acc = self.reduce(acc * value + c)
+        num_pow = flint.fmpq_poly([1])
+        den_pows = [flint.fmpq_poly([1])]
+        for _ in range(n):
+            den_pows.append(self.reduce(den_pows[-1] * den))
+        for j, c in enumerate(p):
+            acc = self.reduce(acc + c * self.reduce(num_pow * den_pows[n - j]))
+            num_pow = self.reduce(num_pow * num)
         return acc
 
-    def power_of_linear(self, beta, k):
-        """(y - beta)^k in K[y]."""
+    def linear_power(self, den, num, k):
+        """(den y + num)^k in K[y]."""
         out = [flint.fmpq_poly([1])]
         for _ in range(k):
-            shifted = [flint.fmpq_poly([])] + out
+            shifted = [flint.fmpq_poly([])] * (len(out) + 1)
             for i, c in enumerate(out):
-                shifted[i] = self.reduce(shifted[i] - beta * c)
+                shifted[i] = self.reduce(shifted[i] + num * c)
+                shifted[i + 1] = self.reduce(shifted[i + 1] + den * c)
             out = shifted
         return out

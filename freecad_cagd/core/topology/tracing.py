@@ -23,28 +23,42 @@ import numpy as np
 
 
 class FloatPoly:
-    """f and its gradient in double precision (coefficients scaled to max |c| = 1)."""
+    """f and its gradient in double precision (coefficients scaled to max |c| = 1).
+
+    ``value_grad(x, y)`` is generated Python source (nested Horner in y, then in
+    x, for f, f_x and f_y at once): several times faster than numpy on scalars."""
 
     def __init__(self, int_dict):
+        scale = max(abs(int(c)) for c in int_dict.values())
         deg_x = max(i for i, _ in int_dict)
         deg_y = max(j for _, j in int_dict)
-        scale = max(abs(int(c)) for c in int_dict.values())
-        C = np.zeros((deg_x + 1, deg_y + 1))
+        C = [[0.0] * (deg_y + 1) for _ in range(deg_x + 1)]
         for (i, j), c in int_dict.items():
-            C[i, j] = int(c) / scale
-        self.C = C
-        self.Cx = C[1:, :] * np.arange(1, deg_x + 1)[:, None]
-        self.Cy = C[:, 1:] * np.arange(1, deg_y + 1)[None, :]
-        self.ix = np.arange(deg_x + 1)
-        self.iy = np.arange(deg_y + 1)
+            C[i][j] = int(c) / scale
+        self.coefficients = C
 
-    def value_grad(self, x, y):
-        px = x ** self.ix
-        py = y ** self.iy
-        f = px @ self.C @ py
-        fx = px[:-1] @ self.Cx @ py if len(px) > 1 else 0.0
-        fy = px @ self.Cy @ py[:-1] if len(py) > 1 else 0.0
-        return f, fx, fy
+        def horner(coeffs, var):
+            expr = repr(coeffs[-1])
+            for c in reversed(coeffs[:-1]):
+                expr = "(%s)*%s+%r" % (expr, var, c)
+            return expr
+
+        lines = ["def value_grad(x, y):"]
+        for i, row in enumerate(C):
+            lines.append("    r%d = %s" % (i, horner(row, "y")))
+            drow = [j * c for j, c in enumerate(row)][1:] or [0.0]
+            lines.append("    d%d = %s" % (i, horner(drow, "y")))
+        f = "r%d" % deg_x
+        fx = "0.0"
+        fy = "d%d" % deg_x
+        for i in range(deg_x - 1, -1, -1):
+            fx = "(%s)*x+%s" % (fx, f) if fx != "0.0" else f
+            f = "(%s)*x+r%d" % (f, i)
+            fy = "(%s)*x+d%d" % (fy, i)
+        lines.append("    return %s, %s, %s" % (f, fx, fy))
+        namespace = {}
+        exec(compile("\n".join(lines), "<curve polynomial>", "exec"), namespace)
+        self.value_grad = namespace["value_grad"]
 
 
 class TraceError(RuntimeError):
@@ -52,18 +66,21 @@ class TraceError(RuntimeError):
 
 
 def _project(fp, q, tol):
-    """Newton projection of q onto f = 0 along the gradient; (point, ok)."""
+    """Newton projection of q onto f = 0 along the gradient; (point, unit tangent there
+    or None when not converged)."""
     x, y = q
+    vg = fp.value_grad
     for _ in range(12):
-        f, fx, fy = fp.value_grad(x, y)
+        f, fx, fy = vg(x, y)
         g2 = fx * fx + fy * fy
         if g2 == 0.0:
-            return (x, y), False
+            return (x, y), None
         dx, dy = f * fx / g2, f * fy / g2
         x, y = x - dx, y - dy
-        if math.hypot(dx, dy) <= 1e-3 * tol:
-            return (x, y), True
-    return (x, y), False
+        if dx * dx + dy * dy <= (1e-3 * tol) ** 2:
+            n = math.sqrt(g2)  # gradient at the previous iterate, a step of < tol/1000 away
+            return (x, y), (fy / n, -fx / n)
+    return (x, y), None
 
 
 def _tangent(fp, x, y):
@@ -96,11 +113,10 @@ def half_trace(fp, start, target, x_target, sign, a, tol, hmax):
         if steps > 2_000_000 or h < hmin:
             raise TraceError("tracing stalled at (%.17g, %.17g)" % p)
         pred = (p[0] + h * t[0], p[1] + h * t[1])
-        q, ok = _project(fp, pred, tol)
-        if ok and math.hypot(q[0] - pred[0], q[1] - pred[1]) <= 0.25 * h:
+        q, tq = _project(fp, pred, tol)
+        if tq is not None and math.hypot(q[0] - pred[0], q[1] - pred[1]) <= 0.25 * h:
             Xp, Xq = p[0] - a * p[1], q[0] - a * q[1]
-            tq = _tangent(fp, *q)
-            if tq is not None and (Xq - Xp) * sign > 0 and (x_target - Xq) * sign >= 0:
+            if (Xq - Xp) * sign > 0 and (x_target - Xq) * sign >= 0:
                 if tq[0] * t[0] + tq[1] * t[1] < 0:
                     tq = (-tq[0], -tq[1])
                 cos = max(-1.0, min(1.0, tq[0] * t[0] + tq[1] * t[1]))
