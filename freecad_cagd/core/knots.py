@@ -10,8 +10,8 @@ functions are defined by the Cox-de Boor recursion
 
 (notes, section on B-splines; The NURBS Book, eq. 2.5). On the span
 ``[u_k, u_{k+1})`` only ``N_{k-p,p}, ..., N_{k,p}`` are non-zero; they and
-their derivatives are computed by the triangular schemes of algorithms A2.2
-and A2.3, here vectorised over arrays of parameters.
+their derivatives (order 0 = the functions themselves) are computed by the
+triangular scheme of algorithms A2.2/A2.3, vectorised over arrays of parameters.
 """
 import numpy as np
 
@@ -56,11 +56,6 @@ def flat_knots(values, mults):
     return np.repeat(np.asarray(values, dtype=float), np.asarray(mults, dtype=int))
 
 
-def multiplicity(U, u):
-    """Number of knots of ``U`` equal to ``u``."""
-    return int(np.count_nonzero(np.asarray(U) == u))
-
-
 def find_span(U, degree, n_poles, u):
     """Index ``k`` with ``u_k <= u < u_{k+1}`` and ``degree <= k < n_poles`` (A2.1).
 
@@ -68,14 +63,6 @@ def find_span(U, degree, n_poles, u):
     """
     k = np.searchsorted(U, u, side="right") - 1
     return np.clip(k, degree, n_poles - 1)
-
-
-def basis_functions(U, degree, span, u):
-    """Non-zero basis functions ``N_{span-p+j,p}(u)``, ``j = 0..p`` (A2.2).
-
-    ``span`` and ``u`` are arrays of one shape ``S``; returns shape ``S + (p+1,)``.
-    """
-    return basis_derivatives(U, degree, span, u, 0)[..., 0, :]
 
 
 def basis_derivatives(U, degree, span, u, n):
