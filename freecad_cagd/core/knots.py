@@ -1,6 +1,6 @@
 """Knot vectors: validation, multiplicities, knot spans and B-spline basis functions.
 
-A flat (clamped) knot vector ``U = (u_0 <= ... <= u_m)`` of a degree-``p``
+A flat knot vector ``U = (u_0 <= ... <= u_m)`` of a degree-``p``
 B-spline with ``n + 1`` control points has ``m = n + p + 1``. The basis
 functions are defined by the Cox-de Boor recursion
 
