@@ -10,6 +10,14 @@ _EXPORTS = {
     "BSplineSurface": "freecad_cagd.core.bspline_surface",
     "BezierCurve": "freecad_cagd.core.bezier",
     "BezierPatch": "freecad_cagd.core.bezier",
+    # implicitization (core/implicit*.py)
+    "implicitize_plane_curve": "freecad_cagd.core.implicitize",
+    "implicitize_space_curve": "freecad_cagd.core.implicitize",
+    "implicitize_surface": "freecad_cagd.core.implicitize",
+    "implicitize_patch": "freecad_cagd.core.implicitize",
+    "section_patch_implicit": "freecad_cagd.core.implicit_section",
+    "line_intersections": "freecad_cagd.core.implicit_queries",
+    "point_side": "freecad_cagd.core.implicit_queries",
 }
 
 

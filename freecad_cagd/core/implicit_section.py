@@ -13,6 +13,7 @@ local parameters, isolated and singular points there, messages.
 """
 import numpy as np
 
+from .implicit_inversion import polish
 from .implicit_poly import context, fq
 
 _CACHE = {}
@@ -57,35 +58,90 @@ def _speed(patch):
                float(np.max(np.linalg.norm(np.diff(P, axis=1), axis=-1))) * P.shape[1], 1e-300)
 
 
+def _boundary_crossings(patch, normal, offset):
+    """Points ``(s, t)`` where the plane crosses the patch's four edges (``None`` if an edge lies in it)."""
+    from .height_critical import HeightFunction, real_roots
+    hf = HeightFunction(patch.Pw, normal)
+    F = hf.N - offset * hf.W
+    found = []
+    for coeffs, place in ((F[0, :], lambda r: (0.0, r)), (F.sum(axis=0), lambda r: (1.0, r)),
+                          (F[:, 0], lambda r: (r, 0.0)), (F.sum(axis=1), lambda r: (r, 1.0))):
+        roots = real_roots(coeffs)
+        if roots is None:
+            return None
+        for r in roots:
+            point = np.array(place(float(r)))
+            if all(np.linalg.norm(point - q) > 1e-7 for q in found):
+                found.append(point)
+    return found
+
+
+def _consistent(polylines, crossings, singular):
+    """Every polyline end is a boundary crossing, a singular point, or meets another end (graph
+    vertices split a branch into edges; loops close); and every crossing is used."""
+    if crossings is None:
+        return True
+    special = [np.array(p) for p, _ in singular]
+    ends = [(k, end) for k, pl in enumerate(polylines) for end in (pl[0], pl[-1])]
+    used = [False] * len(crossings)
+    for k, (_, end) in enumerate(ends):
+        dists = [np.linalg.norm(end - c) for c in crossings]
+        if dists and min(dists) < 1e-6:
+            used[int(np.argmin(dists))] = True
+        elif not any(np.linalg.norm(end - q) < 1e-6 for q in special) and not any(
+                j != k and np.linalg.norm(end - other) < 1e-6 for j, (_, other) in enumerate(ends)):
+            return False
+    return all(used)
+
+
 def section_patch_implicit(patch, normal, offset, tol, database_entry=None):
     """Section of ``patch`` by ``normal . X = offset`` through ``H`` (see module docstring).
 
     ``tol`` is a parameter-space tolerance (as for the parametric path); model
-    distances use ``tol`` times the patch's speed bound. Returns
+    distances use ``tol`` times the patch's speed bound. Plane coordinates are
+    centred and scaled on the control net (box about ``[-1, 1]^2``) for the
+    topology engine. Should the topology engine fail on ``G``, the exact
+    parametric path answers instead and a message says so; so it does when the
+    result fails a check against the exact crossings of the plane with the
+    patch's four edges (every polyline end must be such a crossing, a singular
+    point, or close its loop, and every crossing must be used). Returns
     ``(polylines [(k, 2) local (s, t)], isolated [(s, t)], singular [((s, t), branches)], messages)``.
     """
     from .topology import analyze
     H, inversion = _implicit_data(patch, database_entry)
     origin, e1, e2 = plane_frame(normal, offset)
+    # centre and scale the plane coordinates on the patch's control net: box ~ [-1, 1]^2
+    poles = patch.poles.reshape(-1, 3)
+    ab = np.c_[(poles - origin) @ e1, (poles - origin) @ e2]
+    centre = 0.5 * (ab.max(axis=0) + ab.min(axis=0))
+    half = max(0.5 * float(np.ptp(ab, axis=0).max()), 1e-300)
+    origin = origin + centre[0] * e1 + centre[1] * e2
+    e1, e2 = e1 * half, e2 * half
     G = restrict_to_plane(H, origin, e1, e2)
     if not G:
         return [], [], [], ["a patch lies in the plane (its section is a region; not drawn)"]
     if all(m == (0, 0) for m in G):
         return [], [], [], []
-    size = float(np.ptp(patch.poles.reshape(-1, 3), axis=0).max()) or 1.0
+    size = float(np.ptp(poles, axis=0).max()) or 1.0
     tol3 = tol * _speed(patch)
-    ab = np.c_[(patch.poles.reshape(-1, 3) - origin) @ e1, (patch.poles.reshape(-1, 3) - origin) @ e2]
-    margin = 1e-3 * size
-    box = (ab[:, 0].min() - margin, ab[:, 0].max() + margin, ab[:, 1].min() - margin, ab[:, 1].max() + margin)
-    topo = analyze(G, box=box)
-    close = 10.0 * tol3 + 1e-9 * size
+    ext = (ab - centre) / half
+    margin = 1e-3
+    box = (ext[:, 0].min() - margin, ext[:, 0].max() + margin, ext[:, 1].min() - margin, ext[:, 1].max() + margin)
+    try:
+        topo = analyze(G, box=box)
+        traced = topo.trace(tol3 / half)
+    except Exception as exc:  # the exact parametric path, with the reason stated
+        return _parametric(patch, normal, offset, tol, "implicit section failed on a patch (%s)" % exc)
+    close = max(10.0 * tol3, 1e-6 * size)  # other sheets of H = 0 lie much farther away
 
     def to3d(pl):
         pl = np.atleast_2d(pl)
         return origin + pl[:, :1] * e1 + pl[:, 1:2] * e2
 
     def on_patch(pts):
-        st = inversion(pts)
+        # traced points are within tolerance of, not on, the surface: the inversion formulas
+        # (ill-conditioned on nearly planar patches) are followed by Gauss-Newton to the foot point
+        st = polish(patch, pts, inversion(pts), iterations=4)
         inside = np.all((st >= -1e-9) & (st <= 1 + 1e-9), axis=1)
         dist = np.linalg.norm(patch.evaluate(np.clip(st[:, 0], 0, 1), np.clip(st[:, 1], 0, 1)) - pts, axis=1)
         return st, inside & (dist <= close)
@@ -97,12 +153,12 @@ def section_patch_implicit(patch, normal, offset, tol, database_entry=None):
                 p_in = mid
             else:
                 p_out = mid
-            if np.linalg.norm(p_out - p_in) <= 1e-3 * tol3:
+            if np.linalg.norm(p_out - p_in) * half <= 1e-3 * tol3:
                 break
         return np.clip(on_patch(to3d(p_in))[0][0], 0.0, 1.0)
 
     polylines = []
-    for _eid, pl in topo.trace(tol3):
+    for _eid, pl in traced:
         pl = np.asarray(pl, float)
         st, ok = on_patch(to3d(pl))
         k = 0
@@ -130,4 +186,13 @@ def section_patch_implicit(patch, normal, offset, tol, database_entry=None):
         st, ok = on_patch(to3d(np.array(point, float)))
         if ok[0]:
             singular.append((tuple(np.clip(st[0], 0, 1)), branches))
+    if not _consistent(polylines, _boundary_crossings(patch, normal, offset), singular):
+        return _parametric(patch, normal, offset, tol, "implicit section of a patch inconsistent with the "
+                           "plane's crossings of the patch edges")
     return polylines, isolated, singular, []
+
+
+def _parametric(patch, normal, offset, tol, reason):
+    from .patch_section import exact_section, height_of
+    pls, iso, sing, msgs = exact_section(height_of(patch.Pw, normal), offset, tol)
+    return pls, iso, sing, msgs + [reason + ": parametric path used"]

@@ -1,0 +1,110 @@
+"""Implicitization benchmark: the notes' examples, database specialisation, queries and sections.
+
+Run: /usr/bin/python3 benchmarks/bench_implicit.py
+Prints our times and, where FreeCAD has an equivalent (line-surface intersection,
+plane sections by ``Shape.slice``), FreeCAD's time and the ratio ours/FreeCAD.
+(FreeCAD has no implicitization: those lines print our time only; the issue
+measured > 4 min for a sympy lex Groebner basis of the notes' surface and
+about 100 s for sympy's Dixon determinant of a generic bicubic.)
+"""
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+import numpy as np  # noqa: E402
+
+import freecad_cagd  # noqa: E402,F401
+import FreeCAD  # noqa: E402
+import Part  # noqa: E402
+
+from freecad_cagd.core.bezier import BezierPatch  # noqa: E402
+from freecad_cagd.core.implicit_poly import parse_rational  # noqa: E402
+from freecad_cagd.core.implicitize import implicitize_surface, implicitize_patch  # noqa: E402
+from freecad_cagd.core import implicit_database as cdb  # noqa: E402
+from freecad_cagd.core.samples import bicubic_expressions, bicubic_surface_data  # noqa: E402
+
+
+def best_of(func, repeat=3):
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        out = func()
+        times.append(time.perf_counter() - start)
+    return min(times), out
+
+
+def report(name, ours, theirs=None):
+    if theirs is None:
+        print("%-58s ours %10.3f ms" % (name, 1e3 * ours))
+    else:
+        print("%-58s ours %10.3f ms   FreeCAD %10.3f ms   ratio (ours/FreeCAD) %7.2f"
+              % (name, 1e3 * ours, 1e3 * theirs, ours / theirs))
+
+
+def main():
+    _, nums, den = parse_rational(["t1**2 + t2**2", "t1**3 + t2**2", "t2**3 + t1**2"], ["t1", "t2"])
+    t, res = best_of(lambda: implicitize_surface(nums, den))
+    report("notes' surface t1,t2 (Newton sums, degree %d)" % res.degree, t)
+    u, v, coords = bicubic_expressions()
+    _, nums, den = parse_rational([str(e) for e in coords], ["u", "v"])
+    t, res = best_of(lambda: implicitize_surface(nums, den, method="newton"))
+    report("notes' bicubic S (Newton sums, degree %d)" % res.degree, t)
+    t, res = best_of(lambda: implicitize_surface(nums, den, method="dixon"), repeat=1)
+    report("notes' bicubic S (Dixon 18x18 + interpolation)", t)
+    rng = np.random.default_rng(1)
+    net = np.concatenate([rng.integers(-5, 6, (4, 4, 3)).astype(float), np.ones((4, 4, 1))], axis=2)
+    t, res = best_of(lambda: implicitize_patch(BezierPatch(net)), repeat=1)
+    report("generic integer bicubic patch (Dixon, degree %d)" % res.degree, t)
+
+    # database: bilinear specialisation (generic quadric cached) on the die's patches
+    from freecad_cagd.app.samples import sample_face
+    from freecad_cagd.app.implicit_database import patches_of_face
+    die = sample_face("die")
+    patches = patches_of_face(die)
+    cdb.generic_entry("bilinear")
+    count = 2000
+    start = time.perf_counter()
+    for k in range(count):
+        cdb.specialise_bilinear(patches[k % len(patches)])
+    report("bilinear patch specialisation (per patch)", (time.perf_counter() - start) / count)
+    t, entries = best_of(lambda: [cdb.make_entry(p) for p in patches])
+    report("die: 9 database entries (specialise + filter + error)", t)
+    print("    die error: mean %.3g, max %.3g (notes: mean 5.5e-9)" % (
+        np.mean([e.error_mean for e in entries]), max(e.error_max for e in entries)))
+
+    # line x = y = z against the bicubic S: through H vs OpenCASCADE's curve-surface intersection
+    from freecad_cagd.core.implicit_queries import line_intersections
+    H = implicitize_surface(nums, den).equation
+    data = bicubic_surface_data()
+    patch = BezierPatch(np.concatenate([np.array(data["poles"], float), np.ones((4, 4, 1))], axis=2))
+    t_ours, hits = best_of(lambda: line_intersections(H, [0, 0, 0], [1, 1, 1], patch=patch))
+    bic = sample_face("bicubic")
+    line = Part.LineSegment(FreeCAD.Vector(-10, -10, -10), FreeCAD.Vector(10, 10, 10)).toShape()
+    t_occ, occ = best_of(lambda: bic.section(line))
+    report("line x=y=z vs bicubic S (%d hit; OCC %d vertices)" % (len(hits), len(occ.Vertexes)), t_ours, t_occ)
+
+    # sections of the die: implicit path vs parametric path vs Shape.slice
+    try:
+        from freecad_cagd.app.section_compute import compute_sections
+        from freecad_cagd.core import topology  # noqa: F401
+        if not hasattr(topology, "analyze"):
+            raise ImportError("core.topology.analyze not available yet")
+    except ImportError as exc:
+        print("sections: skipped (%s)" % exc)
+        return
+    normal = (0.0, 0.0, 1.0)
+    zs = die.BoundBox
+    offsets = list(np.linspace(zs.ZMin, zs.ZMax, 12)[1:-1])
+    compute_sections(die, normal, offsets[:1], method="implicit")  # warm the per-patch cache
+    t_imp, secs_i = best_of(lambda: compute_sections(die, normal, offsets, method="implicit"), repeat=1)
+    t_par, secs_p = best_of(lambda: compute_sections(die, normal, offsets), repeat=1)
+    t_occ, _ = best_of(lambda: [die.slice(FreeCAD.Vector(*normal), float(d)) for d in offsets], repeat=1)
+    report("die, 10 planes: implicit path vs Shape.slice", t_imp, t_occ)
+    report("die, 10 planes: parametric path vs Shape.slice", t_par, t_occ)
+    print("    implicit / parametric ratio: %.2f" % (t_imp / t_par))
+
+
+if __name__ == "__main__":
+    main()
