@@ -3,42 +3,22 @@ import FreeCAD
 import Part
 
 from freecad_cagd.core import samples as sample_data
+from freecad_cagd.core.bspline_curve import BSplineCurve
+from freecad_cagd.core.bspline_surface import BSplineSurface
 from freecad_cagd.core.errors import InputError
 
-
-def _flat_to_knots(flat):
-    """Flat knot vector -> (distinct knots, multiplicities) as OpenCASCADE wants them."""
-    knots, mults = [], []
-    for k in flat:
-        if knots and abs(k - knots[-1]) <= 1e-15:
-            mults[-1] += 1
-        else:
-            knots.append(k)
-            mults.append(1)
-    return knots, mults
+from .convert import curve_to_part, surface_to_part
 
 
 def bspline_surface_from_data(data):
     """A ``Part.BSplineSurface`` from the dict of ``core.samples`` (degrees, flat knots, poles)."""
-    ku, mu = _flat_to_knots(data["knots_u"])
-    kv, mv = _flat_to_knots(data["knots_v"])
-    poles = [[FreeCAD.Vector(*p) for p in row] for row in data["poles"]]
-    surf = Part.BSplineSurface()
-    if data.get("weights"):
-        surf.buildFromPolesMultsKnots(poles, mu, mv, ku, kv, False, False,
-                                      data["degree_u"], data["degree_v"], data["weights"])
-    else:
-        surf.buildFromPolesMultsKnots(poles, mu, mv, ku, kv, False, False,
-                                      data["degree_u"], data["degree_v"])
-    return surf
+    return surface_to_part(BSplineSurface(data["degree_u"], data["degree_v"], data["knots_u"],
+                                          data["knots_v"], data["poles"], data.get("weights")))
 
 
 def _revolution_face():
     data = sample_data.revolution_profile_data()
-    knots, mults = _flat_to_knots(data["knots"])
-    curve = Part.BSplineCurve()
-    curve.buildFromPolesMultsKnots([FreeCAD.Vector(*p) for p in data["poles"]], mults, knots,
-                                   False, data["degree"], data["weights"])
+    curve = curve_to_part(BSplineCurve(data["degree"], data["knots"], data["poles"], data["weights"]))
     origin, axis = data["axis"]
     revolved = Part.SurfaceOfRevolution(curve, FreeCAD.Vector(*origin), FreeCAD.Vector(*axis))
     return Part.Face(revolved).toNurbs().Faces[0]
