@@ -89,6 +89,7 @@ def _grid(chains, tol):
     total = max(sum(float(np.hypot(*np.diff(s.P, axis=0).T).sum()) for _, _, s in lengths), 1e-300)
     step = total / GRID_POINTS
     run = 0.0
+    chain_length = {}
     for n_piece, (c, k, s) in enumerate(lengths):
         cum = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(s.P, axis=0).T))])
         n = max(2, int(round(cum[-1] / step)) + 1)
@@ -101,10 +102,13 @@ def _grid(chains, tol):
                 continue
             rows.append((c, k, t, run + a))
         run += cum[-1]
+        chain_length[c] = chain_length.get(c, 0.0) + cum[-1]
     chain_ids = np.array([r[0] for r in rows])
     ids = np.array([r[1] for r in rows])
     ts = np.array([r[2] for r in rows])
     arc = np.array([r[3] for r in rows])
+    # the length of a closed chain, for the way round its seam (0 for open chains)
+    loop = np.array([chain_length[c] if chains[c].closed else 0.0 for c in chain_ids])
     P = np.empty((len(rows), 2))
     T = np.empty((len(rows), 2))
     for k, p in enumerate(pieces):
@@ -112,7 +116,7 @@ def _grid(chains, tol):
         Pk, D1, _ = p.frames(ts[sel])
         P[sel] = Pk
         T[sel] = D1 / np.hypot(*D1.T)[:, None]
-    return pieces, ids, ts, chain_ids, arc, P, T
+    return pieces, ids, ts, chain_ids, arc, loop, P, T
 
 
 def _newton_double_normal(pa, a, pb, b):
@@ -131,12 +135,18 @@ def _newton_double_normal(pa, a, pb, b):
             return None
         if np.abs(step).max() <= 1e-14 * (1 + abs(a) + abs(b)):
             break
+    P, P1, _ = pa.derivs(a)
+    Q, Q1, _ = pb.derivs(b)
+    D = Q - P
+    scale = np.linalg.norm(D) * max(np.linalg.norm(P1), np.linalg.norm(Q1))
+    if abs(D @ P1) > 1e-8 * scale or abs(D @ Q1) > 1e-8 * scale:
+        return None  # not converged: no double normal in this cell
     return a, b
 
 
 def collision_distance(chains, side, tol):
     """(half the narrowest facing double-normal width on ``side``, (P, Q)) or (None, None)."""
-    pieces, ids, ts, chain_ids, arc, P, T = _grid(chains, tol)
+    pieces, ids, ts, chain_ids, arc, loop, P, T = _grid(chains, tol)
     D = P[None, :, :] - P[:, None, :]                     # D[i, j] = P_j - P_i
     g1 = np.einsum("ijk,ik->ij", D, T)
     g2 = np.einsum("ijk,jk->ij", D, T)
@@ -154,6 +164,8 @@ def collision_distance(chains, side, tol):
         sol = None
         if ids[i] == ids[i + 1] and ids[j] == ids[j + 1]:
             sol = _newton_double_normal(pa, 0.5 * (ts[i] + ts[i + 1]), pb, 0.5 * (ts[j] + ts[j + 1]))
+        if sol is None and ids[i] == ids[i + 1] and ids[j] == ids[j + 1]:
+            continue
         if sol is None:  # between pieces (e.g. polylines): the cell centre, to grid accuracy
             Pa, Pb = 0.5 * (P[i] + P[i + 1]), 0.5 * (P[j] + P[j + 1])
             Ta, Tb = T[i] + T[i + 1], T[j] + T[j + 1]
@@ -161,7 +173,10 @@ def collision_distance(chains, side, tol):
             Pa, Ta, _ = pa.derivs(sol[0])
             Pb, Tb, _ = pb.derivs(sol[1])
         width = float(np.linalg.norm(Pb - Pa))
-        if width <= 1e-9 * size or abs(arc[j] - arc[i]) <= width:
+        along = abs(arc[j] - arc[i])
+        if chain_ids[i] == chain_ids[j] and loop[i] > 0:
+            along = min(along, loop[i] - along)
+        if width <= 1e-9 * size or along <= width:
             continue  # a facing pair of one chain is joined by an arc longer than their distance
         Na = np.array([-Ta[1], Ta[0]])
         Nb = np.array([-Tb[1], Tb[0]])

@@ -289,25 +289,26 @@ def piece_from_implicit(curve, polyline, label=None):
 
     ``P(s)`` is the projection onto ``f = 0`` of the polyline point at chord length
     ``s``; ``P' = +-(f_y, -f_x)`` (the sign that follows the polyline) and
-    ``P'' = J P'`` with ``J = [[f_xy, f_yy], [-f_xx, -f_xy]]`` are the velocity and
+    ``P'' = J V`` (``V = (f_y, -f_x)``, ``J = [[f_xy, f_yy], [-f_xx, -f_xy]]``) are the velocity and
     acceleration of the Hamiltonian flow of ``f`` through ``P``: exact normal and curvature."""
     pts = np.asarray(polyline, dtype=float).reshape(-1, 2)
     if len(pts) < 2:
         raise InputError("a traced branch needs two points")
     cum = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
 
-    def derivs(s):
-        q = np.array([np.interp(s, cum, pts[:, 0]), np.interp(s, cum, pts[:, 1])])
-        k = min(max(int(np.searchsorted(cum, s)), 1), len(pts) - 1)
+    def batch(ss):
+        ss = np.atleast_1d(np.asarray(ss, dtype=float))
+        q = np.column_stack([np.interp(ss, cum, pts[:, 0]), np.interp(ss, cum, pts[:, 1])])
+        k = np.clip(np.searchsorted(cum, ss), 1, len(pts) - 1)
         direction = pts[k] - pts[k - 1]
-        p = curve.project(q)[0]
-        _, fx, fy, fxx, fxy, fyy = (float(v) for v in curve.partials(p[:1], p[1:]))
-        v = np.array([fy, -fx])
-        acc = np.array([fxy * v[0] + fyy * v[1], -fxx * v[0] - fxy * v[1]])  # J V
-        if v @ direction < 0:
-            v = -v  # the flow of -f: P' = -V and P'' = J(-f)(-V) = J V
-        return [p, v, acc]
-    return Piece(derivs, (0.0, cum[-1]), (), label)
+        p = curve.project(q)
+        _, fx, fy, fxx, fxy, fyy = curve.partials(p[:, 0], p[:, 1])
+        v = np.column_stack([fy, -fx])
+        acc = np.column_stack([fxy * fy - fyy * fx, -fxx * fy + fxy * fx])  # J V
+        flip = np.einsum("ij,ij->i", v, direction) < 0
+        v[flip] = -v[flip]  # the flow of -f: P' = -V and P'' = J(-f)(-V) = J V
+        return np.stack([p, v, acc], axis=1)
+    return Piece(lambda s_: batch([s_])[0], (0.0, cum[-1]), (), label, batch)
 
 
 class Chain:
