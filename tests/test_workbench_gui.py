@@ -31,6 +31,9 @@ def test_workbench_activates_and_registers_commands(tmp_path):
         from PySide import QtGui
         result["toolbar"] = [tb.windowTitle() for tb in mw.findChildren(QtGui.QToolBar)
                              if tb.windowTitle() == "CAGD"]
+        menus = [m for m in mw.menuBar().findChildren(QtGui.QMenu)
+                 if m.title().replace("&", "") == "CAGD"]
+        result["menu_items"] = [a.text() for a in menus[0].actions()] if menus else []
     ''' % shot)
     assert "error" not in result, result.get("error")
     assert result["listed"]
@@ -41,4 +44,6 @@ def test_workbench_activates_and_registers_commands(tmp_path):
     assert result["area"] > 1000.0
     assert result["after_undo"] == []
     assert result["toolbar"] == ["CAGD"]
+    assert "Load sample" in [t.replace("&", "") for t in result["menu_items"]]
+    assert len(result["menu_items"]) >= len(result["expected"])
     assert os.path.getsize(shot) > 2000
