@@ -114,9 +114,40 @@ def _gcd(a, b):
 
 
 def squarefree_factors(poly):
-    """The distinct irreducible factors (fmpz_mpoly, primitive) of ``poly``."""
-    _, factors = poly.factor()
-    return [p for p, _ in factors if not p.is_constant()]
+    """Pairwise coprime square-free factors (fmpz_mpoly) whose product is the square-free
+    part of ``poly``, each either in x only, in y only, or primitive in both: the
+    irreducible factors, or (when flint's factorisation overflows on large
+    coefficients) the square-free factors split by their contents in x and in y."""
+    try:
+        _, factors = poly.factor()
+        return [p for p, _ in factors if not p.is_constant()]
+    except OverflowError:
+        _, factors = poly.factor_squarefree()
+    out = []
+    for p, _ in factors:
+        for part in _split_contents(p):
+            if not part.is_constant():
+                out.append(part)
+    return out
+
+
+def _split_contents(p):
+    """p = cx(x) * cy(y) * rest: the gcd of its coefficients in y, in x, and the rest."""
+    rows = {}
+    cols = {}
+    for (i, j), c in p.to_dict().items():
+        rows.setdefault(j, {})[(i, 0)] = c
+        cols.setdefault(i, {})[(0, j)] = c
+    cx = cy = None
+    for row in rows.values():
+        r = CTX.from_dict(row)
+        cx = r if cx is None else cx.gcd(r)
+    for col in cols.values():
+        r = CTX.from_dict(col)
+        cy = r if cy is None else cy.gcd(r)
+    rest = p / cx if not cx.is_constant() else p
+    rest = rest / cy if not cy.is_constant() else rest
+    return [cx, cy, rest]
 
 
 def product(polys):
