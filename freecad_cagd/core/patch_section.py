@@ -459,7 +459,8 @@ def exact_section(hf, d, param_tol, analyze=None):
                 if len(pl) >= 2:
                     polylines.append(pl)
             isolated = [tuple(p) for p in topo.isolated_points]
-            singular = [(tuple(p), k) for p, k in topo.singular_points]
+            isolated += [tuple(p) for p, k in topo.singular_points if k == 0 and tuple(p) not in isolated]
+            singular = [(tuple(p), k) for p, k in topo.singular_points if k > 0]
     if edges:
         polylines = _split_edges_at(polylines, len(edges))
     return polylines, isolated, singular, []

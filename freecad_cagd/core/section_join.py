@@ -12,7 +12,9 @@ share an edge):
 2. a node with two piece ends, not a singular point of the section, is passed
    through; any other node ends a chain: 1 end (open wire), 3 or more ends or a
    known singular point (branches meet: a singular point of the section);
-3. chains are walked from ends and then from what is left (closed loops).
+3. pieces found twice (a patch edge lying in the plane belongs to both patches
+   beside it) are kept once: same end nodes and same middle point;
+4. chains are walked from ends and then from what is left (closed loops).
 
 Isolated points are merged the same way and dropped when a curve passes through.
 """
@@ -97,6 +99,10 @@ def join_pieces(pieces, isolated=(), singular=(), join_tol=1e-7):
         for i, p in enumerate(open_pieces):
             p[0] = nodes[labels[i]]
             p[-1] = nodes[labels[m + i]]
+        keep = _unique_pieces(open_pieces, labels, m, join_tol)
+        open_pieces = [open_pieces[i] for i in keep]
+        labels = np.concatenate([labels[keep], labels[m + np.asarray(keep, int)]]) if keep else labels[:0]
+        m = len(open_pieces)
         incident = [[] for _ in nodes]  # (piece, at_start)
         for i in range(m):
             incident[labels[i]].append((i, True))
@@ -157,6 +163,19 @@ def join_pieces(pieces, isolated=(), singular=(), join_tol=1e-7):
                 continue
             components.append(Component("point", p[None, :]))
     return components, singular_out
+
+
+def _unique_pieces(pieces, labels, m, tol):
+    """Indices of the pieces to keep: one of each group with the same end nodes and middle."""
+    keep, seen = [], {}
+    for i, p in enumerate(pieces):
+        key = tuple(sorted((int(labels[i]), int(labels[m + i]))))
+        mid = p[len(p) // 2]
+        if any(_point_to_polyline(mid, pieces[j]) <= tol for j in seen.get(key, [])):
+            continue
+        seen.setdefault(key, []).append(i)
+        keep.append(i)
+    return keep
 
 
 def _concat(chain):
