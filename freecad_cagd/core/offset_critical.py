@@ -29,6 +29,7 @@ from .offset_curve import frame_quantities, sample_offset
 from .offset_trim import CORNER_ANGLE, SIDES, _turn
 
 GRID_POINTS = 700
+MAX_NEWTON = 60
 GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 
 
@@ -120,7 +121,7 @@ def _grid(chains, tol):
 
 
 def _newton_double_normal(pa, a, pb, b):
-    for _ in range(30):
+    for _ in range(12):
         P, P1, P2 = pa.derivs(a)
         Q, Q1, Q2 = pb.derivs(b)
         D = Q - P
@@ -159,16 +160,25 @@ def collision_distance(chains, side, tol):
     cells &= np.triu(np.ones_like(cells, dtype=bool), k=2)
     size = float(np.ptp(P, axis=0).max()) or 1.0
     best, pair = math.inf, None
-    for i, j in zip(*np.nonzero(cells)):
+    I, J = np.nonzero(cells)
+    approx = np.hypot(*(P[J] - P[I]).T)
+    spacing = float(np.hypot(*np.diff(P, axis=0).T).max()) if len(P) > 1 else 0.0
+    # narrowest first; stop when no cell can beat the best (and after MAX_NEWTON cells:
+    # a circle has a whole family of double normals)
+    for n in np.argsort(approx)[:MAX_NEWTON]:
+        i, j = I[n], J[n]
+        if approx[n] / 2 > best + 2 * spacing:
+            break
         pa, pb = pieces[ids[i]], pieces[ids[j]]
         sol = None
         if ids[i] == ids[i + 1] and ids[j] == ids[j + 1]:
             sol = _newton_double_normal(pa, 0.5 * (ts[i] + ts[i + 1]), pb, 0.5 * (ts[j] + ts[j + 1]))
         if sol is None and ids[i] == ids[i + 1] and ids[j] == ids[j + 1]:
             continue
-        if sol is None:  # between pieces (e.g. polylines): the cell centre, to grid accuracy
-            Pa, Pb = 0.5 * (P[i] + P[i + 1]), 0.5 * (P[j] + P[j + 1])
-            Ta, Tb = T[i] + T[i + 1], T[j] + T[j + 1]
+        if sol is None:  # between pieces (e.g. polylines): the best sample pair of the cell
+            a, b = min(((a, b) for a in (i, i + 1) for b in (j, j + 1)),
+                       key=lambda ab: abs(g1[ab]) + abs(g2[ab]))
+            Pa, Pb, Ta, Tb = P[a], P[b], T[a], T[b]
         else:
             Pa, Ta, _ = pa.derivs(sol[0])
             Pb, Tb, _ = pb.derivs(sol[1])

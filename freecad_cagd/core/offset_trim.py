@@ -232,8 +232,10 @@ def segment_intersections(paths, size=16):
     ka, ia, kb, ib = ka[~neighbour], ia[~neighbour], kb[~neighbour], ib[~neighbour]
     out = []
     V = [p.V for p in paths]
-    for kk in np.unique(np.column_stack([ka, kb]), axis=0):
-        sel = (ka == kk[0]) & (kb == kk[1])
+    code = ka * len(paths) + kb
+    for c in np.unique(code):
+        kk = (int(c) // len(paths), int(c) % len(paths))
+        sel = code == c
         A0, A1 = V[kk[0]][ia[sel]], V[kk[0]][ia[sel] + 1]
         B0, B1 = V[kk[1]][ib[sel]], V[kk[1]][ib[sel] + 1]
         r, s_, qp = A1 - A0, B1 - B0, B0 - A0

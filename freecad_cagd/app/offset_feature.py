@@ -1,0 +1,309 @@
+"""The "CAGD Offset" and "CAGD Offset-surface section" features and their public API.
+
+``make_offset(source, distance, side="both", join="sharp", tol=None, doc=None)``
+offsets a sketch (e.g. a "CAGD Section" sketch) or any object with planar curves:
+
+* the source becomes ``(placement, pieces)``: the placement of its plane (the
+  sketch's own, or ``sketch_writer.plane_placement`` of the wire's plane found by
+  ``Shape.findPlane``) and the smooth pieces of ``core.offset_curve`` in that
+  plane's 2D coordinates. Each edge is converted exactly to a core B-spline
+  (``convert.curve_from_part``; lines, arcs and conics through ``toBSpline``), its
+  poles moved into plane coordinates (a rigid motion of the poles moves a rational
+  curve exactly) and cut at its C0 knots (``split_at_corners``), so corners of the
+  input are corners of the pieces;
+* ``core.offset_trim.offset_chains`` gives the trimmed offset and
+  ``core.offset_critical.critical_distances`` the critical distances, stored in
+  ``CriticalDistances`` (one line per side) and ``FirstCritical`` (per side, the
+  distance where the offset stops being a faithful copy; -1 = never);
+* the feature owns its sketch on the same plane (``sketch_writer.fill_sketch``:
+  lines, arcs and B-splines within the tolerance, Block constraints); its
+  ``Shape`` is the same curves in 3D. Changing the source, the distance, the side or
+  the join recomputes it (the source is a link).
+
+``make_offset_surface_section(source, normal, offset, distance, tol=None, doc=None)``
+does the same for ``core.offset_surface``: the section by the plane ``n.x = D`` of
+the offset of the source's faces at distance ``d`` (the path of a ball tool's centre).
+"""
+import math
+
+import numpy as np
+
+import FreeCAD
+import Part
+
+from freecad_cagd.core import BSplineCurve
+from freecad_cagd.core.errors import InputError
+from freecad_cagd.core.offset_critical import critical_distances
+from freecad_cagd.core.offset_curve import chain_pieces, piece_from_bspline, split_at_corners
+from freecad_cagd.core.offset_trim import JOINS, SIDES, check_distance, offset_chains
+
+from . import sketch_writer
+from .convert import curve_from_part
+
+
+# ---------------------------------------------------------------- planar sources
+
+def default_tolerance(shape):
+    """1e-7 of the shape's bounding-box diagonal (as for the sections)."""
+    return 1e-7 * max(shape.BoundBox.DiagonalLength, 1e-9)
+
+
+def _pieces_of_curve(curve3d, placement, tol, label):
+    poles2d = sketch_writer.to_sketch_coords(placement, curve3d.poles)
+    rot_base = sketch_writer.from_sketch_coords(placement, poles2d)
+    if np.abs(rot_base - curve3d.poles).max() > max(tol, 1e-9):
+        raise InputError("the source is not planar: a curve leaves the plane by %.3g"
+                         % np.abs(rot_base - curve3d.poles).max())
+    c2 = BSplineCurve(curve3d.degree, curve3d.knots, poles2d,
+                      curve3d.weights if curve3d.is_rational else None)
+    return [piece_from_bspline(c, label) for c in split_at_corners(c2)]
+
+
+def pieces_of_edges(edges, placement, tol):
+    """Pieces (plane coordinates) of Part edges lying in the plane of ``placement``."""
+    pieces = []
+    for k, edge in enumerate(edges):
+        if edge.Length <= 0:
+            continue
+        pieces.extend(_pieces_of_curve(curve_from_part(edge), placement, tol, k))
+    return pieces
+
+
+def sketch_source(sketch, tol):
+    """(placement, pieces) of a sketch's non-construction curves (sketch coordinates)."""
+    placement = sketch.getGlobalPlacement() if hasattr(sketch, "getGlobalPlacement") else sketch.Placement
+    edges = []
+    for i, geo in enumerate(sketch.Geometry):
+        if isinstance(geo, Part.Point) or sketch.getConstruction(i):
+            continue
+        edges.append(geo.toShape())
+    if not edges:
+        raise InputError("%s is empty: no curves to offset" % sketch.Label)
+    # the geometry is in sketch coordinates already: identity placement for the conversion
+    return placement, pieces_of_edges(edges, FreeCAD.Placement(), tol)
+
+
+def shape_source(shape, tol, label="the source"):
+    """(placement, pieces) of the edges of a planar shape (its plane from ``findPlane``)."""
+    edges = [e for e in shape.Edges if e.Length > 0]
+    if not edges:
+        raise InputError("%s has no curves to offset" % label)
+    plane = shape.findPlane(max(tol, 1e-7)) if hasattr(shape, "findPlane") else None
+    if plane is None:
+        raise InputError("%s is not planar (or a single straight line): no plane to offset in" % label)
+    n = plane.Axis
+    p = plane.Position
+    placement = sketch_writer.plane_placement((n.x, n.y, n.z), n.x * p.x + n.y * p.y + n.z * p.z)
+    return placement, pieces_of_edges(edges, placement, tol)
+
+
+def object_source(obj, tol=None):
+    """(placement, pieces, tol) of a document object: a sketch or anything with planar edges."""
+    if obj is None or not hasattr(obj, "Shape"):
+        raise InputError("the offset source must be a sketch or an object with planar curves")
+    shape = obj.Shape
+    if shape.isNull() or not shape.Edges:
+        raise InputError("%s is empty: no curves to offset" % obj.Label)
+    tol = tol if tol else default_tolerance(shape)
+    if obj.TypeId == "Sketcher::SketchObject":
+        placement, pieces = sketch_source(obj, tol)
+    else:
+        placement, pieces = shape_source(shape, tol, obj.Label)
+    if not pieces:
+        raise InputError("%s has no curves to offset" % obj.Label)
+    return placement, pieces, tol
+
+
+def chains_of(pieces, tol):
+    """Chains of pieces meeting within ``10 tol`` (closed ones counter-clockwise)."""
+    return chain_pieces(pieces, 10.0 * tol)
+
+
+def section_pieces(section, tol):
+    """(placement, pieces) of one ``PlaneSection``'s curve components, each fitted within ``tol``."""
+    placement = sketch_writer.plane_placement(section.normal, section.offset)
+    pieces = []
+    for k, comp in enumerate(section.components):
+        if comp.kind == "point" or len(comp.points) < 2:
+            continue
+        pts = sketch_writer.to_sketch_coords(placement, comp.points)
+        geo = sketch_writer.fit_curve_2d(pts, tol, closed=comp.kind == "closed")
+        pieces.extend(pieces_of_edges([geo.toShape()], FreeCAD.Placement(), tol))
+    return placement, pieces
+
+
+# ---------------------------------------------------------------- the offset computation
+
+def offset_pieces(pieces, distance, side, join, tol):
+    """(OffsetResult, critical distances) of planar pieces."""
+    chains = chains_of(pieces, tol)
+    result = offset_chains(chains, distance, side, join, tol)
+    return result, critical_distances(chains, side, tol)
+
+
+def critical_lines(critical):
+    """One readable line per side."""
+    def fmt(v):
+        return "none" if v is None else "%.9g" % v
+    out = []
+    for c in critical:
+        line = "%s: cusps from d = %s, collisions from d = %s" % (c["side"], fmt(c["cusp"]), fmt(c["collision"]))
+        if c["concave_corners"]:
+            line += ", %d concave corners (trimmed at any d)" % len(c["concave_corners"])
+        out.append(line)
+    return out
+
+
+def _check_options(distance, side, join, tol):
+    d = check_distance(distance)
+    if side not in SIDES:
+        raise InputError("side must be one of %s, got %r" % (", ".join(SIDES), side))
+    if join not in JOINS:
+        raise InputError("join must be 'sharp' or 'round', got %r" % (join,))
+    if tol is not None:
+        try:
+            tol = float(tol)
+        except (TypeError, ValueError):
+            raise InputError("tolerance must be a number, got %r" % (tol,))
+        if not (math.isfinite(tol) and tol > 0):
+            raise InputError("tolerance must be a finite number > 0, got %r" % (tol,))
+    return d, tol
+
+
+def _place_sketch(sketch, placement):
+    if "AttachmentSupport" in sketch.PropertiesList:
+        sketch.AttachmentSupport = None
+    elif "Support" in sketch.PropertiesList:
+        sketch.Support = None
+    sketch.MapMode = "Deactivated"
+    sketch.Placement = placement
+
+
+def _shape_of(sketch, indices, placement):
+    edges = []
+    for i in indices:
+        e = sketch.Geometry[i].toShape()
+        e.Placement = placement
+        edges.append(e)
+    return Part.makeCompound(edges) if edges else Part.Compound([])
+
+
+class _OwnsSketch:
+    """Shared by both proxies: the owned sketch (created on demand, linked back)."""
+
+    KIND = "CAGD"
+
+    def __getstate__(self):
+        return {"type": self.KIND, "version": 1}
+
+    def __setstate__(self, state):
+        return None
+
+    def dumps(self):
+        return self.__getstate__()
+
+    def loads(self, state):
+        return None
+
+    @staticmethod
+    def sketch(obj):
+        doc = obj.Document
+        sk = doc.getObject(obj.SketchName) if obj.SketchName else None
+        if sk is None:
+            sk = doc.addObject("Sketcher::SketchObject", "OffsetSketch")
+            sk.addProperty("App::PropertyLink", "OffsetFeature", "Offset", "The offset that owns this sketch")
+            sk.OffsetFeature = obj
+            obj.SketchName = sk.Name
+        return sk
+
+    def _write(self, obj, placement, polylines, tol, label):
+        sk = self.sketch(obj)
+        _place_sketch(sk, placement)
+        written = sketch_writer.fill_sketch(sk, polylines, tol=tol)
+        sk.Label = label
+        obj.Shape = _shape_of(sk, written["curves"], placement)
+        sk.recompute()
+
+
+def _add(obj, kind, name, group, doc):
+    if name not in obj.PropertiesList:
+        obj.addProperty(kind, name, group, doc)
+
+
+class OffsetFeature(_OwnsSketch):
+    """Proxy of the "CAGD Offset" ``Part::FeaturePython`` (see the module docstring)."""
+
+    KIND = "CAGDOffset"
+
+    def __init__(self, obj):
+        obj.Proxy = self
+        _add(obj, "App::PropertyLink", "Source", "Offset", "Sketch or planar wire to offset")
+        _add(obj, "App::PropertyFloat", "Distance", "Offset", "Offset distance d > 0")
+        _add(obj, "App::PropertyEnumeration", "Side", "Offset", "left, right or both (closed curves: left = inside)")
+        _add(obj, "App::PropertyEnumeration", "Join", "Offset", "Joins at corners of the input: sharp or round")
+        _add(obj, "App::PropertyFloat", "Tolerance", "Offset", "Tolerance (0: 1e-7 of the source size)")
+        _add(obj, "App::PropertyString", "SketchName", "Output", "The sketch owned by this offset")
+        _add(obj, "App::PropertyStringList", "CriticalDistances", "Output", "Per side: where cusps and collisions begin")
+        _add(obj, "App::PropertyFloatList", "FirstCritical", "Output",
+             "Per side (as listed): smallest critical distance, -1 = none")
+        _add(obj, "App::PropertyStringList", "Report", "Output", "Curves, corners and messages")
+        obj.Side = list(SIDES)
+        obj.Join = list(JOINS)
+        for name in ("SketchName", "CriticalDistances", "FirstCritical", "Report"):
+            obj.setEditorMode(name, 1)
+
+    def execute(self, obj):
+        d, tol = _check_options(obj.Distance, obj.Side, obj.Join, obj.Tolerance or None)
+        placement, pieces, tol = object_source(obj.Source, tol)
+        result, critical = offset_pieces(pieces, d, obj.Side, obj.Join, tol)
+        obj.CriticalDistances = critical_lines(critical)
+        obj.FirstCritical = [c["first"] if c["first"] is not None else -1.0 for c in critical]
+        report = ["d = %.9g, side %s, join %s: %d curves (%d closed), %d corners"
+                  % (d, obj.Side, obj.Join, len(result.chains), sum(c.closed for c in result.chains),
+                     len(result.corners()))] + result.messages
+        obj.Report = report
+        self._write(obj, placement, result.polylines(), tol, "Offset d=%.6g" % d)
+        FreeCAD.Console.PrintMessage("CAGD Offset %s:\n  %s\n" % (obj.Label, "\n  ".join(report)))
+
+
+def _remove_all(doc, obj):
+    if "SketchName" in obj.PropertiesList and obj.SketchName and doc.getObject(obj.SketchName):
+        doc.removeObject(obj.SketchName)
+    doc.removeObject(obj.Name)
+
+
+def _finish(doc, obj, what):
+    """Recompute; on any failure remove what was made and raise ``InputError``."""
+    try:
+        doc.recompute()
+        if not obj.isValid():
+            raise InputError("%s failed: %s" % (what, " ".join(obj.getStatusString().split())))
+    except Exception:
+        _remove_all(doc, obj)
+        raise
+    return obj
+
+
+def make_offset(source, distance, side="both", join="sharp", tol=None, doc=None):
+    """Create a "CAGD Offset" of ``source`` (a sketch or an object with planar curves).
+
+    ``distance`` > 0; ``side`` "left", "right" or "both" (for closed curves left is
+    the inside); ``join`` "sharp" or "round" at corners of the input; ``tol`` None =
+    1e-7 of the source size. Bad input raises ``InputError`` and leaves the document
+    unchanged. Returns the feature (its sketch: ``doc.getObject(feature.SketchName)``)."""
+    d, tol = _check_options(distance, side, join, tol)
+    object_source(source, tol)  # validates: planar, not empty
+    doc = doc or source.Document
+    obj = doc.addObject("Part::FeaturePython", "CAGDOffset")
+    try:
+        OffsetFeature(obj)
+        obj.Label = "CAGD Offset"
+        obj.Source = source
+        obj.Distance = d
+        obj.Side = side
+        obj.Join = join
+        obj.Tolerance = tol or 0.0
+    except Exception:
+        _remove_all(doc, obj)
+        raise
+    return _finish(doc, obj, "offset")
