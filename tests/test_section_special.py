@@ -1,0 +1,156 @@
+"""Sections where marching methods fail or the geometry is special, with closed-form truths.
+
+* bump z = 4 s(1-s) t(1-t) (biquadratic Bezier, x = 10 s, y = 10 t): the plane z = 1/4
+  touches it at (5, 5, 1/4) only; Shape.slice returns nothing there;
+* saddle z = (s-1/2)^2 - (t-1/2)^2: z = 0 is two lines crossing at (5, 5, 0);
+* planes containing a face edge (the bump's whole boundary lies in z = 0) or an
+  interior patch boundary (x linear in u, knots at 1/3, 2/3: the plane x = 10/3);
+* a plane missing the shape; trimmed faces (a hole, and the same face through a
+  STEP file): nothing outside the face.
+"""
+import numpy as np
+import pytest
+
+import FreeCAD
+import Part
+
+from freecad_cagd.app.section_compute import compute_sections
+from freecad_cagd.core.errors import InputError
+from section_cases import bspline_face
+
+
+def bump_face():
+    return bspline_face([[(5.0 * i, 5.0 * j, 1.0 if i == j == 1 else 0.0) for j in range(3)] for i in range(3)],
+                        None, 2, 2, [0.0, 1.0], [0.0, 1.0])
+
+
+def saddle_face():
+    a = [0.25, -0.25, 0.25]
+    return bspline_face([[(5.0 * i, 5.0 * j, a[i] - a[j]) for j in range(3)] for i in range(3)],
+                        None, 2, 2, [0.0, 1.0], [0.0, 1.0])
+
+
+def test_tangent_plane_at_the_maximum_gives_one_isolated_point():
+    face = bump_face()
+    sec = compute_sections(face, (0, 0, 1), [0.25])[0]
+    assert [c.kind for c in sec.components] == ["point"]
+    assert np.allclose(sec.components[0].points[0], (5.0, 5.0, 0.25), atol=1e-12)
+    assert sec.singular_points == []
+    assert face.slice(FreeCAD.Vector(0, 0, 1), 0.25) == []  # what marching gives
+    below = compute_sections(face, (0, 0, 1), [0.25 - 1e-4])[0]  # a small loop just below
+    assert [c.kind for c in below.components] == ["closed"]
+    radius = np.linalg.norm(below.components[0].points[:, :2] - (5, 5), axis=1)
+    # 4 s(1-s) t(1-t) = 1/4 - e  ~  (1/4) - (s-1/2)^2 - (t-1/2)^2 near the top: radius 10 sqrt(e)
+    assert np.allclose(radius, 10 * np.sqrt(1e-4), rtol=2e-2)
+
+
+def test_plane_through_a_saddle_gives_four_branches_at_one_singular_point():
+    sec = compute_sections(saddle_face(), (0, 0, 1), [0.0])[0]
+    assert len(sec.singular_points) == 1
+    assert np.allclose(sec.singular_points[0], (5.0, 5.0, 0.0), atol=1e-9)
+    assert [c.kind for c in sec.components] == ["open"] * 4
+    ends = []
+    for c in sec.components:
+        a, b = c.points[0], c.points[-1]
+        centre, corner = (a, b) if np.linalg.norm(a[:2] - 5) < 1e-9 else (b, a)
+        assert np.allclose(centre, (5, 5, 0), atol=1e-9)
+        ends.append(tuple(np.round(corner[:2], 9)))
+        # the branches are the diagonals |x - 5| = |y - 5|
+        assert np.allclose(np.abs(c.points[:, 0] - 5), np.abs(c.points[:, 1] - 5), atol=1e-6)
+    assert sorted(ends) == [(0, 0), (0, 10), (10, 0), (10, 10)]
+
+
+def test_plane_containing_the_face_boundary():
+    sec = compute_sections(bump_face(), (0, 0, 1), [0.0])[0]
+    assert [c.kind for c in sec.components] == ["closed"]
+    pts = sec.components[0].points
+    on_edge = np.minimum(np.minimum(np.abs(pts[:, 0]), np.abs(pts[:, 0] - 10)),
+                         np.minimum(np.abs(pts[:, 1]), np.abs(pts[:, 1] - 10)))
+    assert np.max(on_edge) < 1e-12 and np.max(np.abs(pts[:, 2])) < 1e-12
+    assert sec.components[0].length == pytest.approx(40.0, rel=1e-9)
+
+
+def test_plane_containing_an_interior_patch_boundary_gives_it_once():
+    poles = [[(10.0 * i / 3, 5.0 * j, float(np.sin(i + j))) for j in range(3)] for i in range(4)]
+    face = bspline_face(poles, None, 1, 2, [0.0, 1 / 3, 2 / 3, 1.0], [0.0, 1.0])
+    sec = compute_sections(face, (1, 0, 0), [10.0 / 3])[0]
+    assert [c.kind for c in sec.components] == ["open"]
+    pts = sec.components[0].points
+    assert np.max(np.abs(pts[:, 0] - 10 / 3)) < 1e-12
+    assert sorted([pts[0][1], pts[-1][1]]) == pytest.approx([0.0, 10.0])
+    assert np.all(np.diff(pts[:, 1]) > 0) or np.all(np.diff(pts[:, 1]) < 0)  # no doubling back
+    assert len(face.slice(FreeCAD.Vector(1, 0, 0), 10.0 / 3)) == 1
+
+
+def test_plane_missing_the_shape_is_a_message_not_an_error():
+    sec = compute_sections(bump_face(), (0, 0, 1), [3.0])[0]
+    assert sec.components == [] and sec.singular_points == []
+    assert sec.messages == ["plane misses the shape"]
+    assert sec.to_dict()["counts"]["curves"] == 0
+
+
+def _holed_face():
+    poles = [[(2.5 * i, 2.5 * j, 0.5 * np.sin(i) * np.cos(j)) for j in range(5)] for i in range(5)]
+    face = bspline_face(poles, None, 3, 3, [0.0, 0.5, 1.0], [0.0, 0.5, 1.0])
+    return face.cut(Part.makeCylinder(2.0, 20.0, FreeCAD.Vector(5, 5, -10))).Faces[0]
+
+
+def _assert_outside_hole_and_on_face(face, sections, tol):
+    for sec in sections:
+        for c in sec.components:
+            r = np.hypot(c.points[:, 0] - 5, c.points[:, 1] - 5)
+            assert r.min() >= 2.0 - tol
+            for p in c.points[::25].tolist() + [c.points[0].tolist(), c.points[-1].tolist()]:
+                assert Part.Vertex(FreeCAD.Vector(*p)).distToShape(face)[0] <= tol
+
+
+def test_trimmed_face_with_a_hole_and_through_step(tmp_path):
+    from freecad_cagd.app.section_compute import default_tolerance
+    from freecad_cagd.app.sources import load_shape
+    face = _holed_face()
+    assert len(face.Wires) == 2
+    tol = default_tolerance([face])
+    secs = compute_sections(face, (0, 1, 0), [5.0, 4.0, 2.0])
+    assert [len(s.components) for s in secs] == [2, 2, 1]
+    assert [len(face.slice(FreeCAD.Vector(0, 1, 0), d)) for d in (5.0, 4.0, 2.0)] == [2, 2, 1]
+    ends = sorted(p[0] for c in secs[0].components for p in (c.points[0], c.points[-1]))
+    assert ends == pytest.approx([0.0, 3.0, 7.0, 10.0], abs=1e-9)
+    _assert_outside_hole_and_on_face(face, secs, tol)
+    path = str(tmp_path / "holed.step")
+    face.exportStep(path)
+    shape = load_shape(path)
+    secs2 = compute_sections(shape, (0, 1, 0), [5.0, 4.0])
+    assert [len(s.components) for s in secs2] == [2, 2]
+    _assert_outside_hole_and_on_face(shape.Faces[0], secs2, tol)
+
+
+@pytest.mark.parametrize("kwargs,text", [
+    ({"normal": (0, 0, 0)}, "zero vector"),
+    ({"offsets": [float("nan")]}, "finite"),
+    ({"offsets": [float("inf")]}, "finite"),
+    ({"offsets": []}, "no plane offsets"),
+    ({"tol": 0.0}, "> 0"),
+    ({"tol": -1.0}, "> 0"),
+    ({"method": "magic"}, "unknown section method"),
+])
+def test_bad_input_is_a_clear_input_error(kwargs, text):
+    args = {"normal": (0, 0, 1), "offsets": [0.1]}
+    args.update(kwargs)
+    with pytest.raises(InputError, match=text):
+        compute_sections(bump_face(), **args)
+
+
+def test_no_faces_is_an_input_error():
+    with pytest.raises(InputError, match="no faces"):
+        compute_sections(Part.makeLine(FreeCAD.Vector(), FreeCAD.Vector(1, 0, 0)), (0, 0, 1), [0.0])
+
+
+def test_progress_is_reported_and_cancel_stops():
+    from freecad_cagd.app.section_compute import SectionCancelled
+    seen = []
+    compute_sections(bump_face(), (0, 0, 1), np.linspace(0.01, 0.2, 25),
+                     progress=lambda done, total: seen.append((done, total)))
+    assert seen[-1] == (25, 25) and len(seen) == 25
+    with pytest.raises(SectionCancelled):
+        compute_sections(bump_face(), (0, 0, 1), np.linspace(0.01, 0.2, 25),
+                         progress=lambda done, total: done < 10)
