@@ -66,20 +66,25 @@ class TraceError(RuntimeError):
 
 
 def _project(fp, q, tol):
-    """Newton projection of q onto f = 0 along the gradient; (point, unit tangent there
-    or None when not converged)."""
+    """Newton projection of q onto f = 0 along the gradient; (point, unit tangent there,
+    or None when not converged). Converged: a step below tol/1000, or (near singular
+    points, where rounding noise in f is amplified by 1/|grad f|) steps that stopped
+    shrinking while already below tol/20."""
     x, y = q
     vg = fp.value_grad
-    for _ in range(12):
+    previous = math.inf
+    for it in range(12):
         f, fx, fy = vg(x, y)
         g2 = fx * fx + fy * fy
         if g2 == 0.0:
             return (x, y), None
         dx, dy = f * fx / g2, f * fy / g2
         x, y = x - dx, y - dy
-        if dx * dx + dy * dy <= (1e-3 * tol) ** 2:
-            n = math.sqrt(g2)  # gradient at the previous iterate, a step of < tol/1000 away
+        step = math.sqrt(dx * dx + dy * dy)
+        if step <= 1e-3 * tol or (it >= 2 and step >= 0.5 * previous and step <= 0.05 * tol):
+            n = math.sqrt(g2)  # gradient at the previous iterate, a tiny step away
             return (x, y), (fy / n, -fx / n)
+        previous = step
     return (x, y), None
 
 
