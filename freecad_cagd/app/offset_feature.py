@@ -65,7 +65,10 @@ def pieces_of_edges(edges, placement, tol):
     for k, edge in enumerate(edges):
         if edge.Length <= 0:
             continue
-        pieces.extend(_pieces_of_curve(curve_from_part(edge), placement, tol, k))
+        # the shape-level NURBS conversion: Part.Circle.toNurbs() of FreeCAD 0.20.2
+        # puts every circle in the XY plane, edge.toNurbs() keeps it where it is
+        nurbs = edge.toNurbs().Edges[0]
+        pieces.extend(_pieces_of_curve(curve_from_part(nurbs), placement, tol, k))
     return pieces
 
 
@@ -219,7 +222,7 @@ class _OwnsSketch:
     def _write(self, obj, placement, polylines, tol, label):
         sk = self.sketch(obj)
         _place_sketch(sk, placement)
-        written = sketch_writer.fill_sketch(sk, polylines, tol=tol)
+        written = sketch_writer.fill_sketch(sk, polylines, tol=0.5 * tol)  # + sampling tol/4 < tol
         sk.Label = label
         obj.Shape = _shape_of(sk, written["curves"], placement)
         sk.recompute()

@@ -161,6 +161,11 @@ def collision_distance(chains, side, tol):
     size = float(np.ptp(P, axis=0).max()) or 1.0
     best, pair = math.inf, None
     I, J = np.nonzero(cells)
+    # facing each other on this side (sampled normals N = (-T_y, T_x)) before any Newton
+    Dij = P[J] - P[I]
+    face_i = side * (Dij[:, 1] * T[I, 0] - Dij[:, 0] * T[I, 1]) > 0
+    face_j = side * (Dij[:, 0] * T[J, 1] - Dij[:, 1] * T[J, 0]) > 0
+    I, J = I[face_i & face_j], J[face_i & face_j]
     approx = np.hypot(*(P[J] - P[I]).T)
     spacing = float(np.hypot(*np.diff(P, axis=0).T).max()) if len(P) > 1 else 0.0
     # narrowest first; stop when no cell can beat the best (and after MAX_NEWTON cells:
@@ -173,11 +178,11 @@ def collision_distance(chains, side, tol):
         sol = None
         if ids[i] == ids[i + 1] and ids[j] == ids[j + 1]:
             sol = _newton_double_normal(pa, 0.5 * (ts[i] + ts[i + 1]), pb, 0.5 * (ts[j] + ts[j + 1]))
-        if sol is None and ids[i] == ids[i + 1] and ids[j] == ids[j + 1]:
-            continue
-        if sol is None:  # between pieces (e.g. polylines): the best sample pair of the cell
-            a, b = min(((a, b) for a in (i, i + 1) for b in (j, j + 1)),
+        if sol is None:  # across pieces (polylines) or a family (parallel lines): the best
+            a, b = min(((a, b) for a in (i, i + 1) for b in (j, j + 1)),   # sample pair
                        key=lambda ab: abs(g1[ab]) + abs(g2[ab]))
+            if max(abs(g1[a, b]), abs(g2[a, b])) > 2 * spacing:
+                continue
             Pa, Pb, Ta, Tb = P[a], P[b], T[a], T[b]
         else:
             Pa, Ta, _ = pa.derivs(sol[0])

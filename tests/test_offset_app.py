@@ -1,0 +1,147 @@
+"""The "CAGD Offset" feature in a real FreeCAD document, checked with OpenCASCADE distances.
+
+* the notes' die surface, plane x = -100: FreeCAD's ``Wire.makeOffset2D`` fails on
+  the open section wire; ours succeeds and every output point is at distance d
+  (OpenCASCADE ``distToShape``), no source point closer than d - tol;
+* closed sections (sphere), several components (torus) that merge once 2d exceeds
+  their gap, a component too small for d (its inside vanishes, with a message);
+* recompute on source/distance changes, save and reload, bad input leaves the
+  document unchanged.
+"""
+import math
+
+import pytest
+
+import FreeCAD
+import Part
+
+from freecad_cagd.app.offset_feature import make_offset
+from freecad_cagd.app.samples import sample_face
+from freecad_cagd.core.errors import InputError
+
+
+def _feature(doc, shape, name="Src"):
+    obj = doc.addObject("Part::Feature", name)
+    obj.Shape = shape
+    doc.recompute()
+    return obj
+
+
+def _output_points(obj, per_edge=60):
+    pts = []
+    for e in obj.Shape.Edges:
+        pts.extend(e.discretize(per_edge))
+    return pts
+
+
+def _distances(points, shape):
+    return [shape.distToShape(Part.Vertex(p))[0] for p in points]
+
+
+def assert_at_distance(offset, source_shape, d, tol):
+    out = _distances(_output_points(offset), source_shape)
+    assert max(abs(v - d) for v in out) <= tol, max(abs(v - d) for v in out)
+    src_pts = [p for e in source_shape.Edges for p in e.discretize(200)]
+    back = _distances(src_pts, offset.Shape)
+    assert min(back) >= d - tol, min(back)
+
+
+def die_section_wire():
+    wires = sample_face("die").slice(FreeCAD.Vector(1, 0, 0), -100.0)
+    assert len(wires) == 1 and not wires[0].isClosed()
+    return wires[0]
+
+
+def test_makeoffset2d_fails_on_the_die_section_and_ours_succeeds(doc):
+    wire = die_section_wire()
+    for d in (1.0, 5.0, 20.0):
+        for join in (0, 2):  # arc, intersection
+            with pytest.raises(Exception) as err:
+                wire.makeOffset2D(d, join, False, True)
+            assert "null" in str(err.value)
+    src = _feature(doc, wire)
+    tol = 1e-4
+    off = make_offset(src, 5.0, side="both", join="round", tol=tol)
+    assert off.isValid() and off.Shape.Edges
+    sketch = doc.getObject(off.SketchName)
+    assert len(sketch.Geometry) >= 1
+    assert len(off.FirstCritical) == 2
+    assert_at_distance(off, wire, 5.0, tol)
+    one_side = make_offset(src, 5.0, side="left", join="round", tol=tol)
+    assert_at_distance(one_side, wire, 5.0, tol)
+
+
+def test_closed_sphere_section_and_vanishing_inside(doc):
+    sphere = Part.makeSphere(10.0)
+    wires = sphere.slice(FreeCAD.Vector(0, 0, 1), 3.0)
+    src = _feature(doc, Part.Compound(wires))
+    r = math.sqrt(91.0)
+    off = make_offset(src, 2.0, side="both", join="round", tol=1e-6)
+    sketch = doc.getObject(off.SketchName)
+    radii = sorted(g.Radius for g in sketch.Geometry if hasattr(g, "Radius"))
+    assert len(radii) == 2 and abs(radii[0] - (r - 2)) < 1e-6 and abs(radii[1] - (r + 2)) < 1e-6
+    assert abs(sketch.Placement.Base.z - 3.0) < 1e-9 or abs(sketch.Placement.Base.z + 3.0) < 1e-9
+    assert "left: cusps from d = %.9g" % r in off.CriticalDistances[0]
+    off.Distance = 12.0
+    doc.recompute()
+    assert off.isValid()
+    assert any("vanishes" in line for line in off.Report)
+    radii = [g.Radius for g in sketch.Geometry if hasattr(g, "Radius")]
+    assert len(radii) == 1 and abs(radii[0] - (r + 12)) < 1e-6
+
+
+def test_several_components_merge_when_2d_exceeds_their_gap(doc):
+    torus = Part.makeTorus(10.0, 2.0)
+    wires = torus.slice(FreeCAD.Vector(0, 1, 0), 0.0)
+    assert len(wires) == 2
+    src = _feature(doc, Part.Compound(wires))
+    small = make_offset(src, 1.0, side="right", join="round", tol=1e-6)  # outside each circle
+    assert "2 curves (2 closed), 0 corners" in small.Report[0]
+    big = make_offset(src, 9.0, side="right", join="round", tol=1e-6)  # gap 16 < 2 * 9
+    assert "1 curves (1 closed), 2 corners" in big.Report[0]
+    assert_at_distance(big, Part.Compound(wires), 9.0, 1e-5)
+    assert "collisions from d = 8" in big.CriticalDistances[-1]
+
+
+def test_recompute_on_source_change_and_save_reload(tmp_path):
+    doc = FreeCAD.newDocument("OffsetSave")
+    try:
+        src = _feature(doc, Part.Wire(Part.makeCircle(5.0)))
+        off = make_offset(src, 1.0, side="right", tol=1e-6)
+        sketch = doc.getObject(off.SketchName)
+        assert abs(sketch.Geometry[0].Radius - 6.0) < 1e-9
+        src.Shape = Part.Wire(Part.makeCircle(7.0))
+        doc.recompute()
+        assert abs(sketch.Geometry[0].Radius - 8.0) < 1e-9
+        path = str(tmp_path / "offset.FCStd")
+        doc.saveAs(path)
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+    again = FreeCAD.openDocument(path)
+    try:
+        feat = again.getObject("CAGDOffset")
+        assert feat.Proxy is not None
+        feat.Distance = 2.0
+        again.recompute()
+        assert feat.isValid()
+        assert abs(again.getObject(feat.SketchName).Geometry[0].Radius - 9.0) < 1e-9
+    finally:
+        FreeCAD.closeDocument(again.Name)
+
+
+def test_bad_input_leaves_the_document_unchanged(doc):
+    src = _feature(doc, Part.Wire(Part.makeCircle(5.0)))
+    helix = _feature(doc, Part.makeHelix(2.0, 6.0, 3.0), "Helix")
+    empty = doc.addObject("Sketcher::SketchObject", "Empty")
+    doc.recompute()
+    before = [o.Name for o in doc.Objects]
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(InputError):
+            make_offset(src, bad)
+    with pytest.raises(InputError, match="not planar"):
+        make_offset(helix, 1.0)
+    with pytest.raises(InputError, match="empty"):
+        make_offset(empty, 1.0)
+    with pytest.raises(InputError):
+        make_offset(src, 1.0, side="up")
+    assert [o.Name for o in doc.Objects] == before
