@@ -126,6 +126,37 @@ def test_gui_command_on_a_die_face_with_undo():
         result["objects"] = [o.Name for o in doc.Objects]
         doc.undo()
         result["after_undo"] = [o.Name for o in doc.Objects]
+        # Cancel in the real progress dialog: transaction aborted, nothing added
+        from freecad_cagd.app import implicit_database as adb
+        installed = adb.PROGRESS_FACTORY
+        result["factory_installed"] = installed is ic.qt_progress
+
+        def cancelling(title, total):
+            step, stop = ic.qt_progress(title, total)
+            dialogs = FreeCADGui.getMainWindow().findChildren(QtGui.QProgressDialog)
+            dialogs[-1].cancel()
+            return step, stop
+
+        adb.PROGRESS_FACTORY = cancelling
+        from PySide import QtCore
+        closed = []
+
+        def dismiss():  # the user acknowledging the "cancelled" message box
+            boxes = [w for w in QtGui.QApplication.topLevelWidgets()
+                     if isinstance(w, QtGui.QMessageBox) and w.isVisible()]
+            closed.extend(b.text() for b in boxes)
+            for b in boxes:
+                b.accept()
+            if not boxes:
+                QtCore.QTimer.singleShot(200, dismiss)
+
+        QtCore.QTimer.singleShot(200, dismiss)
+        try:
+            result["cancelled"] = ic.implicitize(links)
+        finally:
+            adb.PROGRESS_FACTORY = installed
+        result["after_cancel"] = [o.Name for o in doc.Objects]
+        result["message"] = closed
     ''')
     assert "error" not in result, result.get("error")
     assert result["links"] == [["Sample_die", ["Face1"]]]
@@ -134,3 +165,6 @@ def test_gui_command_on_a_die_face_with_undo():
     assert result["header"][:3] == ["Patch", "Type", "Implicit degree"]
     assert "ImplicitDatabase" in result["objects"]
     assert result["after_undo"] == ["Sample_die"]
+    assert result["factory_installed"] is True
+    assert result["cancelled"] is None and result["after_cancel"] == ["Sample_die"]
+    assert any("cancelled" in m for m in result["message"])

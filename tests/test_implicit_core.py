@@ -150,3 +150,42 @@ def test_degenerate_patch():
     net = np.concatenate([np.ones((2, 2, 3)), np.ones((2, 2, 1))], axis=2)
     with pytest.raises(InputError):
         implicitize_patch(BezierPatch(net))
+
+
+def test_generic_revolution_and_its_section_with_two_isolated_points():
+    from freecad_cagd.core.implicitize import implicitize_revolution
+    from freecad_cagd.core.topology import analyze
+    ctx, nums, den = parse_rational(["(2*t-1)/(1+t**2)", "0", "(1-t+t**2)/(2+t+t**2)"], ["t"])
+    res = implicitize_revolution(nums, den)
+    assert res.degree == 8 and res.residual_max < 1e-12
+    # independent: points of the rotated profile at rational t and angle (3/5, 4/5)
+    H = to_dict(res.equation)
+    for t in (Fraction(-3, 2), Fraction(1, 3), Fraction(5)):
+        r, z = (2 * t - 1) / (1 + t * t), (1 - t + t * t) / (2 + t + t * t)
+        p = (r * Fraction(3, 5), r * Fraction(4, 5), z)
+        assert sum(c * p[0] ** a * p[1] ** b * p[2] ** e for (a, b, e), c in H.items()) == 0
+    # the notes' section by y = 1: two isolated points
+    c2 = context(("x", "z"))
+    x, z = c2.gens()
+    G = to_dict(res.equation.compose(x, c2.constant(1), z))
+    topo = analyze(G)
+    assert len(topo.isolated_points) == 2
+
+
+def test_point_side_of_a_patch():
+    from freecad_cagd.core.implicit_queries import point_side
+    rng = np.random.default_rng(11)
+    net = np.concatenate([rng.integers(-5, 6, (2, 2, 3)).astype(float), np.ones((2, 2, 1))], axis=2)
+    patch = BezierPatch(net)
+    res = implicitize_patch(patch)
+    q = patch.evaluate(0.4, 0.6)
+    h = 1e-5
+    ds = patch.evaluate(0.4 + h, 0.6) - patch.evaluate(0.4 - h, 0.6)
+    dt = patch.evaluate(0.4, 0.6 + h) - patch.evaluate(0.4, 0.6 - h)
+    n = np.cross(ds, dt)
+    n /= np.linalg.norm(n)
+    front = point_side(res.equation, q + 0.05 * n, patch=patch, inversion=res.inversion)
+    back = point_side(res.equation, q - 0.05 * n, patch=patch, inversion=res.inversion)
+    on = point_side(res.equation, q, patch=patch, inversion=res.inversion)
+    assert front["side"] == "front" and back["side"] == "back" and on["side"] == "on"
+    assert front["sign"] == -back["sign"]

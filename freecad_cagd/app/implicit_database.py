@@ -44,7 +44,15 @@ def _faces_of_source(obj):
     return faces
 
 
+# The GUI installs a factory ``(title, total) -> (step, stop)`` showing a Qt progress dialog
+# with Cancel (``step(done, total)`` returns False on cancel); headless runs use FreeCAD's
+# ``Base.ProgressIndicator`` when it exists.
+PROGRESS_FACTORY = None
+
+
 def _progress(total):
+    if PROGRESS_FACTORY is not None and total >= 2:
+        return PROGRESS_FACTORY("CAGD implicit database", total)
     base = getattr(FreeCAD, "Base", None)
     if base is None or not hasattr(base, "ProgressIndicator") or total < 2:
         return None, lambda: None

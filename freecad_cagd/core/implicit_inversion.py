@@ -11,8 +11,10 @@
   Dixon matrix ``D(x, y, z)`` is singular and its left/right kernels are the
   monomials ``s^i t^j`` / ``a^k b^l`` at the parameters (``implicit_dixon``),
   read from the last singular vectors, then polished by Gauss-Newton on
-  ``|P(s, t) - p|^2`` (projected Newton). Stated accuracy: the maximum
-  parameter error measured on a grid of the patch.
+  ``|P(s, t) - p|^2`` (projected Newton). Points the kernel does not
+  resolve (polish not reproducing the point) are redone from the nearest of a
+  9 x 9 grid of patch points. Stated accuracy: the maximum parameter error
+  measured on a grid of the patch.
 """
 import numpy as np
 
@@ -98,6 +100,22 @@ def _grid_seed(patch, points, samples=9):
     return np.c_[S.ravel()[nearest], T.ravel()[nearest]]
 
 
+def _checked(patch, points, params, seeds):
+    """Where ``params`` do not reproduce the point (a kernel of dimension > 1, a diverged polish),
+    Gauss-Newton again from the grid ``seeds``; the closer of the two answers is kept."""
+    size = float(np.ptp(patch.poles.reshape(-1, 3), axis=0).max()) or 1.0
+    err = np.linalg.norm(patch.evaluate(params[:, 0], params[:, 1]) - points, axis=1)
+    err[~np.isfinite(err)] = np.inf
+    bad = err > 1e-9 * size
+    if np.any(bad):
+        again = polish(patch, points[bad], seeds[bad], iterations=20)
+        err2 = np.linalg.norm(patch.evaluate(again[:, 0], again[:, 1]) - points[bad], axis=1)
+        better = np.where(err2 < err[bad])[0]
+        idx = np.where(bad)[0][better]
+        params[idx] = again[better]
+    return params
+
+
 def dixon_kernel_inversion(patch, float_mats, rows, cols):
     """Inversion from the kernels of the Dixon matrix at the point, polished by Gauss-Newton."""
     D0, Dx, Dy, Dz = float_mats
@@ -121,7 +139,7 @@ def dixon_kernel_inversion(patch, float_mats, rows, cols):
                 seeds[k] = fallback[k]
         bad = ~np.all(np.isfinite(seeds), axis=1) | (np.abs(seeds - 0.5) > 2.0).any(axis=1)
         seeds[bad] = fallback[bad]
-        return polish(patch, points, seeds)
+        return _checked(patch, points, polish(patch, points, seeds), fallback)
 
     return Inversion("Dixon-matrix kernel (s = v[a]/v[1], t = u[t]/u[1]) + Gauss-Newton polish", invert)
 

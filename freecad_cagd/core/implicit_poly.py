@@ -103,11 +103,11 @@ def poly_str(poly, max_digits=30):
 def compile_eval(poly):
     """A vectorised float evaluator ``f(points (k, n)) -> (values, term magnitudes)``."""
     exps = np.array([[int(e) for e in m] for m in poly.monoms()], dtype=np.int64)
-    coeffs = np.array([float(c) for c in poly.coeffs()])
+    exact = poly.coeffs()
+    top = max((abs(c) for c in exact), default=flint.fmpq(1))  # scaled exactly: no float overflow
+    coeffs = np.array([float(c / top) for c in exact])
     if exps.size == 0:
         exps = np.zeros((0, poly.context().nvars()), dtype=np.int64)
-    scale = max(float(np.max(np.abs(coeffs))), 1e-300) if coeffs.size else 1.0
-    coeffs = coeffs / scale
 
     def evaluate(points):
         pts = np.atleast_2d(np.asarray(points, dtype=float))

@@ -253,3 +253,38 @@ def implicitize_patch(patch, method="auto", samples=7):
     result.inversion.measure(patch)
     result.seconds = time.perf_counter() - start
     return result
+
+
+def implicitize_revolution(numerators, denominator):
+    """Surface of revolution about the z axis of the profile ``(C1, C2, C3) = (p1, p2, p3) / q`` in ``t``.
+
+    The notes' generic ``ImplicitSuperfRevolZ``: a point is on the surface iff
+    ``x^2 + y^2 = C1^2 + C2^2`` and ``z = C3`` for some ``t``, so with ``w = x^2 + y^2``
+
+        H = sqfree( res_t(q^2 w - (p1^2 + p2^2), q z - p3) ),   w -> x^2 + y^2.
+
+    ``numerators``: three flint polys in ``(t,)`` (``p2`` may be zero).
+    """
+    start = time.perf_counter()
+    p1, p2, p3 = numerators
+    ctx = ip.context(("t", "w", "z"))
+    t, w, z = ctx.gens()
+    lift = lambda p: p.compose(t) if not p.is_constant() else ctx.constant(1) * (
+        p.leading_coefficient() if not p.is_zero() else 0)
+    q = lift(denominator)
+    res = (q * q * w - (lift(p1) ** 2 + lift(p2) ** 2)).resultant(q * z - lift(p3), "t")
+    if res.is_zero():
+        raise InputError("degenerate profile: the resultant vanishes identically")
+    radical, mults = ip.radical(res)
+    out = ip.context(("x", "y", "z"))
+    x, y, zz = out.gens()
+    H = ip.primitive(radical.compose(out.constant(0), x * x + y * y, zz))
+    _check_nonzero(H)
+    result = Implicitization(H, ("x", "y", "z"), "surface of revolution: res_t(q^2 (x^2+y^2) - p1^2 - p2^2, "
+                             "q z - p3)", index=max(mults))
+    pts = _sample_points(numerators, denominator, 1)
+    angles = np.linspace(0.1, 6.0, len(pts))
+    radius = np.hypot(pts[:, 0], pts[:, 1])
+    result.measure(np.c_[radius * np.cos(angles), radius * np.sin(angles), pts[:, 2]])
+    result.seconds = time.perf_counter() - start
+    return result

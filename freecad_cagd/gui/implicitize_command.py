@@ -1,8 +1,9 @@
 """``CAGD_Implicitize``: implicit database of the selected faces, and its report table.
 
 The command records one ``make_implicit_database`` call (``doCommand``, one undo
-transaction); progress comes from the app's ``Base.ProgressIndicator``. The
-report (patch, type, implicit degree, method, time, error) is shown in a
+transaction); while it runs, a Qt progress dialog with Cancel (installed as the
+app module's ``PROGRESS_FACTORY``) shows the patches done; Cancel aborts the
+transaction and leaves nothing in the document. The report (patch, type, implicit degree, method, time, error) is shown in a
 non-modal table.
 """
 import json
@@ -74,6 +75,21 @@ def show_report(obj):
     return dialog
 
 
+def qt_progress(title, total):
+    """``(step, stop)`` around a ``QProgressDialog`` with Cancel (for ``PROGRESS_FACTORY``)."""
+    from PySide import QtCore, QtGui
+    dialog = QtGui.QProgressDialog(title, "Cancel", 0, int(total), FreeCADGui.getMainWindow())
+    dialog.setWindowModality(QtCore.Qt.WindowModal)
+    dialog.setMinimumDuration(300)
+
+    def step(done, _total):
+        dialog.setValue(int(done))
+        QtGui.QApplication.processEvents()
+        return not dialog.wasCanceled()
+
+    return step, dialog.close
+
+
 class ImplicitizeCommand:
     def GetResources(self):
         return {"Pixmap": icon("CAGD_Implicitize"), "MenuText": "Implicitize",
@@ -93,4 +109,10 @@ class ImplicitizeCommand:
             show_report(obj)
 
 
+def _install_progress():
+    from freecad_cagd.app import implicit_database
+    implicit_database.PROGRESS_FACTORY = qt_progress
+
+
+_install_progress()
 FreeCADGui.addCommand("CAGD_Implicitize", ImplicitizeCommand())
