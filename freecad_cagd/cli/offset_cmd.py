@@ -1,0 +1,152 @@
+"""``offset SOURCE --normal NX NY NZ --offset D --distance R [--side both|left|right]
+[--join sharp|round] [--surface] [--tol T] [--out FILE.FCStd]``.
+
+Sections SOURCE by the plane ``n . x = D`` (``app.section_compute.compute_sections``)
+and offsets all its curve components together at distance R (trimmed: the
+boundary of the points at distance >= R on the chosen side; closed components are
+oriented counter-clockwise seen along n, so *left* is their inside). JSON as for
+``section`` — ``planes[0].components`` are the offset curves — plus ``distance``,
+``side``, ``join``, ``critical_distances`` (per side: ``cusp``, ``collision``,
+``first``, with their points in 3D) and ``section`` (the section itself).
+
+``--surface`` gives instead the section by the same plane of the offset *surface*
+at distance R of the faces (the path of the centre of a ball tool of radius R,
+``core.offset_surface``), which is not the 2D offset of the section.
+``--out`` writes a FreeCAD document with the source, the "CAGD Section" and the
+"CAGD Offset" (or "CAGD Offset-surface section") features.
+"""
+import time
+
+from freecad_cagd.core.errors import InputError
+
+from .common import finite, positive, unit_normal
+from .section_cmd import _writable
+
+HELP = "trimmed d-offsets of a plane section (or the section of the offset surface)"
+
+
+def add_arguments(parser):
+    parser.add_argument("source", help="model file (.step .stp .iges .igs .brep .FCStd) or sample:NAME")
+    parser.add_argument("--normal", nargs=3, required=True, metavar=("NX", "NY", "NZ"), help="plane normal")
+    parser.add_argument("--offset", required=True, metavar="D", help="plane offset (n.x = D)")
+    parser.add_argument("--distance", required=True, metavar="R", help="offset distance R > 0")
+    parser.add_argument("--side", choices=("both", "left", "right"), default="both",
+                        help="side of the curves (closed curves: left = inside)")
+    parser.add_argument("--join", choices=("sharp", "round"), default="sharp", help="joins at corners")
+    parser.add_argument("--surface", action="store_true",
+                        help="section of the offset surface (ball-tool centre path) instead")
+    parser.add_argument("--tol", help="tolerance (default 1e-7 of the model size)")
+    parser.add_argument("--out", metavar="FILE.FCStd", help="write a FreeCAD document with the features")
+
+
+def _point3(placement, p):
+    from freecad_cagd.app.sketch_writer import from_sketch_coords
+    return [float(v) for v in from_sketch_coords(placement, [p])[0]]
+
+
+def _critical_3d(placement, critical):
+    out = []
+    for c in critical:
+        c = dict(c)
+        if c["cusp_at"] is not None:
+            c["cusp_at"] = _point3(placement, c["cusp_at"])
+        if c["collision_between"] is not None:
+            c["collision_between"] = [_point3(placement, p) for p in c["collision_between"]]
+        c["concave_corners"] = [_point3(placement, p) for p in c["concave_corners"]]
+        out.append(c)
+    return out
+
+
+def _curve_offsets(section, d, side, join, tol):
+    from freecad_cagd.app.offset_feature import offset_pieces, section_pieces
+    from freecad_cagd.app.sketch_writer import from_sketch_coords
+    placement, pieces = section_pieces(section, tol)
+    if not pieces:
+        raise InputError("the plane n.x = %g meets the source in no curve: nothing to offset" % section.offset)
+    result, critical = offset_pieces(pieces, d, side, join, tol)
+    comps = [{"kind": "closed" if ch.closed else "open",
+              "points": from_sketch_coords(placement, ch.points()).tolist(),
+              "length": ch.length(),
+              "corners": [_point3(placement, c) for c in ch.corners]} for ch in result.chains]
+    return comps, result.messages, _critical_3d(placement, critical)
+
+
+def _surface_offsets(shape, normal, offset, d, tol):
+    from freecad_cagd.app.offset_feature import offset_surface_section
+    sec = offset_surface_section(shape.Faces, normal, offset, d, tol)
+    comps = [{"kind": c.kind, "points": c.points.tolist(), "length": c.length} for c in sec.components]
+    return comps, sec.messages
+
+
+def run(args):
+    normal = unit_normal(args.normal)
+    offset = finite(args.offset, "--offset")
+    from freecad_cagd.core.offset_trim import check_distance
+    d = check_distance(finite(args.distance, "--distance"))
+    tol = positive(args.tol, "--tol") if args.tol is not None else None
+    out = _writable(args.out, ".fcstd") if args.out else None
+    from freecad_cagd.app.section_compute import compute_sections, default_tolerance
+    from freecad_cagd.app.sources import load_shape
+    shape = load_shape(args.source)
+    tol_used = tol if tol is not None else default_tolerance(shape.Faces)
+    started = time.perf_counter()
+    section = compute_sections(shape, normal, [offset], tol=tol)[0]
+    plane = {"offset": offset, "singular_points": []}
+    result = {"distance": d, "side": args.side, "join": args.join, "normal": list(normal),
+              "tolerance": tol_used, "section": section.to_dict(), "surface": bool(args.surface)}
+    if args.surface:
+        comps, messages = _surface_offsets(shape, normal, offset, d, tol_used)
+        result["critical_distances"] = []
+    else:
+        comps, messages, critical = _curve_offsets(section, d, args.side, args.join, tol_used)
+        result["critical_distances"] = critical
+    plane["components"] = comps
+    plane["messages"] = messages
+    result["planes"] = [plane]
+    result["seconds"] = time.perf_counter() - started
+    if out:
+        result["out"] = _write_document(out, args, shape, normal, offset, d, tol)
+    return result
+
+
+def _write_document(path, args, shape, normal, offset, d, tol):
+    import os
+
+    import FreeCAD
+    from freecad_cagd.app import offset_feature
+    from freecad_cagd.app.section_feature import make_section
+    doc = FreeCAD.newDocument("CAGDOffset")
+    try:
+        src = doc.addObject("Part::Feature", "Source")
+        src.Label = "Source %s" % os.path.basename(args.source)
+        src.Shape = shape
+        if args.surface:
+            feature = offset_feature.make_offset_surface_section(src, normal, offset, d, tol=tol, doc=doc)
+            names = {"feature": feature.Name, "sketch": feature.SketchName}
+        else:
+            section = make_section(src, normal=normal, offsets=[offset], tol=tol, doc=doc)
+            sketch = doc.getObject(section.SketchNames[0])
+            feature = offset_feature.make_offset(sketch, d, side=args.side, join=args.join, tol=tol, doc=doc)
+            names = {"section": section.Name, "feature": feature.Name, "sketch": feature.SketchName}
+        doc.saveAs(path)
+        return dict(file=path, **names)
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+
+
+def summary(result):
+    plane = result["planes"][0]
+    kinds = [c["kind"] for c in plane["components"]]
+    what = "offset-surface section" if result["surface"] else "offset"
+    lines = ["%s at d = %.9g (side %s, join %s) of the plane n.x = %.9g: %d curves (%d closed)"
+             % (what, result["distance"], result["side"], result["join"], plane["offset"],
+                len(kinds), kinds.count("closed"))]
+    lines += ["  " + m for m in plane["messages"]]
+    for c in result["critical_distances"]:
+        lines.append("  critical (%s): cusps from %s, collisions from %s"
+                     % (c["side"], "none" if c["cusp"] is None else "%.9g" % c["cusp"],
+                        "none" if c["collision"] is None else "%.9g" % c["collision"]))
+    lines.append("%.3f s" % result["seconds"])
+    if result.get("out"):
+        lines.append("wrote %s" % result["out"]["file"])
+    return "\n".join(lines)
