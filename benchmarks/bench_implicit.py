@@ -51,6 +51,16 @@ def main():
     _, nums, den = parse_rational([str(e) for e in coords], ["u", "v"])
     t, res = best_of(lambda: implicitize_surface(nums, den, method="newton"))
     report("notes' bicubic S (Newton sums, degree %d)" % res.degree, t)
+    from freecad_cagd.core.implicit_newton import surface_newton
+    from freecad_cagd.core.implicit_poly import compile_eval
+    H_s, form = surface_newton(nums)
+    pts = np.random.default_rng(0).uniform(-3, 3, (5000, 3))
+    expanded = compile_eval(H_s)
+    form.evaluate(pts[:2])
+    t_exp, _ = best_of(lambda: expanded(pts))
+    t_non, _ = best_of(lambda: form.evaluate(pts))
+    report("bicubic S: evaluate H at 5000 points, expanded (%d terms)" % len(H_s.coeffs()), t_exp)
+    report("bicubic S: evaluate H at 5000 points, non-expanded det(zI-M)", t_non)
     t, res = best_of(lambda: implicitize_surface(nums, den, method="dixon"), repeat=1)
     report("notes' bicubic S (Dixon 18x18 + interpolation)", t)
     rng = np.random.default_rng(1)

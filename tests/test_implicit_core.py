@@ -189,3 +189,22 @@ def test_point_side_of_a_patch():
     on = point_side(res.equation, q, patch=patch, inversion=res.inversion)
     assert front["side"] == "front" and back["side"] == "back" and on["side"] == "on"
     assert front["sign"] == -back["sign"]
+
+
+def test_non_expanded_evaluation_equals_expanded():
+    from freecad_cagd.core.implicit_newton import surface_newton
+    from freecad_cagd.core.implicit_poly import compile_eval
+    ctx, nums, den = parse_rational(["t1**2 + t2**2", "t1**3 + t2**2", "t2**3 + t1**2"], ["t1", "t2"])
+    H, form = surface_newton(nums)  # monic in x
+    pts = np.random.default_rng(2).uniform(-2, 2, (50, 3))
+    values, _ = compile_eval(H)(pts)
+    top = max(abs(float(c)) for c in H.coeffs())
+    expanded = values * top
+    assert np.allclose(form.evaluate(pts), expanded, rtol=1e-9, atol=1e-9 * np.abs(expanded).max())
+
+
+def test_groebner_with_extra_variable_agrees_with_kernel_method():
+    ctx, nums, den = parse_rational(["s + t", "s*t/(1+t)", "s**2"], ["s", "t"])
+    a = implicitize_surface(nums, den, method="groebner")
+    b = implicitize_surface(nums, den)
+    assert a.equation == b.equation and a.residual_max < 1e-12

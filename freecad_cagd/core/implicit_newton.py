@@ -25,6 +25,7 @@ notes' bicubic S, where ``F1 = (3y - x)/8 = s^3 + ...``), the same applies
 after that invertible linear change of the two coordinates.
 """
 import flint
+import numpy as np
 
 from .implicit_poly import context, fq, total_degree
 
@@ -84,13 +85,34 @@ def newton_coefficients(sums):
 class NewtonForm:
     """The non-expanded equation: multiplication matrix ``M``, Newton sums and coefficients.
 
-    ``variables`` are the names of the eliminated-free coordinates of ``M``'s
-    entries (``("y",)`` or ``("y", "z")`` before the linear change),
-    ``basis`` the exponents of the quotient basis monomials.
+    ``matrix`` entries are polynomials in the coordinates ``(Y, Z)`` after the
+    linear change (``(y,)`` for curves), ``basis`` the exponents of the
+    quotient basis monomials; for surfaces ``roles = (i, j, k, inv)``: ``x_i``
+    is ``f`` and ``(Y, Z) = inv (x_j, x_k)``.
     """
 
     def __init__(self, matrix, sums, coeffs, basis):
         self.matrix, self.sums, self.coeffs, self.basis = matrix, sums, coeffs, basis
+        self.roles = None
+
+    def evaluate(self, points):
+        """``H = det(x_i I - M(Y, Z))`` at surface-coordinate ``points`` (k, 3), without expanding ``H``."""
+        from .implicit_poly import compile_eval
+        i, j, k, inv = self.roles
+        pts = np.asarray(points, float)
+        inv = [[float(v) for v in row] for row in inv]
+        yz = np.c_[inv[0][0] * pts[:, j] + inv[0][1] * pts[:, k], inv[1][0] * pts[:, j] + inv[1][1] * pts[:, k]]
+        size = len(self.matrix)
+        if not hasattr(self, "_compiled"):
+            self._compiled = [[(compile_eval(e), max((abs(float(c)) for c in e.coeffs()), default=0.0))
+                               for e in row] for row in self.matrix]
+        M = np.zeros((len(pts), size, size))
+        for r in range(size):
+            for c in range(size):
+                func, scale = self._compiled[r][c]
+                if scale:
+                    M[:, r, c] = func(yz)[0] * scale  # compile_eval normalises by the largest coefficient
+        return np.linalg.det(pts[:, i, None, None] * np.eye(size) - M)
 
 
 def _newton_form(f, rules, ctx_t, nparams, ctx_c):

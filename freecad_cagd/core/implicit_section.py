@@ -7,7 +7,8 @@ come from ``core.topology`` in the box of the patch's control net (convex hull
 property). ``H = 0`` is larger than the patch, so each traced point ``X`` is
 trimmed by the inversion formulas: it is kept when ``(s, t) = (U(X), V(X))`` lies
 in ``[0, 1]^2`` and ``P(s, t) = X`` (within tolerance); where a polyline leaves
-the patch the crossing is found by bisection. The result has the form of the
+the patch it ends at the exact crossing of the plane with that patch edge (a
+root of the edge's univariate height polynomial), by bisection if none is near. The result has the form of the
 parametric path's ``patch_section.exact_section``: polylines in the patch's
 local parameters, isolated and singular points there, messages.
 """
@@ -146,7 +147,15 @@ def section_patch_implicit(patch, normal, offset, tol, database_entry=None):
         dist = np.linalg.norm(patch.evaluate(np.clip(st[:, 0], 0, 1), np.clip(st[:, 1], 0, 1)) - pts, axis=1)
         return st, inside & (dist <= close)
 
-    def crossing(p_in, p_out):
+    crossings = _boundary_crossings(patch, normal, offset)
+
+    def crossing(p_in, p_out, st_in):
+        """Where the polyline leaves the patch: the nearest exact edge crossing (roots of the
+        plane's equation on the four edges), else bisection on the chord."""
+        if crossings:
+            near = min(crossings, key=lambda c: np.linalg.norm(c - st_in))
+            if np.linalg.norm(near - st_in) <= 0.05:
+                return near
         for _ in range(40):
             mid = 0.5 * (p_in + p_out)
             if on_patch(to3d(mid))[1][0]:
@@ -171,9 +180,9 @@ def section_patch_implicit(patch, normal, offset, tol, database_entry=None):
                 j += 1
             run = [np.clip(st[i], 0.0, 1.0) for i in range(k, j + 1)]
             if k > 0:
-                run.insert(0, crossing(pl[k], pl[k - 1]))
+                run.insert(0, crossing(pl[k], pl[k - 1], run[0]))
             if j + 1 < len(pl):
-                run.append(crossing(pl[j], pl[j + 1]))
+                run.append(crossing(pl[j], pl[j + 1], run[-1]))
             if len(run) >= 2:
                 polylines.append(np.array(run))
             k = j + 1
@@ -186,7 +195,7 @@ def section_patch_implicit(patch, normal, offset, tol, database_entry=None):
         st, ok = on_patch(to3d(np.array(point, float)))
         if ok[0]:
             singular.append((tuple(np.clip(st[0], 0, 1)), branches))
-    if not _consistent(polylines, _boundary_crossings(patch, normal, offset), singular):
+    if not _consistent(polylines, crossings, singular):
         return _parametric(patch, normal, offset, tol, "implicit section of a patch inconsistent with the "
                            "plane's crossings of the patch edges")
     return polylines, isolated, singular, []
