@@ -150,7 +150,7 @@ def test_progress_is_reported_and_cancel_stops():
     seen = []
     compute_sections(bump_face(), (0, 0, 1), np.linspace(0.01, 0.2, 25),
                      progress=lambda done, total: seen.append((done, total)))
-    assert seen[-1] == (25, 25) and len(seen) == 25
+    assert seen[-1] == (26, 26) and len(seen) == 26  # one face, 25 planes
     with pytest.raises(SectionCancelled):
         compute_sections(bump_face(), (0, 0, 1), np.linspace(0.01, 0.2, 25),
                          progress=lambda done, total: done < 10)

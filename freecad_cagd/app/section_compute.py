@@ -16,9 +16,12 @@ then for every plane ``n.x = d``:
 ``method="implicit"`` hands each patch section to the implicit-section path
 ``freecad_cagd.core.implicit_section.section_patch_implicit`` instead.
 
-Progress: ``progress(done, total)`` is called per plane; returning ``False``
-cancels (``SectionCancelled``). Without it, FreeCAD's ``Base.ProgressIndicator`` is
-used when present (its cancel raises and also cancels).
+Progress: ``progress(done, total)`` is called per face prepared and per plane
+(``total`` = faces + planes); returning ``False``
+cancels (``SectionCancelled``). Without it, ``PROGRESS_FACTORY(title, total) ->
+(step, stop)`` is used when the GUI has installed one (a Qt dialog with Cancel),
+else FreeCAD's ``Base.ProgressIndicator`` when present (its cancel raises and
+also cancels).
 """
 import math
 import time
@@ -34,6 +37,9 @@ from freecad_cagd.core.patch_section import PatchGeometry, densify, exact_sectio
 from freecad_cagd.core.section_join import clip_to_region, join_pieces
 
 from .convert import face_data
+
+
+PROGRESS_FACTORY = None  # set by the GUI: (title, total) -> (step(done, total) -> bool, stop())
 
 
 class SectionCancelled(Exception):
@@ -154,6 +160,13 @@ def _progress_driver(progress, total):
             if progress(done, total) is False:
                 raise SectionCancelled("section computation cancelled")
         return step, lambda: None
+    if PROGRESS_FACTORY is not None and total >= 2:
+        qt_step, qt_stop = PROGRESS_FACTORY("CAGD sections", total)
+
+        def step(done):
+            if qt_step(done, total) is False:
+                raise SectionCancelled("section computation cancelled")
+        return step, qt_stop
     base = getattr(FreeCAD, "Base", None)
     if base is None or not hasattr(base, "ProgressIndicator") or total < 2:
         return (lambda done: None), (lambda: None)
@@ -263,11 +276,14 @@ def compute_sections(shape, normal, offsets, tol=None, progress=None, method="pa
         if not math.isfinite(tol) or tol <= 0.0:
             raise InputError("the tolerance must be > 0, got %r" % (tol,))
     started = time.perf_counter()
-    prepared = [_Face(i, f, n, tol) for i, f in enumerate(faces)]
-    patches = [p for f in prepared for p in f.patches]
-    step, stop = _progress_driver(progress, len(ds))
+    step, stop = _progress_driver(progress, len(faces) + len(ds))
     try:
-        sections = _section_planes(patches, n, ds, tol, method, step)
+        prepared = []
+        for i, f in enumerate(faces):
+            prepared.append(_Face(i, f, n, tol))
+            step(i + 1)
+        patches = [p for f in prepared for p in f.patches]
+        sections = _section_planes(patches, n, ds, tol, method, lambda k: step(len(faces) + k))
     finally:
         stop()
     for s in sections:

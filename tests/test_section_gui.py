@@ -1,0 +1,68 @@
+"""CAGD_Section in the real FreeCAD GUI under Xvfb: task panel, sketches, undo, macro replay."""
+from gui_runner import run_gui
+
+
+def test_section_command_panel_undo_and_replay():
+    result = run_gui('''
+        import FreeCADGui
+        FreeCADGui.activateWorkbench("CAGDWorkbench")
+        from freecad_cagd.gui.sample_command import load_sample
+        load_sample("bicubic")
+        doc = App.ActiveDocument
+        src = doc.Objects[0]
+        FreeCADGui.Selection.clearSelection()
+        FreeCADGui.Selection.addSelection(src, "Face1")
+        result["active"] = FreeCADGui.Command.get("CAGD_Section").isActive() if hasattr(FreeCADGui, "Command") else None
+        FreeCADGui.runCommand("CAGD_Section")
+        from freecad_cagd.gui import section_command
+        panel = section_command.ACTIVE[0]
+        panel.mode.setCurrentIndex(1)
+        panel.start.setText("-0.3")
+        panel.step.setText("0.2")
+        panel.count.setValue(4)
+        panel.tol.setText("1e-6")
+        result["preview"] = panel.preview()
+        result["ok"] = panel.accept()
+        result["lines"] = panel.last_lines
+        result["objects"] = sorted(o.TypeId for o in doc.Objects)
+        feature = [o for o in doc.Objects if o.TypeId == "Part::FeaturePython"][0]
+        result["report"] = list(feature.Report)
+        result["geometry"] = [doc.getObject(n).GeometryCount for n in feature.SketchNames]
+        result["dialog_closed"] = FreeCADGui.Control.activeDialog() is False
+        doc.undo()
+        result["after_undo"] = sorted(o.TypeId for o in doc.Objects)
+        # replay the recorded lines (what a recorded macro holds)
+        for line in panel.last_lines:
+            FreeCADGui.doCommand(line)
+        doc.recompute()
+        replayed = [o for o in doc.Objects if o.TypeId == "Part::FeaturePython"][0]
+        result["replay_report"] = list(replayed.Report)
+        result["replay_geometry"] = [doc.getObject(n).GeometryCount for n in replayed.SketchNames]
+        # bad input in the panel: message, nothing created (error dialogs recorded, not shown)
+        from PySide import QtGui
+        messages = []
+        QtGui.QMessageBox.critical = lambda parent, title, text, *a: messages.append(text)
+        FreeCADGui.Selection.clearSelection()
+        FreeCADGui.Selection.addSelection(src, "Face1")
+        before = len(doc.Objects)
+        bad = section_command.open_panel()
+        bad.mode.setCurrentIndex(0)
+        bad.normal[2].setText("0")
+        bad.offsets.setText("0.1")
+        result["bad_ok"] = bad.accept()
+        result["bad_count"] = len(doc.Objects) - before
+        result["messages"] = messages
+        bad.reject()
+    ''')
+    assert "error" not in result, result.get("error")
+    assert result["ok"] is True
+    assert result["dialog_closed"]
+    assert len(result["preview"].splitlines()) == 4 and "d = -0.3" in result["preview"]
+    assert any("make_section(" in line and "count=4" in line for line in result["lines"])
+    assert result["objects"].count("Sketcher::SketchObject") == 4
+    assert all(g >= 1 for g in result["geometry"])
+    assert result["after_undo"] == ["Part::Feature"]
+    assert result["replay_report"] == result["report"]
+    assert result["replay_geometry"] == result["geometry"]
+    assert result["bad_ok"] is False and result["bad_count"] == 0
+    assert any("zero vector" in m for m in result["messages"])
