@@ -79,6 +79,14 @@ def test_bad_sources_leave_nothing():
         FreeCAD.closeDocument(doc.Name)
 
 
+def test_cli_non_convertible_face(tmp_path):
+    import Part
+    path = str(tmp_path / "infinite.brep")
+    Part.Plane().toShape().exportBrep(path)  # an unbounded plane: no B-spline form
+    code, out, err = _cli(path, "--face", "1", "--json")
+    assert code == 2 and "cannot be converted" in err and out == ""
+
+
 def test_cli_curve_surface_face_and_errors():
     code, out, err = _cli("--curve", "t^4 - t + 1", "t^3 + t + 1", "--json")
     assert code == 0, err

@@ -69,10 +69,10 @@ def _derive_bilinear():
 
 def generic_entry(kind, cache_dir=None):
     """The compiled generic data of type ``kind`` (only "bilinear"), cached in memory and on disk."""
-    if kind in _GENERIC:
-        return _GENERIC[kind]
     folder = cache_dir or default_cache_dir()
     path = os.path.join(folder, "implicit_generic_v%d_%s.json" % (VERSION, kind))
+    if path in _GENERIC:
+        return _GENERIC[path]
     data = None
     if os.path.isfile(path):
         try:
@@ -93,7 +93,7 @@ def generic_entry(kind, cache_dir=None):
     func = eval(compile("lambda %s: [%s]" % (", ".join(data["symbols"]), ", ".join(
         "(%s)" % e for e in data["coefficients"].values())), path, "eval"), {})
     compiled = {"monomials": monos, "func": func, "path": path, "inversion": data["inversion"]}
-    _GENERIC[kind] = compiled
+    _GENERIC[path] = compiled
     return compiled
 
 

@@ -27,7 +27,7 @@ after that invertible linear change of the two coordinates.
 import flint
 import numpy as np
 
-from .implicit_poly import context, fq, total_degree
+from .implicit_poly import context, total_degree
 
 
 class NotApplicableError(ValueError):
