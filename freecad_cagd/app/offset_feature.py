@@ -310,3 +310,157 @@ def make_offset(source, distance, side="both", join="sharp", tol=None, doc=None)
         _remove_all(doc, obj)
         raise
     return _finish(doc, obj, "offset")
+
+
+# ---------------------------------------------------------------- offset-surface sections
+
+SURFACE_SIDES = ("front", "back")
+
+
+class SurfaceComponent:
+    """One curve of an offset-surface section: ``kind`` ("closed"/"open"), ``points`` (k, 3),
+    ``length``, ``corners`` (points where trimmed parts meet)."""
+
+    def __init__(self, chain):
+        self.kind = "closed" if chain.closed else "open"
+        self.points = chain.points()
+        self.length = chain.length()
+        self.corners = [np.asarray(c, float) for c in chain.corners]
+        self.parts = chain.parts
+
+
+class SurfaceSection:
+    """The section ``n.x = offset`` of the offset at ``distance`` of faces: ``components``,
+    ``messages``, ``focal`` (per face: smallest radius of curvature on that side, None = never)."""
+
+    def __init__(self, normal, offset, distance, side, components, messages, focal):
+        self.normal, self.offset, self.distance, self.side = normal, offset, distance, side
+        self.components, self.messages, self.focal = components, messages, focal
+
+
+def _unit(normal):
+    try:
+        n = np.array([float(c) for c in normal], dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("the normal must be three numbers, got %r" % (normal,))
+    if n.shape != (3,) or not np.all(np.isfinite(n)) or np.linalg.norm(n) == 0:
+        raise InputError("the plane normal must be three finite numbers, not all zero")
+    return n / np.linalg.norm(n)
+
+
+def offset_surface_section(faces, normal, offset, distance, tol=None, side="front"):
+    """``SurfaceSection`` of the offset of Part ``faces`` (the ball-centre path), see core.offset_surface."""
+    from freecad_cagd.core.offset_surface import focal_distance, offset_sheets, trimmed_section_of_offset
+    from .convert import face_data
+    d = check_distance(distance)
+    n = _unit(normal)
+    try:
+        offset = float(offset)
+    except (TypeError, ValueError):
+        raise InputError("the plane offset must be a number, got %r" % (offset,))
+    if not math.isfinite(offset):
+        raise InputError("the plane offset must be finite")
+    if side not in SURFACE_SIDES:
+        raise InputError("side must be 'front' or 'back', got %r" % (side,))
+    faces = list(faces)
+    if not faces:
+        raise InputError("no faces to offset")
+    shell = Part.makeCompound(faces)
+    tol = tol or default_tolerance(shell)
+    sheets, focal = [], []
+    for face in faces:
+        s = 1 if side == "front" else -1
+        if face.Orientation == "Reversed":
+            s = -s
+        surf = face_data(face).surface
+        sheets.extend(offset_sheets(surf, d, s))
+        focal.append(focal_distance(surf, s))
+    placement = sketch_writer.plane_placement(n, offset)
+    origin = np.array(placement.Base)
+    e1 = np.array(placement.Rotation.multVec(FreeCAD.Vector(1, 0, 0)))
+    e2 = np.array(placement.Rotation.multVec(FreeCAD.Vector(0, 1, 0)))
+
+    def distance_to_surface(points):
+        return np.array([shell.distToShape(Part.Vertex(FreeCAD.Vector(*p)))[0] for p in points])
+    chains, messages = trimmed_section_of_offset(sheets, n, offset, d, tol, distance_to_surface,
+                                                 (origin, e1, e2))
+    comps = [SurfaceComponent(ch) for ch in chains]
+    return SurfaceSection(tuple(n), offset, d, side, comps, messages, focal)
+
+
+class OffsetSurfaceSectionFeature(_OwnsSketch):
+    """Proxy of the "CAGD Offset-surface section" ``Part::FeaturePython``."""
+
+    KIND = "CAGDOffsetSurfaceSection"
+
+    def __init__(self, obj):
+        obj.Proxy = self
+        _add(obj, "App::PropertyLinkSubList", "Source", "Offset", "Faces (or whole shapes) of the surface")
+        _add(obj, "App::PropertyVector", "Normal", "Offset", "Plane normal n (plane n.x = Offset)")
+        _add(obj, "App::PropertyFloat", "Offset", "Offset", "Plane offset")
+        _add(obj, "App::PropertyFloat", "Distance", "Offset", "Ball radius d > 0")
+        _add(obj, "App::PropertyEnumeration", "Side", "Offset", "front (along the face normals) or back")
+        _add(obj, "App::PropertyFloat", "Tolerance", "Offset", "Tolerance (0: 1e-7 of the source size)")
+        _add(obj, "App::PropertyString", "SketchName", "Output", "The sketch owned by this feature")
+        _add(obj, "App::PropertyStringList", "CriticalDistances", "Output",
+             "Per face: smallest radius of curvature on that side (the offset surface gets cusps)")
+        _add(obj, "App::PropertyStringList", "Report", "Output", "Curves and messages")
+        obj.Side = list(SURFACE_SIDES)
+        for name in ("SketchName", "CriticalDistances", "Report"):
+            obj.setEditorMode(name, 1)
+
+    def execute(self, obj):
+        from .section_feature import source_faces
+        faces = source_faces([(o, [s for s in subs if s]) for o, subs in obj.Source])
+        n = obj.Normal
+        sec = offset_surface_section(faces, (n.x, n.y, n.z), obj.Offset, obj.Distance,
+                                     obj.Tolerance or None, obj.Side)
+        tol = obj.Tolerance or default_tolerance(Part.makeCompound(faces))
+        placement = sketch_writer.plane_placement(sec.normal, sec.offset)
+        polylines = []
+        for c in sec.components:
+            for pts, _kind in c.parts:
+                polylines.append((sketch_writer.to_sketch_coords(placement, pts),
+                                  c.kind == "closed" and len(c.parts) == 1))
+        obj.CriticalDistances = ["face %d: cusps from d = %s" % (k + 1, "none" if f is None else "%.9g" % f)
+                                 for k, f in enumerate(sec.focal)]
+        obj.Report = ["d = %.9g on the plane n.x = %.9g: %d curves (%d closed)"
+                      % (sec.distance, sec.offset, len(sec.components),
+                         sum(c.kind == "closed" for c in sec.components))] + sec.messages
+        self._write(obj, placement, polylines, tol, "Offset-surface section d=%.6g" % sec.distance)
+
+
+def make_offset_surface_section(source_faces_or_shape, normal, offset, distance, tol=None, side="front",
+                                doc=None):
+    """Create a "CAGD Offset-surface section": the section by ``normal . x = offset`` of the
+    offset at ``distance`` of the source faces (object, (object, "FaceN") or a list of those).
+    Bad input raises ``InputError`` and leaves the document unchanged."""
+    from .section_feature import resolve_source, source_faces
+    links = resolve_source(source_faces_or_shape)
+    faces = source_faces(links)
+    d, tol = _check_options(distance, "both", "sharp", tol)
+    n = _unit(normal)
+    if side not in SURFACE_SIDES:
+        raise InputError("side must be 'front' or 'back', got %r" % (side,))
+    try:
+        offset = float(offset)
+    except (TypeError, ValueError):
+        raise InputError("the plane offset must be a number, got %r" % (offset,))
+    if not math.isfinite(offset):
+        raise InputError("the plane offset must be finite")
+    del faces
+    doc = doc or links[0][0].Document
+    obj = doc.addObject("Part::FeaturePython", "CAGDOffsetSurfaceSection")
+    try:
+        OffsetSurfaceSectionFeature(obj)
+        obj.Label = "CAGD Offset-surface section"
+        obj.Source = [(o, list(subs)) if subs else o for o, subs in links]
+        obj.Normal = FreeCAD.Vector(*n)
+        obj.Offset = offset
+        obj.Distance = d
+        obj.Side = side
+        obj.Tolerance = tol or 0.0
+    except Exception:
+        _remove_all(doc, obj)
+        raise
+    return _finish(doc, obj, "offset-surface section")

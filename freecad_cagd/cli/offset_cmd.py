@@ -74,8 +74,10 @@ def _curve_offsets(section, d, side, join, tol):
 def _surface_offsets(shape, normal, offset, d, tol):
     from freecad_cagd.app.offset_feature import offset_surface_section
     sec = offset_surface_section(shape.Faces, normal, offset, d, tol)
-    comps = [{"kind": c.kind, "points": c.points.tolist(), "length": c.length} for c in sec.components]
-    return comps, sec.messages
+    comps = [{"kind": c.kind, "points": c.points.tolist(), "length": c.length,
+              "corners": [p.tolist() for p in c.corners]} for c in sec.components]
+    critical = [{"face": k + 1, "cusp": f} for k, f in enumerate(sec.focal)]
+    return comps, sec.messages, critical
 
 
 def run(args):
@@ -95,8 +97,8 @@ def run(args):
     result = {"distance": d, "side": args.side, "join": args.join, "normal": list(normal),
               "tolerance": tol_used, "section": section.to_dict(), "surface": bool(args.surface)}
     if args.surface:
-        comps, messages = _surface_offsets(shape, normal, offset, d, tol_used)
-        result["critical_distances"] = []
+        comps, messages, critical = _surface_offsets(shape, normal, offset, d, tol_used)
+        result["critical_distances"] = critical
     else:
         comps, messages, critical = _curve_offsets(section, d, args.side, args.join, tol_used)
         result["critical_distances"] = critical
@@ -143,6 +145,10 @@ def summary(result):
                 len(kinds), kinds.count("closed"))]
     lines += ["  " + m for m in plane["messages"]]
     for c in result["critical_distances"]:
+        if "face" in c:
+            lines.append("  critical (face %d): cusps from %s" % (c["face"], "none" if c["cusp"] is None
+                                                                   else "%.9g" % c["cusp"]))
+            continue
         lines.append("  critical (%s): cusps from %s, collisions from %s"
                      % (c["side"], "none" if c["cusp"] is None else "%.9g" % c["cusp"],
                         "none" if c["collision"] is None else "%.9g" % c["collision"]))

@@ -1,0 +1,71 @@
+"""Sections of offset surfaces (the ball-tool centre path), checked with OpenCASCADE distances,
+and the difference from the 2D offset of the section (sphere: a closed form)."""
+import math
+
+import numpy as np
+import pytest
+
+import FreeCAD
+import Part
+
+from freecad_cagd.app.offset_feature import make_offset_surface_section, offset_surface_section
+from freecad_cagd.app.samples import sample_face
+from freecad_cagd.core.errors import InputError
+
+
+def _distances(points, shape, step=10):
+    return np.array([shape.distToShape(Part.Vertex(FreeCAD.Vector(*p)))[0] for p in points[::step]])
+
+
+def test_sphere_ball_path_differs_from_the_2d_offset_of_the_section():
+    sphere = Part.makeSphere(10.0)
+    sec = offset_surface_section(sphere.Faces, (0, 0, 1), 3.0, 2.0, tol=1e-5)
+    assert len(sec.components) == 1 and sec.components[0].kind == "closed"
+    pts = sec.components[0].points
+    r = np.hypot(pts[:, 0], pts[:, 1])
+    assert np.allclose(pts[:, 2], 3.0, atol=1e-9)
+    # the centre of a ball of radius 2 on a sphere of radius 10 is on the sphere of radius 12
+    assert np.abs(r - math.sqrt(12.0 ** 2 - 3.0 ** 2)).max() < 1e-5
+    # ... while the 2D offset of the section circle (radius sqrt(91)) has radius sqrt(91) + 2
+    assert abs(math.sqrt(135.0) - (math.sqrt(91.0) + 2.0)) > 0.07
+    assert sec.focal == [None]
+    inner = offset_surface_section(sphere.Faces, (0, 0, 1), 3.0, 2.0, tol=1e-5, side="back")
+    assert np.abs(np.hypot(*inner.components[0].points[:, :2].T) - math.sqrt(64.0 - 9.0)).max() < 1e-5
+    assert abs(inner.focal[0] - 10.0) < 1e-3
+
+
+def test_cylinder_across_its_axis_agrees_with_the_2d_offset():
+    cyl = Part.makeCylinder(4.0, 10.0)
+    side = [f for f in cyl.Faces if isinstance(f.Surface, Part.Cylinder)]
+    sec = offset_surface_section(side, (0, 0, 1), 5.0, 1.5, tol=1e-6)
+    pts = np.vstack([c.points for c in sec.components])
+    assert np.abs(np.hypot(pts[:, 0], pts[:, 1]) - 5.5).max() < 1e-6
+
+
+def test_die_offset_surface_section_is_at_distance_d_from_the_die():
+    face = sample_face("die")
+    sec = offset_surface_section([face], (1, 0, 0), -100.0, 5.0, tol=1e-5)
+    assert len(sec.components) == 1
+    pts = sec.components[0].points
+    assert np.allclose(pts[:, 0], -100.0, atol=1e-7)
+    dist = _distances(pts, face)
+    assert np.abs(dist - 5.0).max() < 1e-5
+
+
+def test_feature_and_bad_input(doc):
+    obj = doc.addObject("Part::Feature", "Die")
+    obj.Shape = sample_face("die")
+    doc.recompute()
+    before = [o.Name for o in doc.Objects]
+    for bad in (0.0, -2.0, float("nan")):
+        with pytest.raises(InputError):
+            make_offset_surface_section(obj, (1, 0, 0), -100.0, bad)
+    with pytest.raises(InputError):
+        make_offset_surface_section(obj, (0, 0, 0), -100.0, 1.0)
+    assert [o.Name for o in doc.Objects] == before
+    feat = make_offset_surface_section(obj, (1, 0, 0), -100.0, 5.0, tol=1e-5)
+    sketch = doc.getObject(feat.SketchName)
+    assert feat.isValid() and len(sketch.Geometry) >= 1
+    assert "1 curves" in feat.Report[0]
+    pts = [p for e in feat.Shape.Edges for p in e.discretize(40)]
+    assert np.abs(_distances([tuple(p) for p in pts], obj.Shape, step=1) - 5.0).max() < 1e-5
