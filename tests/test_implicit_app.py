@@ -92,6 +92,7 @@ def test_cli_curve_surface_face_and_errors():
     assert code == 0, err
     res = json.loads(out)
     assert res["degree"] == 4 and res["residual_max"] < 1e-12 and res["tracing_index"] == 1
+    assert res["inversion"][0].startswith("t = ") and res["inversion_accuracy"] < 1e-9
     code, out, err = _cli("--surface", "u^2 + v^2", "u^3 + v^2", "v^3 + u^2", "--params", "u,v", "--json")
     assert code == 0, err
     res = json.loads(out)
@@ -100,7 +101,7 @@ def test_cli_curve_surface_face_and_errors():
     assert code == 0, err
     res = json.loads(out)
     assert len(res["patches"]) == 9 and all(p["degree"] == 2 for p in res["patches"])
-    assert all(p["inversion"]["accuracy"] < 1e-6 for p in res["patches"])
+    assert all(p["inversion_accuracy"] < 1e-6 and len(p["inversion"]) == 2 for p in res["patches"])
     for bad in (["--curve", "sin(t)", "t"], ["--curve", "1", "2"], ["--surface", "s", "t", "s+t", "--method",
                                                                      "nonsense"],
                 ["sample:die", "--face", "7"], ["--curve", "t"], ["sample:nosuch", "--face", "1"]):

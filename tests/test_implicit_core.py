@@ -30,6 +30,11 @@ def test_notes_curve_gives_their_H_C():
     assert res.extra["non_expanded"]["newton_sums"][:3] == ["5", "-8*y^2 + 26*y - 11",
                                                            "3*y^4 - 21*y^3 + 6*y^2 + 93*y - 76"]
     assert res.index == 1 and res.residual_max < 1e-12
+    # inversion t = T(x, y) from the degree-1 subresultant, checked at exact rational points
+    x, y = sympy.symbols("x y")
+    T = sympy.sympify(res.inversion.formulas[0][4:])
+    for t in (sympy.Rational(-3, 2), sympy.Rational(2, 7), sympy.Integer(3)):
+        assert T.subs({x: t ** 4 - t + 1, y: t ** 3 + t + 1}) == t
 
 
 def test_tracing_index_and_reparametrisation():
@@ -208,3 +213,15 @@ def test_groebner_with_extra_variable_agrees_with_kernel_method():
     a = implicitize_surface(nums, den, method="groebner")
     b = implicitize_surface(nums, den)
     assert a.equation == b.equation and a.residual_max < 1e-12
+
+
+def test_rational_space_curve_uses_the_extra_variable():
+    ctx, nums, den = parse_rational(["(1-t**2)/(1+t**2)", "2*t/(1+t**2)", "t/(1+t**2)"], ["t"])
+    res = implicitize_space_curve(nums, den, ["t"])
+    x, y, z = sympy.symbols("x y z")
+    gens = [sympy.sympify(e.replace("^", "**")) for e in res.extra["equations"]]
+    for t in (sympy.Rational(1, 2), sympy.Integer(-3)):
+        point = {x: (1 - t ** 2) / (1 + t ** 2), y: 2 * t / (1 + t ** 2), z: t / (1 + t ** 2)}
+        assert all(g.subs(point) == 0 for g in gens)
+    assert sympy.groebner(gens, x, y, z).contains(x ** 2 + y ** 2 - 1)
+    assert sympy.groebner(gens, x, y, z).contains(y - 2 * z)

@@ -7,6 +7,10 @@ For ``P(t) = (p1/q1, p2/q2)``::
 ``f`` the implicit equation and ``deg(phi_P)`` the tracing index (how many
 parameter values trace a generic point: ``(t^2, t^4)`` has index 2). ``f`` is
 the square-free part of the resultant and the index its multiplicity.
+Inversion of a proper curve (index 1): the subresultant of degree 1 in ``t``
+of ``q1 x - p1`` and ``q2 y - p2`` is ``a(x, y) t + b(x, y)`` and vanishes at the
+parameter of every curve point where ``a != 0``: ``t = -b(x, y) / a(x, y)``.
+
 A proper reparametrisation is given when the improperness comes from
 ``t -> t^k`` (all of ``p_i, q_i`` are polynomials in ``t^k``): then
 ``t^k -> t`` gives a parametrisation of index 1; other improper cases are
@@ -54,3 +58,21 @@ def proper_reparametrisation(polys):
         return None
     ctx = polys[0].context()
     return k, [ctx.from_dict({(int(m[0]) // k,): c for m, c in zip(p.monoms(), p.coeffs())}) for p in polys]
+
+
+def curve_inversion(p1, q1, p2, q2):
+    """``(formula, func)`` with ``t = func(x, y)`` (numpy arrays) from the degree-1 subresultant, or ``None``."""
+    import sympy
+    t, x, y = sympy.symbols("t x y")
+    to_sym = lambda p: sympy.sympify(str(p).replace("^", "**"), locals={"t": t})
+    f = sympy.Poly(to_sym(q1) * x - to_sym(p1), t)
+    g = sympy.Poly(to_sym(q2) * y - to_sym(p2), t)
+    if f.degree() < 1 or g.degree() < 1:
+        return None
+    for sub in sympy.subresultants(f, g):
+        sub = sympy.Poly(sub, t)
+        if sub.degree() == 1:
+            a, b = sub.all_coeffs()
+            formula = sympy.factor(-b / a)
+            return "t = %s" % formula, sympy.lambdify((x, y), formula, "numpy")
+    return None

@@ -141,7 +141,9 @@ def dixon_kernel_inversion(patch, float_mats, rows, cols):
         seeds[bad] = fallback[bad]
         return _checked(patch, points, polish(patch, points, seeds), fallback)
 
-    return Inversion("Dixon-matrix kernel (s = v[a]/v[1], t = u[t]/u[1]) + Gauss-Newton polish", invert)
+    return Inversion("Dixon-matrix kernel + Gauss-Newton polish", invert,
+                     ["s = v[a]/v[1], v spanning the right kernel of D(x, y, z) (columns a^k b^l)",
+                      "t = u[t]/u[1], u spanning the left kernel of D(x, y, z) (rows s^i t^j)"])
 
 
 def newton_inversion(patch):

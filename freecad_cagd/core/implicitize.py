@@ -46,7 +46,10 @@ class Implicitization:
                "degree": self.degree, "method": self.method, "tracing_index": self.index,
                "residual_max": self.residual_max, "residual_mean": self.residual_mean,
                "seconds": self.seconds,
-               "inversion": self.inversion.to_dict() if self.inversion is not None else None}
+               "inversion": list(self.inversion.formulas or [self.inversion.method])
+               if self.inversion is not None else [],
+               "inversion_method": self.inversion.method if self.inversion is not None else None,
+               "inversion_accuracy": self.inversion.accuracy if self.inversion is not None else None}
         out.update(self.extra)
         return out
 
@@ -66,6 +69,18 @@ def _sample_points(numerators, denominator, nparams, count=12, seed=7):
     return np.array(pts)
 
 
+def _curve_points(numerators, denominator, params):
+    """Points of a curve (flint polys in ``(t,)``) at float parameters (NaN at poles)."""
+    def value(p, v):
+        return float(p(ip.fq(v))) if not p.is_constant() else float(
+            p.leading_coefficient() if not p.is_zero() else 0)
+    out = []
+    for v in params:
+        w = value(denominator, v)
+        out.append([value(n, v) / w if w else np.nan for n in numerators])
+    return np.array(out)
+
+
 def _check_nonzero(H):
     if H.is_zero() or H.is_constant():
         raise InputError("degenerate parametrisation: the implicit equation is a constant")
@@ -73,7 +88,7 @@ def _check_nonzero(H):
 
 def implicitize_plane_curve(numerators, denominator):
     """Plane rational curve (flint polys in ``(t,)``) -> ``Implicitization`` in ``x, y``."""
-    from .implicit_curves import plane_curve, proper_reparametrisation
+    from .implicit_curves import plane_curve, proper_reparametrisation, curve_inversion
     from .implicit_newton import curve_newton
     start = time.perf_counter()
     p1, p2 = numerators
@@ -95,8 +110,20 @@ def implicitize_plane_curve(numerators, denominator):
         extra["non_expanded"] = {"form": "x^n + r_1(y) x^(n-1) + ... + r_n(y)",
                                  "newton_sums": [str(s) for s in form.sums],
                                  "r": [str(r) for r in form.coeffs]}
+    inversion = None
+    found = curve_inversion(p1, denominator, p2, denominator) if index == 1 else None
+    if found:
+        from .implicit_inversion import Inversion
+        formula, func = found
+        inversion = Inversion("exact rational (degree-1 subresultant in t)",
+                              lambda pts: np.asarray(func(pts[:, 0], pts[:, 1]), float) * np.ones(len(pts)),
+                              [formula])
+        params = np.linspace(-1.0, 1.0, 9)
+        pts = _curve_points(numerators, denominator, params)
+        ok = np.all(np.isfinite(pts), axis=1)
+        inversion.accuracy = float(np.max(np.abs(inversion(pts[ok]) - params[ok])))
     result = Implicitization(f, ("x", "y"), "resultant res_t(q x - p1, q y - p2) + square-free part",
-                             index=index, extra=extra)
+                             index=index, inversion=inversion, extra=extra)
     result.measure(_sample_points(numerators, denominator, 1))
     result.seconds = time.perf_counter() - start
     return result
