@@ -60,6 +60,7 @@ def test_notes_surface_degree_9_in_x():
     assert res.method.startswith("Newton")
     assert res.equation.degrees()[0] == 9
     assert res.extra["non_expanded"]["newton_sums"][:2] == ["0", "10"]
+    assert res.inversion.accuracy < 1e-8  # eigenvector inversion of the Newton form
     rng = np.random.default_rng(3)
     T = rng.uniform(-2, 2, (30, 2))
     pts = np.c_[T[:, 0] ** 2 + T[:, 1] ** 2, T[:, 0] ** 3 + T[:, 1] ** 2, T[:, 1] ** 3 + T[:, 0] ** 2]
@@ -76,6 +77,7 @@ def test_notes_bicubic_degree_9_in_z_and_r1():
     ctx, nums, den = parse_rational([str(e) for e in coords], ["u", "v"])
     res = implicitize_surface(nums, den)
     assert res.equation.degrees()[2] == 9 and res.degree == 18
+    assert res.inversion.accuracy < 1e-8
     H = to_dict(res.equation)
     lead = H[(0, 0, 9)]
     r1 = {k[:2]: c / lead for k, c in H.items() if k[2] == 8}

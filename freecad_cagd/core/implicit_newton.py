@@ -95,11 +95,9 @@ class NewtonForm:
         self.matrix, self.sums, self.coeffs, self.basis = matrix, sums, coeffs, basis
         self.roles = None
 
-    def evaluate(self, points):
-        """``H = det(x_i I - M(Y, Z))`` at surface-coordinate ``points`` (k, 3), without expanding ``H``."""
+    def _matrices(self, pts):
         from .implicit_poly import compile_eval
         i, j, k, inv = self.roles
-        pts = np.asarray(points, float)
         inv = [[float(v) for v in row] for row in inv]
         yz = np.c_[inv[0][0] * pts[:, j] + inv[0][1] * pts[:, k], inv[1][0] * pts[:, j] + inv[1][1] * pts[:, k]]
         size = len(self.matrix)
@@ -112,6 +110,27 @@ class NewtonForm:
                 func, scale = self._compiled[r][c]
                 if scale:
                     M[:, r, c] = func(yz)[0] * scale  # compile_eval normalises by the largest coefficient
+        return M
+
+    def invert(self, points):
+        """Parameters ``(t1, t2)`` of surface points: the eigenvector of ``M(Y, Z)`` for the
+        eigenvalue ``x_i`` is the basis ``(t1^a t2^b)`` at the parameters (``M b = f b`` there)."""
+        pts = np.atleast_2d(np.asarray(points, float))
+        i = self.roles[0]
+        one, e1, e2 = (self.basis.index(b) for b in ((0, 0), (1, 0), (0, 1)))
+        out = np.full((len(pts), 2), np.nan)
+        for n, M in enumerate(self._matrices(pts)):
+            vals, vecs = np.linalg.eig(M)
+            v = vecs[:, int(np.argmin(np.abs(vals - pts[n, i])))]
+            if abs(v[one]) > 1e-300:
+                out[n] = (np.real(v[e1] / v[one]), np.real(v[e2] / v[one]))
+        return out
+
+    def evaluate(self, points):
+        """``H = det(x_i I - M(Y, Z))`` at surface-coordinate ``points`` (k, 3), without expanding ``H``."""
+        pts = np.asarray(points, float)
+        i, size = self.roles[0], len(self.matrix)
+        M = self._matrices(pts)
         return np.linalg.det(pts[:, i, None, None] * np.eye(size) - M)
 
 

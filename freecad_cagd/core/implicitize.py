@@ -154,6 +154,22 @@ def _poly_grid(poly):
     return ds, dt, {tuple(int(e) for e in m): ip.to_fraction(c) for m, c in zip(poly.monoms(), poly.coeffs())}
 
 
+def _newton_inversion(form, numerators, c):
+    """The Newton form's eigenvector inversion, its accuracy measured at random parameters."""
+    from .implicit_inversion import Inversion
+    names = numerators[0].context().names()
+    inversion = Inversion("eigenvector of the multiplication matrix M(y, z) for the eigenvalue x",
+                          form.invert, ["(%s, %s) = (e[%s]/e[1], e[%s]/e[1]), M(Y, Z) e = f e" % (
+                              names[0], names[1], names[0], names[1])])
+    rng = np.random.default_rng(5)
+    params = rng.uniform(-1.0, 1.0, (10, 2))
+    pts = np.array([[float(n(*[ip.fq(v) for v in par]) / c) if not n.is_constant()
+                     else float(n.leading_coefficient() / c) if not n.is_zero() else 0.0 for n in numerators]
+                    for par in params])
+    inversion.accuracy = float(np.nanmax(np.abs(inversion(pts) - params)))
+    return inversion
+
+
 def tensor_power_form(numerators, denominator):
     """``X, Y, Z, W`` power-form tables of a common bidegree (for the Dixon matrices)."""
     tables = [_poly_grid(p) for p in list(numerators) + [denominator]]
@@ -186,6 +202,7 @@ def implicitize_surface(numerators, denominator, method="auto"):
     H = None
     extra = {}
     index = 1
+    inversion = None
     if method in ("auto", "newton") and denominator.is_constant():
         c = denominator.leading_coefficient()
         try:
@@ -193,6 +210,7 @@ def implicitize_surface(numerators, denominator, method="auto"):
             H, used = ip.primitive(ip.radical(Hn)[0]), "Newton sums (non-expanded, notes)"
             extra["non_expanded"] = {"newton_sums": [str(s) for s in form.sums],
                                      "matrix_size": len(form.matrix)}
+            inversion = _newton_inversion(form, numerators, c)
         except NotApplicableError as exc:
             tried.append("newton: %s" % exc)
             if method == "newton":
@@ -227,7 +245,7 @@ def implicitize_surface(numerators, denominator, method="auto"):
     _check_nonzero(H)
     if tried:
         extra["not_applicable"] = tried
-    result = Implicitization(H, ("x", "y", "z"), used, index=index, extra=extra)
+    result = Implicitization(H, ("x", "y", "z"), used, index=index, inversion=inversion, extra=extra)
     result.measure(_sample_points(numerators, denominator, 2))
     result.seconds = time.perf_counter() - start
     return result
