@@ -157,6 +157,12 @@ def critical_lines(critical):
     return out
 
 
+def preview_critical_distances(source, side="both", tol=None):
+    """The critical-distance lines of ``source`` (what the task panel shows before OK)."""
+    placement, pieces, tol = object_source(source, tol)
+    return critical_lines(critical_distances(chains_of(pieces, tol), side, tol))
+
+
 def _check_options(distance, side, join, tol):
     d = check_distance(distance)
     if side not in SIDES:
@@ -386,6 +392,21 @@ def offset_surface_section(faces, normal, offset, distance, tol=None, side="fron
                                                  (origin, e1, e2))
     comps = [SurfaceComponent(ch) for ch in chains]
     return SurfaceSection(tuple(n), offset, d, side, comps, messages, focal)
+
+
+def preview_focal_distances(source, side="front"):
+    """Per face of ``source``, the smallest radius of curvature on ``side`` (lines for the panel)."""
+    from freecad_cagd.core.offset_surface import focal_distance
+    from .convert import face_data
+    from .section_feature import resolve_source, source_faces
+    lines = []
+    for k, face in enumerate(source_faces(resolve_source(source))):
+        s = 1 if side == "front" else -1
+        if face.Orientation == "Reversed":
+            s = -s
+        f = focal_distance(face_data(face).surface, s)
+        lines.append("face %d: cusps from d = %s" % (k + 1, "none" if f is None else "%.9g" % f))
+    return lines
 
 
 class OffsetSurfaceSectionFeature(_OwnsSketch):

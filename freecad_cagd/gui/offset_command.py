@@ -1,0 +1,219 @@
+"""``CAGD_Offset`` and ``CAGD_OffsetSurfaceSection``: task panels, one recorded call each.
+
+* ``CAGD_Offset``: select a sketch (e.g. a CAGD section sketch) or a planar wire;
+  the panel shows the source's critical distances per side (where cusps and
+  collisions begin, from ``app.offset_feature.preview_critical_distances``) before
+  anything is made; OK records ``freecad_cagd.app.make_offset(...)``.
+* ``CAGD_OffsetSurfaceSection``: select faces; normal, plane offset, ball radius,
+  side; the panel shows each face's smallest radius of curvature on that side; OK
+  records ``freecad_cagd.app.make_offset_surface_section(...)``.
+
+OK runs the lines with ``transaction.run_commands`` (one undo transaction, a failure
+aborts it and shows the message); ``last_lines`` keeps what a recorded macro holds.
+"""
+import FreeCAD
+import FreeCADGui
+from PySide import QtGui
+
+from .implicitize_command import selection_links
+from .resources import icon
+from .transaction import run_commands, show_error
+
+ACTIVE = []  # the open panel (tests and macros reach it here)
+
+
+def _number(text, what):
+    try:
+        return float(text)
+    except ValueError:
+        raise ValueError("%s must be a number, got %r" % (what, text))
+
+
+def _tolerance(text):
+    text = text.strip().lower()
+    return None if text in ("", "auto") else _number(text, "tolerance")
+
+
+def offset_lines(source_name, distance, side, join, tol):
+    """The ``doCommand`` lines of one make_offset call."""
+    return ["import freecad_cagd.app",
+            "_cagd_offset = freecad_cagd.app.make_offset(App.ActiveDocument.getObject(%r), %r, side=%r, "
+            "join=%r, tol=%r)" % (source_name, float(distance), side, join, tol)]
+
+
+def surface_lines(links, normal, offset, distance, side, tol):
+    """The ``doCommand`` lines of one make_offset_surface_section call."""
+    source = "[%s]" % ", ".join("(App.ActiveDocument.getObject(%r), %r)" % (n, f) for n, f in links)
+    return ["import freecad_cagd.app",
+            "_cagd_ball = freecad_cagd.app.make_offset_surface_section(%s, (%r, %r, %r), %r, %r, tol=%r, "
+            "side=%r)" % ((source,) + tuple(float(c) for c in normal) + (float(offset), float(distance),
+                                                                           tol, side))]
+
+
+class _Panel:
+    """Shared parts: the form, the critical-distance box, OK/Cancel."""
+
+    TITLE = ""
+
+    def _base(self):
+        self.last_lines = None
+        self.form = QtGui.QWidget()
+        self.form.setWindowTitle(self.TITLE)
+        self.layout = QtGui.QFormLayout(self.form)
+
+    def _critical_box(self):
+        self.critical = QtGui.QPlainTextEdit()
+        self.critical.setReadOnly(True)
+        self.layout.addRow(QtGui.QLabel("Critical distances (the offset stops being a faithful copy):"))
+        self.layout.addRow(self.critical)
+
+    def accept(self):
+        try:
+            lines = self.lines()
+        except ValueError as exc:
+            show_error(self.TITLE, str(exc))
+            return False
+        self.last_lines = lines
+        if run_commands(self.TITLE, lines):
+            FreeCADGui.Control.closeDialog()
+            return True
+        return False
+
+    def reject(self):
+        FreeCADGui.Control.closeDialog()
+        return True
+
+
+class OffsetPanel(_Panel):
+    """Panel of ``CAGD_Offset`` for the object named ``source_name``."""
+
+    TITLE = "CAGD Offset"
+
+    def __init__(self, source_name):
+        self.source_name = source_name
+        self._base()
+        self.layout.addRow("Source:", QtGui.QLabel(source_name))
+        self.distance = QtGui.QLineEdit("1")
+        self.layout.addRow("Distance:", self.distance)
+        self.side = QtGui.QComboBox()
+        self.side.addItems(["both", "left", "right"])
+        self.layout.addRow("Side (closed curves: left = inside):", self.side)
+        self.join = QtGui.QComboBox()
+        self.join.addItems(["sharp", "round"])
+        self.layout.addRow("Joins at corners:", self.join)
+        self.tol = QtGui.QLineEdit("auto")
+        self.layout.addRow("Tolerance:", self.tol)
+        self._critical_box()
+        self.side.currentIndexChanged.connect(self.update_critical)
+        self.update_critical()
+
+    def update_critical(self, *_):
+        """Show the source's critical distances for the chosen side; returns the text."""
+        from freecad_cagd.app.offset_feature import preview_critical_distances
+        from freecad_cagd.core.errors import InputError
+        try:
+            lines = preview_critical_distances(FreeCAD.ActiveDocument.getObject(self.source_name),
+                                               self.side.currentText(), _tolerance(self.tol.text()))
+        except (InputError, ValueError) as exc:
+            lines = ["cannot offset this source: %s" % exc]
+        self.critical.setPlainText("\n".join(lines))
+        return self.critical.toPlainText()
+
+    def lines(self):
+        return offset_lines(self.source_name, _number(self.distance.text(), "distance"),
+                            self.side.currentText(), self.join.currentText(), _tolerance(self.tol.text()))
+
+
+class SurfaceSectionPanel(_Panel):
+    """Panel of ``CAGD_OffsetSurfaceSection`` for ``links`` = [(object name, [faces])]."""
+
+    TITLE = "CAGD Offset-surface section"
+
+    def __init__(self, links):
+        self.links = links
+        self._base()
+        self.layout.addRow("Faces:", QtGui.QLabel(", ".join("%s %s" % (n, " ".join(f)) for n, f in links)))
+        self.normal = [QtGui.QLineEdit(v) for v in ("0", "0", "1")]
+        row = QtGui.QHBoxLayout()
+        for w in self.normal:
+            row.addWidget(w)
+        self.layout.addRow("Plane normal:", row)
+        self.offset = QtGui.QLineEdit("0")
+        self.layout.addRow("Plane offset:", self.offset)
+        self.distance = QtGui.QLineEdit("1")
+        self.layout.addRow("Ball radius:", self.distance)
+        self.side = QtGui.QComboBox()
+        self.side.addItems(["front", "back"])
+        self.layout.addRow("Side of the faces:", self.side)
+        self.tol = QtGui.QLineEdit("auto")
+        self.layout.addRow("Tolerance:", self.tol)
+        self._critical_box()
+        self.side.currentIndexChanged.connect(self.update_critical)
+        self.update_critical()
+
+    def update_critical(self, *_):
+        from freecad_cagd.app.offset_feature import preview_focal_distances
+        from freecad_cagd.core.errors import InputError
+        doc = FreeCAD.ActiveDocument
+        try:
+            lines = preview_focal_distances([(doc.getObject(n), f) for n, f in self.links],
+                                            self.side.currentText())
+        except InputError as exc:
+            lines = ["cannot offset these faces: %s" % exc]
+        self.critical.setPlainText("\n".join(lines))
+        return self.critical.toPlainText()
+
+    def lines(self):
+        normal = [_number(w.text(), "normal component") for w in self.normal]
+        return surface_lines(self.links, normal, _number(self.offset.text(), "plane offset"),
+                             _number(self.distance.text(), "ball radius"), self.side.currentText(),
+                             _tolerance(self.tol.text()))
+
+
+def open_offset_panel(source_name=None):
+    """Open the offset panel for ``source_name`` or the selected object; returns it (or None)."""
+    if source_name is None:
+        sel = FreeCADGui.Selection.getSelection()
+        if not sel:
+            show_error("CAGD Offset", "select a sketch or a planar wire to offset first")
+            return None
+        source_name = sel[0].Name
+    panel = OffsetPanel(source_name)
+    ACTIVE[:] = [panel]
+    FreeCADGui.Control.showDialog(panel)
+    return panel
+
+
+def open_surface_panel(links=None):
+    """Open the offset-surface section panel for ``links`` or the selection; returns it (or None)."""
+    links = links if links is not None else selection_links()
+    if not links:
+        show_error("CAGD Offset-surface section", "select faces (or shapes) first")
+        return None
+    panel = SurfaceSectionPanel(links)
+    ACTIVE[:] = [panel]
+    FreeCADGui.Control.showDialog(panel)
+    return panel
+
+
+class _Command:
+    def __init__(self, name, text, tip, opener):
+        self.name, self.text, self.tip, self.opener = name, text, tip, opener
+
+    def GetResources(self):
+        return {"Pixmap": icon(self.name), "MenuText": self.text, "ToolTip": self.tip}
+
+    def IsActive(self):
+        return FreeCAD.ActiveDocument is not None and bool(FreeCADGui.Selection.getSelection()) \
+            and FreeCADGui.Control.activeDialog() is False
+
+    def Activated(self):
+        self.opener()
+
+
+FreeCADGui.addCommand("CAGD_Offset", _Command(
+    "CAGD_Offset", "Offset", "Trimmed d-offset of the selected sketch or planar wire, as a parametric "
+    "sketch (no loops or cusps; shows the critical distances first)", open_offset_panel))
+FreeCADGui.addCommand("CAGD_OffsetSurfaceSection", _Command(
+    "CAGD_OffsetSurfaceSection", "Offset-surface section", "Section by a plane of the offset of the "
+    "selected faces: the path of a ball tool's centre", open_surface_panel))
