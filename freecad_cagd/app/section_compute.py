@@ -33,7 +33,8 @@ import Part
 
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.height_critical import HeightFunction
-from freecad_cagd.core.patch_section import PatchGeometry, densify, exact_section, regular_sections
+from freecad_cagd.core.patch_section import (PatchGeometry, densify, exact_section, project_group,
+                                             regular_sections)
 from freecad_cagd.core.section_join import clip_to_region, join_pieces
 
 from .convert import face_data
@@ -132,7 +133,7 @@ def default_tolerance(faces):
 
 # ----------------------------------------------------------------- preparation
 class _Patch:
-    __slots__ = ("face", "patch", "normal", "geo", "hf", "param_tol")
+    __slots__ = ("face", "patch", "normal", "geo", "hf", "param_tol", "stack")
 
     def __init__(self, face, patch, normal, tol):
         self.face, self.patch, self.normal = face, patch, tuple(normal)
@@ -142,6 +143,7 @@ class _Patch:
         speed = max(float(np.max(np.linalg.norm(np.diff(P, axis=0), axis=-1))) * P.shape[0],
                     float(np.max(np.linalg.norm(np.diff(P, axis=1), axis=-1))) * P.shape[1], 1e-300)
         self.param_tol = tol / speed
+        self.stack = np.concatenate([self.geo.C, self.hf.N[None]], axis=0)  # X, Y, Z, W, N
 
 
 class _Face:
@@ -221,17 +223,15 @@ def _trim(face, patch, d, uv, xyz, normal, tol):
     data = face.data
     if data.is_natural:
         return [xyz]
-    hf, geo = patch.hf, patch.geo
-    Fc = hf.N - d * hf.W
+    geo = patch.geo
 
     def inside(st):
         u, v = patch.patch.to_parent(st[:, 0], st[:, 1])
         return np.asarray(data.contains(u, v), bool).reshape(-1)
 
     def refine(a, b):
-        from freecad_cagd.core.patch_section import _project
         for _ in range(40):
-            m = _project(Fc[None], (0.5 * (a + b))[None], iterations=2)[0]
+            m = project_group(patch.stack, np.array([d]), (0.5 * (a + b))[None], iterations=2)[0]
             if inside(m[None])[0]:
                 a = m
             else:
@@ -316,15 +316,14 @@ def _section_planes(patches, n, ds, tol, method, step):
                 else:
                     regular.append((p.geo, hf, d, crit.xs, crit.ys))
                     regular_keys.append((k, p))
-        lines, line_F, line_C, owners = [], [], [], []
+        lines, line_d, owners = [], [], []
         for (k, p), res in zip(regular_keys, regular_sections(regular) if regular else []):
             if res is None:
                 exact.append((k, p))
                 continue
             for pl in res:
                 lines.append(pl)
-                line_F.append(p.hf.N - chunk[k] * p.hf.W)
-                line_C.append(p.geo.C)
+                line_d.append(chunk[k])
                 owners.append((k, p))
         for k, p in exact:
             d = chunk[k]
@@ -333,8 +332,7 @@ def _section_planes(patches, n, ds, tol, method, step):
             per_plane[k]["messages"].extend(msgs)
             for pl in pls:
                 lines.append(np.asarray(pl, float))
-                line_F.append(p.hf.N - d * p.hf.W)
-                line_C.append(p.geo.C)
+                line_d.append(d)
                 owners.append((k, p))
             for st in iso:
                 if _inside_face(p.face, p, st):
@@ -342,7 +340,9 @@ def _section_planes(patches, n, ds, tol, method, step):
             for st, _branches in sing:
                 if _inside_face(p.face, p, st):
                     per_plane[k]["singular"].append(p.geo.lift(np.array([st]))[0])
-        for (k, p), (uv, xyz) in zip(owners, densify(lines, line_F, line_C, tol)):
+        stacks = {id(p): p.stack for _, p in owners}
+        dense = densify(lines, [id(p) for _, p in owners], line_d, stacks, tol)
+        for (k, p), (uv, xyz) in zip(owners, dense):
             per_plane[k]["pieces"].extend(
                 (pts, False) for pts in _trim(p.face, p, chunk[k], uv, xyz, n, tol))
         for k, d in enumerate(chunk):

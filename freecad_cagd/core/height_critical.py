@@ -137,14 +137,19 @@ def batch_real_roots(coeffs, a=0.0, b=1.0):
         with np.errstate(all="ignore"):
             step = np.where(np.abs(df) > 1e-300, f / df, 0.0)
         r = r - np.where(np.isfinite(step), step, 0.0)
+    r = np.sort(np.where(np.isfinite(r) & (r >= a - 1e-12) & (r <= b + 1e-12), r, np.nan), axis=1)
+    r = np.minimum(np.maximum(r, a), b)
+    dup = np.zeros(r.shape, bool)
+    dup[:, 1:] = np.diff(r, axis=1) <= 1e-10
+    r[dup] = np.nan
+    counts = np.count_nonzero(~np.isnan(r), axis=1)
     for row, i in enumerate(idx):
         x = r[row]
-        x = np.sort(x[np.isfinite(x) & (x >= a - 1e-12) & (x <= b + 1e-12)])
-        x = np.clip(x, a, b)
-        if x.size > 1:
-            x = x[np.concatenate(([True], np.diff(x) > 1e-10))]
-        out[i] = x
+        out[i] = x[~np.isnan(x)] if counts[row] else _EMPTY
     return out
+
+
+_EMPTY = np.zeros(0)
 
 
 def line_polynomials(c, xs, ys):

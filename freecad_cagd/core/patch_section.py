@@ -103,19 +103,14 @@ def _lift_rows(Cx, q):
     return v[:, :3] / v[:, 3:4]
 
 
-def _project(Fc, q, iterations=3, max_move=None):
+def _project(Fc, q, iterations=3):
     """Newton projection of ``q`` onto ``F = 0`` along the gradient (rows)."""
     q = q.copy()
     for _ in range(iterations):
         f, fs, ft = _eval_rows(Fc, q)
         g2 = fs * fs + ft * ft
         g2 = np.where(g2 > 1e-300, g2, np.inf)
-        step = np.stack([f * fs / g2, f * ft / g2], axis=-1)
-        if max_move is not None:
-            norm = np.hypot(step[:, 0], step[:, 1])
-            bad = norm > max_move
-            step[bad] = 0.0
-        q -= step
+        q -= np.stack([f * fs / g2, f * ft / g2], axis=-1)
     return q
 
 
@@ -147,20 +142,20 @@ def _all_crossings(tasks):
             if r is None:
                 cr = None
                 break
+            if not r.size:
+                continue
             vertical = k < nxl
             grid = ys if vertical else xs
-            pos = np.searchsorted(grid, r)
-            if r.size and (np.min(np.abs(r[:, None] - np.asarray(grid)[None, :])) < 1e-12):
+            if np.min(np.abs(r[:, None] - np.asarray(grid)[None, :])) < 1e-12:
                 cr = None
                 break
-            for val, cell in zip(r, pos - 1):
+            pos = np.searchsorted(grid, r) - 1
+            for val, cell in zip(r.tolist(), pos.tolist()):
                 if vertical:
-                    cells = [(a, int(cell)) for a in (k - 1, k) if 0 <= a < nx]
-                    cr.append(((xs[k], float(val)), cells))
+                    cr.append(((xs[k], val), [(a, cell) for a in (k - 1, k) if 0 <= a < nx]))
                 else:
                     l = k - nxl
-                    cells = [(int(cell), b) for b in (l - 1, l) if 0 <= b < ny]
-                    cr.append(((float(val), ys[l]), cells))
+                    cr.append(((val, ys[l]), [(cell, b) for b in (l - 1, l) if 0 <= b < ny]))
         out.append(cr)
     return out
 
@@ -326,74 +321,94 @@ def regular_sections(tasks):
 
 
 # -- densification -----------------------------------------------------------------------
-def densify(polylines, Fcs, Cxs, tol, closed_flags=None):
-    """Dense 3-D/param polylines: per segment, sagitta-driven subdivision (see module notes).
+def _ev_group(C, q, grad=True):
+    """Values (and first partials) of stacked power forms ``C`` (c, P, Q) at points ``q``
+    (k, 2): (k, c) arrays."""
+    S, dS = _powers(q[:, 0], C.shape[1])
+    T, dT = _powers(q[:, 1], C.shape[2])
+    M = np.tensordot(S, C, axes=(1, 1))
+    v = np.einsum("kcq,kq->kc", M, T)
+    if not grad:
+        return v
+    Ms = np.tensordot(dS, C, axes=(1, 1))
+    return v, np.einsum("kcq,kq->kc", Ms, T), np.einsum("kcq,kq->kc", M, dT)
 
-    ``polylines``: list of (m, 2) param arrays; ``Fcs``/``Cxs``: per polyline the F and
-    [X, Y, Z, W] coefficient arrays. Returns list of (uv (k, 2), xyz (k, 3))."""
-    if not polylines:
-        return []
-    seg_a, seg_b, seg_F, seg_C, owner = [], [], [], [], []
-    for i, pl in enumerate(polylines):
-        m = len(pl) - 1
-        if m < 1:
-            continue
-        seg_a.append(pl[:-1])
-        seg_b.append(pl[1:])
-        seg_F.append(np.broadcast_to(Fcs[i], (m,) + Fcs[i].shape))
-        seg_C.append(np.broadcast_to(Cxs[i], (m,) + Cxs[i].shape))
-        owner.append(np.full(m, i))
-    out = [(pl, None) for pl in polylines]
-    if not seg_a:
-        return [(pl, _lift_rows(np.broadcast_to(Cxs[i], (len(pl),) + Cxs[i].shape), pl))
-                for i, pl in enumerate(polylines)]
-    A = np.vstack(seg_a)
-    B = np.vstack(seg_b)
-    Fr = np.concatenate(seg_F)
-    Cr = np.concatenate(seg_C)
-    own = np.concatenate(owner)
+
+def project_group(C5, d, q, iterations=3):
+    """Newton projection of ``q`` onto ``F = N - d W = 0`` (``d`` per row) along grad F;
+    ``C5`` stacks the power forms [X, Y, Z, W, N]."""
+    q = q.copy()
+    WN = C5[3:5]
+    for _ in range(iterations):
+        v, vs, vt = _ev_group(WN, q)
+        f = v[:, 1] - d * v[:, 0]
+        fs = vs[:, 1] - d * vs[:, 0]
+        ft = vt[:, 1] - d * vt[:, 0]
+        g2 = fs * fs + ft * ft
+        g2 = np.where(g2 > 1e-300, g2, np.inf)
+        q -= np.stack([f * fs / g2, f * ft / g2], axis=-1)
+    return q
+
+
+def _lift_group(C5, q):
+    v = _ev_group(C5[:4], q, grad=False)
+    return v[:, :3] / v[:, 3:4]
+
+
+def _densify_group(polylines, ds, C5, tol):
+    """:func:`densify` for polylines of one patch (``ds``: the offset of each)."""
+    m = [len(pl) - 1 for pl in polylines]
+    A = np.vstack([pl[:-1] for pl in polylines])
+    B = np.vstack([pl[1:] for pl in polylines])
+    d = np.repeat(np.asarray(ds, float), m)
+    own = np.repeat(np.arange(len(polylines)), m)
     seglen = np.linalg.norm(B - A, axis=1)
-    mid = _project(Fr, 0.5 * (A + B), iterations=3, max_move=None)
-    moved = np.linalg.norm(mid - 0.5 * (A + B), axis=1)
-    mid = np.where((moved <= seglen)[:, None], mid, 0.5 * (A + B))
-    A3, B3, M3 = _lift_rows(Cr, A), _lift_rows(Cr, B), _lift_rows(Cr, mid)
+    lin = 0.5 * (A + B)
+    mid = project_group(C5, d, lin)
+    mid = np.where((np.linalg.norm(mid - lin, axis=1) <= seglen)[:, None], mid, lin)
+    A3, B3, M3 = _lift_group(C5, A), _lift_group(C5, B), _lift_group(C5, mid)
     sag = np.linalg.norm(M3 - 0.5 * (A3 + B3), axis=1)
     nsub = np.clip(np.ceil(np.sqrt(sag / (0.25 * tol))), 1, 4000).astype(int)
-    # new interior points on the parabola through A, mid, B, then projected
     reps = nsub - 1
     total = int(reps.sum())
-    if total:
-        sidx = np.repeat(np.arange(A.shape[0]), reps)
-        offs = np.arange(total) - np.repeat(np.cumsum(reps) - reps, reps) + 1
-        w = offs / np.repeat(nsub, reps)
-        a, b, m = A[sidx], B[sidx], mid[sidx]
-        pts = (((1 - w) * (1 - 2 * w))[:, None] * a + (4 * w * (1 - w))[:, None] * m
-               + (w * (2 * w - 1))[:, None] * b)
-        slen = seglen[sidx]
-        new = _project(Fr[sidx], pts, iterations=3, max_move=None)
-        movedn = np.linalg.norm(new - pts, axis=1)
-        new = np.where((movedn <= slen)[:, None], new, pts)
-        new3 = _lift_rows(Cr[sidx], new)
-    else:
-        sidx = np.zeros(0, int)
-        w = np.zeros(0)
-        new = np.zeros((0, 2))
-        new3 = np.zeros((0, 3))
-    # assemble: each segment's start A (fraction 0) then its new points (fraction w)
-    key = np.concatenate([np.arange(A.shape[0], dtype=float), sidx + (w if total else 0.0)])
+    sidx = np.repeat(np.arange(A.shape[0]), reps)
+    w = (np.arange(total) - np.repeat(np.cumsum(reps) - reps, reps) + 1) / np.repeat(nsub, reps)
+    a, b, c = A[sidx], B[sidx], mid[sidx]
+    guess = (((1 - w) * (1 - 2 * w))[:, None] * a + (4 * w * (1 - w))[:, None] * c
+             + (w * (2 * w - 1))[:, None] * b)
+    new = project_group(C5, d[sidx], guess, iterations=2)
+    new = np.where((np.linalg.norm(new - guess, axis=1) <= seglen[sidx])[:, None], new, guess)
+    new3 = _lift_group(C5, new)
+    # each segment's start A (key = segment index) then its new points (index + w)
+    key = np.concatenate([np.arange(A.shape[0], dtype=float), sidx + w])
     order = np.argsort(key, kind="stable")
     allp = np.vstack([A, new])[order]
     all3 = np.vstack([A3, new3])[order]
     allown = np.concatenate([own, own[sidx]])[order]
     bounds = np.searchsorted(allown, np.arange(len(polylines) + 1))
-    last_seg = {o: k for k, o in enumerate(own)}
-    for i, pl in enumerate(polylines):
-        if i not in last_seg:
-            out[i] = (pl, _lift_rows(np.broadcast_to(Cxs[i], (len(pl),) + Cxs[i].shape), pl))
-            continue
-        lo, hi = bounds[i], bounds[i + 1]
-        k = last_seg[i]
-        out[i] = (np.vstack([allp[lo:hi], B[k:k + 1]]), np.vstack([all3[lo:hi], B3[k:k + 1]]))
+    last = np.cumsum(m) - 1
+    return [(np.vstack([allp[bounds[i]:bounds[i + 1]], B[last[i]:last[i] + 1]]),
+             np.vstack([all3[bounds[i]:bounds[i + 1]], B3[last[i]:last[i] + 1]]))
+            for i in range(len(polylines))]
+
+
+def densify(polylines, keys, ds, stacks, tol):
+    """Dense polylines: per segment, sagitta-driven subdivision (see module notes).
+
+    ``polylines``: list of (m, 2) local parameter arrays; ``keys``: the patch of each
+    (a key of ``stacks``: its [X, Y, Z, W, N] power forms, (5, P, Q)); ``ds``: the offset
+    of each. Returns a list of (uv (k, 2), xyz (k, 3)), in the order given."""
+    out = [None] * len(polylines)
+    groups = {}
+    for i, (pl, key) in enumerate(zip(polylines, keys)):
+        if len(pl) >= 2:
+            groups.setdefault(key, []).append(i)
+        else:
+            out[i] = (pl, _lift_group(stacks[key], np.asarray(pl, float).reshape(-1, 2)))
+    for key, idx in groups.items():
+        res = _densify_group([polylines[i] for i in idx], [ds[i] for i in idx], stacks[key], tol)
+        for i, r in zip(idx, res):
+            out[i] = r
     return out
 
 
