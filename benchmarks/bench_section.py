@@ -6,12 +6,16 @@ and 100 parallel planes across the face. Ours = ``compute_sections`` from the Pa
 (conversion, Bezier patches, height-function critical values, sections, dense points
 within the default tolerance 1e-7 of the model size, joined wires); FreeCAD's =
 ``face.slice`` for one plane and ``face.slices`` for the family. Prints both times,
-per plane, and the ratio FreeCAD / ours (> 1: we are faster). Also checks that both
-find the same number of wires on every plane.
+per plane, and the ratio FreeCAD / ours (> 1: we are faster), plus the number of
+wires each finds (where they differ, the tests establish the truth by dense sampling).
+Times are wall-clock, best of two runs for one plane; numpy's BLAS is limited to one
+thread so both sides use one core.
 """
 import os
 import sys
 import time
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # one core, like Shape.slice
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 

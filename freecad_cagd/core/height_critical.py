@@ -194,14 +194,23 @@ def _pad_sub(a, b):
     return out
 
 
+def power_rows(x, n):
+    """Rows ``x^0 .. x^(n-1)`` (k, n) of a 1-D array ``x``."""
+    p = np.empty((x.size, n))
+    p[:, 0] = 1.0
+    for i in range(1, n):
+        p[:, i] = p[:, i - 1] * x
+    return p
+
+
 def eval2(c, s, t):
     """``sum c[i, j] s^i t^j`` for scalars or equal-shape arrays ``s, t``."""
     s = np.asarray(s, dtype=float)
     t = np.asarray(t, dtype=float)
-    acc = np.zeros(np.broadcast(s, t).shape)
-    for i in range(c.shape[0] - 1, -1, -1):
-        acc = acc * s + poly_eval_1d(c[i], t)
-    return acc
+    shape = np.broadcast(s, t).shape
+    S = power_rows(np.broadcast_to(s, shape).ravel(), c.shape[0])
+    T = power_rows(np.broadcast_to(t, shape).ravel(), c.shape[1])
+    return np.einsum("kq,kq->k", S @ c, T).reshape(shape)
 
 
 class HeightFunction:

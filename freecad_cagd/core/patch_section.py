@@ -32,7 +32,7 @@ on the surface (they are surface points) and on the plane up to rounding.
 """
 import numpy as np
 
-from .height_critical import HeightFunction, batch_real_roots, eval2
+from .height_critical import HeightFunction, batch_real_roots, eval2, power_rows
 
 
 class Piece:
@@ -73,12 +73,9 @@ class PatchGeometry:
 # -- vectorised polynomial evaluation (one coefficient array per row) ------------------
 def _powers(x, n):
     """x^0..x^(n-1) and their derivatives, rows (k, n)."""
-    k = np.arange(n)
-    p = np.ones((x.size, n))
-    for i in range(1, n):
-        p[:, i] = p[:, i - 1] * x
+    p = power_rows(x, n)
     dp = np.zeros((x.size, n))
-    dp[:, 1:] = p[:, :-1] * k[1:]
+    dp[:, 1:] = p[:, :-1] * np.arange(1, n)
     return p, dp
 
 
