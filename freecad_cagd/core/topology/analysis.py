@@ -91,8 +91,9 @@ def _decompose(g, box):
     transposed = g.compose(Y_GEN, X_GEN)
     tbox = (box[2], box[3], box[0], box[1])
     candidates = [(g, box, 0, False), (transposed, tbox, 0, True)]
-    candidates += [(shear(g, a), box, a, False) for a in SHEARS if a != 0]
+    candidates += [(g, box, a, False) for a in SHEARS if a != 0]
     for F, fbox, a, swapped in candidates:
+        F = shear(F, a)
         cache = {}
         for prec in PRECISIONS:
             try:

@@ -11,7 +11,8 @@ points on those four lines. Then the curve inside R (enlarged by a margin) has
 the topology of the whole curve, each unbounded branch ending on the side of R
 where it leaves.
 
-Coordinates come from real roots of resultants: x of x-critical points from
+Coordinates come from real roots of resultants (only certified brackets of them:
+floating-point roots checked by Descartes' rule of signs on shifted polynomials): x of x-critical points from
 Res_y(A, A_y), their y from Res_x(A, A_y), and symmetrically for y-critical
 points (A = f without its factors in x only resp. in y only, so that the
 resultants do not vanish); vertical/horizontal line factors add their abscissa /
@@ -21,6 +22,7 @@ import math
 from fractions import Fraction
 
 import flint
+import numpy as np
 
 from .polynomial import X_GEN, Y_GEN, product, x_only_poly
 from .realroots import real_roots_exact
@@ -37,13 +39,54 @@ def _univariate_y(p):
 
 
 def _roots(p):
+    """Two numbers bracketing every real root of p (certified), or [] if none."""
     if p.degree() <= 0:
         return []
     _, facs = p.factor_squarefree()
     out = []
     for f, _ in facs:
-        out.extend(float(r.mid()) for r in real_roots_exact(f))
+        out.extend(_root_bracket(f))
     return out
+
+
+def _no_root_beyond(p, b, sign):
+    """Descartes' rule: p(b + sign t) has no sign change in its coefficients, so p has no
+    real root beyond b in direction sign (b an integer)."""
+    shifted = p(flint.fmpz_poly([b, sign]))
+    signs = [c > 0 for c in shifted.coeffs() if c != 0]
+    return all(signs) or not any(signs)
+
+
+def _root_bracket(p):
+    """[lo, hi] integers with every real root of the square-free p inside: guessed from
+    floating-point roots, certified by ``_no_root_beyond``; exact isolation as fallback."""
+    if p.degree() == 1:
+        r = -int(p[0]) / int(p[1])
+        return [r, r]
+    try:
+        coeffs = np.array([float(c) for c in reversed(p.coeffs())])
+        coeffs /= np.abs(coeffs).max()
+        roots = np.roots(coeffs)
+    except (OverflowError, ValueError, np.linalg.LinAlgError):
+        roots = None
+    if roots is None or not np.all(np.isfinite(roots)):
+        real = [float(r.mid()) for r in real_roots_exact(p)]
+        return [min(real), max(real)] if real else []
+    scale = 1.0 + np.abs(roots).max()
+    real = roots.real[np.abs(roots.imag) <= 1e-6 * scale]
+    lo = math.floor(real.min()) - 1 if len(real) else 0
+    hi = math.ceil(real.max()) + 1 if len(real) else 0
+    step = 1
+    while not _no_root_beyond(p, hi, 1):
+        hi += step
+        step *= 2
+    step = 1
+    while not _no_root_beyond(p, lo, -1):
+        lo -= step
+        step *= 2
+    if lo > hi:
+        return []
+    return [float(lo), float(hi)]
 
 
 def _swap(p):

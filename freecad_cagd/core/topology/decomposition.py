@@ -10,8 +10,8 @@ Section 4 of the notes (González-Vega & Necula 2002), steps 1-3, with the box:
    there; the caller shears otherwise). Equal factors are merged, so a side
    crossing on a critical fibre is recognised exactly.
 2. ``fibres.fibre_points`` gives the real points of each fibre; a point is
-   *boundary* when it is a side crossing (identified exactly through its Y in
-   K), else strictly inside or outside the box (ball comparisons).
+   *boundary* when it is a side crossing (the one fibre point whose ball meets
+   the crossing's Y), else strictly inside or outside the box (ball comparisons).
 3. Between consecutive fibres a rational sample X = gamma: the real roots of
    F(gamma, Y) are the arcs of that cell, sorted by Y. No arc crosses a side
    inside a cell (every crossing is on a fibre), so an arc is inside the box iff
@@ -95,8 +95,7 @@ class Decomposition:
 
     def __init__(self, F, box, a, prec, cache):
         self.a, self.box, self.prec = a, box, prec
-        self.int_dict = {m: int(c) for m, c in F.compose(X_GEN - a * Y_GEN, Y_GEN).to_dict().items()} \
-            if a else {m: int(c) for m, c in F.to_dict().items()}
+        self.F = F
         self.Fy = y_coefficients(F)
         self.dFy = y_coefficients(F.derivative(1))
         self.dFx = y_coefficients(F.derivative(0))
@@ -112,6 +111,11 @@ class Decomposition:
         self._build_fibres(F)
         self._build_points()
         self._build_cells()
+
+    def int_dict(self):
+        """{(i, j): int} of the unsheared polynomial f(x, y) = F(x - a y, y)."""
+        f = self.F.compose(X_GEN - self.a * Y_GEN, Y_GEN) if self.a else self.F
+        return {m: int(c) for m, c in f.to_dict().items()}
 
     # ---------------------------------------------------------------- fibres
     def _in_range(self, root, poly):
@@ -192,7 +196,6 @@ class Decomposition:
         a = self.a
         for fib in self.fibres:
             fib.points, fib.critical_index = fibre_points(fib.data, fib.value)
-            K = fib.data.K
             # crossings of sides y = c
             for side, c in (("bottom", self.box[2]), ("top", self.box[3])):
                 if side not in fib.sides:
@@ -200,8 +203,7 @@ class Decomposition:
                 x = fib.value + a * to_arb(c)
                 if not self._within(x, self.box[0], self.box[1], fib, lambda e: e + a * c):
                     continue
-                self._tag(fib, side, flint.fmpq_poly([flint.fmpq(c.numerator, c.denominator)]),
-                          to_arb(c))
+                self._tag(fib, side, to_arb(c))
             # crossings of sides x = c
             for side, c in (("left", self.box[0]), ("right", self.box[1])):
                 if side not in fib.sides:
@@ -215,11 +217,10 @@ class Decomposition:
                         elif p.y.overlaps(y0) or p.y.overlaps(y1):
                             raise NeedPrecision("fibre point near a box corner")
                     continue
-                cq = flint.fmpq(c.numerator, c.denominator)
                 y = (to_arb(c) - fib.value) / a
                 if not self._within(y, self.box[2], self.box[3], fib, lambda e: (c - e) / a):
                     continue
-                self._tag(fib, side, K.reduce(flint.fmpq_poly([cq, -1]) / a), y)
+                self._tag(fib, side, y)
             for p in fib.points:
                 if p.sides:
                     p.status = "boundary"
@@ -245,13 +246,10 @@ class Decomposition:
         raise NeedPrecision("side crossing near a box corner")
 
     @staticmethod
-    def _tag(fib, side, element, ball):
-        data = fib.data
-        if fib.critical_index is not None and data.equals_beta(element):
-            fib.points[fib.critical_index].sides.add(side)
-            return
-        hits = [p for i, p in enumerate(fib.points)
-                if i != fib.critical_index and p.y.overlaps(ball)]
+    def _tag(fib, side, ball):
+        """Mark the fibre point that is the side's crossing. The crossing's Y (in ``ball``)
+        is exactly a root of F(alpha, Y), so it is the one point whose ball meets it."""
+        hits = [p for p in fib.points if p.y.overlaps(ball)]
         if len(hits) != 1:
             raise NeedPrecision("side crossing not identified on its fibre")
         hits[0].sides.add(side)

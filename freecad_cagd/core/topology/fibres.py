@@ -1,23 +1,30 @@
 """The real points of one fibre X = alpha of the sheared curve F(X, Y) = 0.
 
 Section 4 of the notes, step 2. alpha is a real root of an irreducible factor q
-of the discriminant R(X) = Res_Y(F, F_Y) (a *critical* fibre) or of a box side's
-crossing polynomial (a *boundary* fibre), or both. On a critical fibre, with
+of the discriminant R(X) = Res_Y(F, F_Y) (a *critical* fibre: F(alpha, Y) has a
+multiple root, lc_Y F(alpha) != 0) or of a box side's crossing polynomial (a
+*boundary* fibre), or both.
+
+Fast certified path (the generic case, k = 1): isolate the complex roots eta_j of
+F_Y(alpha, Y) in disjoint balls (this certifies F_Y(alpha, .) square-free). Since
+R(alpha) = 0, at least one eta_j is a root of F(alpha, .); if the balls
+F(alpha, eta_j) exclude 0 for all j but one, that one is THE critical point
+beta (real, being unique and alpha real), a double root of F(alpha, .) (simple
+root of F_Y), and every other root of F(alpha, .) is simple.
+
+Exact path (otherwise, e.g. a triple root or two critical points), with
 K = Q[X]/(q) (``NumberField``):
 
 * G = gcd(F(alpha, Y), F_Y(alpha, Y)) in K[Y], of degree k >= 1;
 * generic position holds iff G is a multiple of (Y - beta)^k, beta = -G_{k-1}/(k G_k)
   in K: the fibre's only critical point is (alpha, beta), of multiplicity k + 1;
-  otherwise ``NotGeneric`` (the caller shears again);
-* the other points are the real roots of the square-free quotient
-  F(alpha, Y) / (Y - beta)^(k+1) (ball arithmetic), isolated with balls;
-* (alpha, beta) is singular iff F_X(alpha, beta) = 0 in K (exact).
+  otherwise ``NotGeneric`` (the caller shears again).
 
+Then the other points are the real roots of the square-free quotient
+F(alpha, Y) / (Y - beta)^(k+1) (ball arithmetic), and (alpha, beta) is singular iff
+F_X(alpha, beta) = 0: decided by a ball excluding 0, else exactly in K.
 On a non-critical fibre all roots of F(alpha, Y) are simple and isolated directly.
-``FactorData`` holds the exact part (once per factor, for all its roots);
-``fibre_points`` the part done with balls at the working precision.
 """
-
 import flint
 
 from .numberfield import NumberField
@@ -34,22 +41,34 @@ def eval_in(element, alpha):
     return element.numer()(alpha) / element.denom()
 
 
-class FactorData:
-    """Exact data shared by all roots of one irreducible factor q.
+def _horner(coeffs, value):
+    acc = coeffs[-1]
+    for c in reversed(coeffs[:-1]):
+        acc = acc * value + c
+    return acc
 
-    G = gcd(F, F_Y) in K[Y] up to a factor, G = g_k Y^k + g_(k-1) Y^(k-1) + ...;
+
+class FactorData:
+    """What is shared by all roots of one irreducible factor q: the fibre polynomials
+    and, computed only when needed, the exact data in K = Q[X]/(q).
+
+    Exact: G = gcd(F, F_Y) in K[Y] up to a factor, G = g_k Y^k + g_(k-1) Y^(k-1) + ...;
     with D = k g_k and N = g_(k-1), beta = -N/D. Generic position:
     D^k G = g_k (D Y + N)^k. Singular: D^m F_X(alpha, -N/D) = 0 (m = deg F_X).
     All identities are checked in K without inverting anything."""
 
     def __init__(self, q, Fy, dFy, dFx, critical):
-        self.K = K = NumberField(q)
-        self.critical = critical
-        self.Fy = Fy
-        self.k, self.num, self.den, self.singular = 0, None, None, False
-        if not critical:
+        self.q, self.Fy, self.dFy, self.dFx, self.critical = q, Fy, dFy, dFx, critical
+        self.K = None
+        self.k = self.num = self.den = None
+        self.singular = None  # the same for all roots of q (one element of K)
+
+    def exact(self):
+        """Compute G, k, N, D in K (once); NotGeneric if two critical points."""
+        if self.K is not None:
             return
-        G = K.gcd(K.poly(Fy), K.poly(dFy))
+        self.K = K = NumberField(self.q)
+        G = K.gcd(K.poly(self.Fy), K.poly(self.dFy))
         k = len(G) - 1
         if k < 1:
             raise NotGeneric("critical factor without common root (leading coefficient vanishes)")
@@ -60,25 +79,40 @@ class FactorData:
             if any(not K.is_zero(u - v) for u, v in zip(lhs, rhs)):
                 raise NotGeneric("more than one critical point on a fibre")
         self.k, self.num, self.den = k, num, den
-        self.dFx = dFx
-        self.singular = None  # decided at the first root (the same for all roots of q)
 
     def is_singular(self, alpha, beta):
-        """F_X(alpha, beta) = 0? A ball excluding 0 decides at once (for every root of q,
-        since F_X(alpha, beta) is one element of K); else the exact test in K."""
+        """F_X(alpha, beta) = 0? A ball excluding 0 decides (for every root of q); else the
+        exact test in K."""
         if self.singular is None:
-            value = sum((c(alpha) * beta ** j for j, c in enumerate(self.dFx)), 0 * beta)
-            if not value.contains(0):
+            value = _horner([c(alpha) for c in self.dFx], beta) if self.dFx else None
+            if value is not None and not value.contains(0):
                 self.singular = False
             else:
+                self.exact()
                 K = self.K
                 dFx = K.poly(self.dFx)
                 self.singular = not dFx or K.is_zero(K.evaluate_homogeneous(dFx, -self.num, self.den))
         return self.singular
 
-    def equals_beta(self, element):
-        """Is the critical point's Y equal to ``element`` of K?"""
-        return self.num is not None and self.K.is_zero(self.num + self.den * element)
+    def fast_beta(self, alpha):
+        """(beta ball, k = 1) by the fast certified path, or None if it does not decide."""
+        if self.K is not None:
+            return None
+        dF = [flint.acb(c(alpha)) for c in self.dFy]
+        if len(dF) < 2:
+            return None
+        try:
+            etas = flint.acb_poly(dF).roots(tol=2.0 ** (-flint.ctx.prec // 2), maxprec=flint.ctx.prec)
+        except ValueError:
+            return None
+        F = [flint.acb(c(alpha)) for c in self.Fy]
+        candidates = [eta for eta in etas if _horner(F, eta).contains(0)]
+        if len(candidates) != 1:
+            return None
+        eta = candidates[0]
+        if not eta.imag.contains(0):
+            return None
+        return eta.real
 
 
 class FibrePoint:
@@ -100,10 +134,15 @@ def fibre_points(data, alpha):
     On a critical fibre F(alpha, Y) is divided k + 1 times by (Y - beta) in ball
     arithmetic (each remainder must contain 0); the quotient is square-free."""
     coeffs = [c(alpha) for c in data.Fy]
-    if data.num is None:
+    if not data.critical:
         return [FibrePoint(y) for y in real_roots_balls(coeffs)], None
-    beta = -eval_in(data.num, alpha) / eval_in(data.den, alpha)
-    for _ in range(data.k + 1):
+    beta = data.fast_beta(alpha)
+    k = 1
+    if beta is None:
+        data.exact()
+        beta = -eval_in(data.num, alpha) / eval_in(data.den, alpha)
+        k = data.k
+    for _ in range(k + 1):
         n = len(coeffs) - 1
         out = [None] * n
         acc = coeffs[n]
@@ -111,10 +150,10 @@ def fibre_points(data, alpha):
             out[i - 1] = acc
             acc = coeffs[i - 1] + acc * beta
         if not acc.contains(0):
-            raise ArithmeticError("deflation by the critical point left a remainder")
+            raise NeedPrecision("deflation by the critical point left a remainder")
         coeffs = out
     others = [FibrePoint(y) for y in real_roots_balls(coeffs)]
-    crit = FibrePoint(beta, True, data.is_singular(alpha, beta), data.k + 1)
+    crit = FibrePoint(beta, True, data.is_singular(alpha, beta), k + 1)
     points = others + [crit]
     points.sort(key=lambda p: float(p.y.mid()))
     for a, b in zip(points, points[1:]):
@@ -146,5 +185,3 @@ def arc_target(n_arcs, n_points, critical_index, j):
 def critical_half_branches(n_arcs, n_points):
     """Arcs of an adjacent cell ending at the fibre's critical point."""
     return n_arcs - (n_points - 1)
-
-

@@ -52,7 +52,7 @@ class CurveTopology:
         self.box = box
         self.messages = list(messages)
         self._fine = decomposition
-        self._float_poly = FloatPoly(decomposition.int_dict)
+        self._float_poly = None  # built at the first trace
         self._traces = {}
         self._build(decomposition, infinite_sides)
 
@@ -176,6 +176,8 @@ class CurveTopology:
 
     def _trace(self, tol):
         dec, a = self._fine, self.shear
+        if self._float_poly is None:
+            self._float_poly = FloatPoly(dec.int_dict())
         x0, x1, y0, y1 = (float(v) for v in self.box)
         order = [1, 0] if self.swapped else [0, 1]
         hmax = 0.02 * max(x1 - x0, y1 - y0)
