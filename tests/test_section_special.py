@@ -154,3 +154,28 @@ def test_progress_is_reported_and_cancel_stops():
     with pytest.raises(SectionCancelled):
         compute_sections(bump_face(), (0, 0, 1), np.linspace(0.01, 0.2, 25),
                          progress=lambda done, total: done < 10)
+
+
+def test_wires_join_across_faces_sharing_an_edge():
+    from freecad_cagd.app.samples import sample_face
+    whole = sample_face("bicubic")
+    surf = whole.Surface
+    shell = Part.makeShell([surf.toShape(0.0, 0.5, 0.0, 1.0), surf.toShape(0.5, 1.0, 0.0, 1.0)])
+    for d in (0.1, 0.3):
+        two = compute_sections(shell, (0, 0, 1), [d])[0]
+        one = compute_sections(whole, (0, 0, 1), [d])[0]
+        assert len(two.components) == len(one.components) == len(shell.slice(FreeCAD.Vector(0, 0, 1), d))
+        assert sorted(round(c.length, 6) for c in two.components) == sorted(round(c.length, 6) for c in one.components)
+        for c in two.components:  # no duplicate point where the wire crosses the shared edge
+            assert np.min(np.linalg.norm(np.diff(c.points, axis=0), axis=1)) > 0.0
+
+
+def test_circles_close_across_the_seam_of_the_surface_of_revolution():
+    from freecad_cagd.app.samples import sample_face
+    face = sample_face("revolution")
+    for sec in compute_sections(face, (0, 0, 1), [0.6, 1.2]):
+        assert [c.kind for c in sec.components] == ["closed"]
+        pts = sec.components[0].points
+        r = np.hypot(pts[:, 0], pts[:, 1])
+        assert np.ptp(r) < 1e-6  # a circle about the z axis
+        assert sec.components[0].length == pytest.approx(2 * np.pi * r.mean(), rel=1e-6)

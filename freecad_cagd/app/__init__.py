@@ -22,6 +22,7 @@ _EXPORTS = {
     # features (one line per public make_* function)
     "make_topology_sketch": "freecad_cagd.app.topology_sketch",
     "make_section": "freecad_cagd.app.section_feature",
+    "compute_sections": "freecad_cagd.app.section_compute",
     "make_offset": "freecad_cagd.app.offset_feature",
     "make_offset_surface_section": "freecad_cagd.app.offset_feature",
     "make_implicit_database": "freecad_cagd.app.implicit_database",

@@ -39,10 +39,6 @@ METHODS = ["parametric", "implicit"]
 
 
 # ---------------------------------------------------------------- input resolution
-def _face_names(shape):
-    return ["Face%d" % (i + 1) for i in range(len(shape.Faces))]
-
-
 def resolve_source(source):
     """``source`` as [(object, [subnames])]; ``InputError`` unless it names faces.
 

@@ -35,25 +35,6 @@ import numpy as np
 from .height_critical import HeightFunction, batch_real_roots, eval2, power_rows
 
 
-class Piece:
-    """A section curve piece of one patch: ``uv`` local parameters (k, 2), ``xyz`` (k, 3).
-
-    ``closed`` for a loop; ``ends`` = (kind, kind) of its end points in
-    {"boundary", "interior", "singular"} (for joining)."""
-
-    def __init__(self, uv, xyz, closed=False):
-        self.uv, self.xyz, self.closed = uv, xyz, closed
-
-
-class PatchSectionResult:
-    """Per (patch, plane): ``pieces`` [Piece], ``isolated`` [(s, t, xyz)],
-    ``singular`` [(s, t, xyz, branches)], ``messages`` [str], ``exact`` (bool: which path)."""
-
-    def __init__(self):
-        self.pieces, self.isolated, self.singular, self.messages = [], [], [], []
-        self.exact = False
-
-
 class PatchGeometry:
     """Power-form coefficients of a patch, stacked [X, Y, Z, W] (4, p+1, q+1), from ``Pw``."""
 
@@ -90,14 +71,6 @@ def _eval_rows(Fc, q, grad=True):
     fs = np.einsum("kp,kp->k", dS, FT)
     ft = np.einsum("kp,kpq,kq->k", S, Fc, dT)
     return f, fs, ft
-
-
-def _lift_rows(Cx, q):
-    """3-D points for rows of coefficients ``Cx`` (k, 4, P, Q) at ``q`` (k, 2)."""
-    S, _ = _powers(q[:, 0], Cx.shape[2])
-    T, _ = _powers(q[:, 1], Cx.shape[3])
-    v = np.einsum("kp,kcpq,kq->kc", S, Cx, T)
-    return v[:, :3] / v[:, 3:4]
 
 
 def _project(Fc, q, iterations=3):
@@ -498,5 +471,5 @@ def _split_edges_at(polylines, n_edges):
 
 
 def height_of(Pw, normal):
-    """The :class:`HeightFunction` of a patch (convenience for callers)."""
+    """The :class:`HeightFunction` of a patch's ``Pw`` for ``normal`` (what :func:`exact_section` takes)."""
     return HeightFunction(Pw, normal)
