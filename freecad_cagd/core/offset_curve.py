@@ -18,9 +18,10 @@ parametrisations (sympy expressions in ``t``), or from implicit curves ``f = 0``
 and ``P'' = DP' . P'`` are the derivatives of the Hamiltonian flow through the point,
 so the normal ``grad f / |grad f|`` and the curvature are exact).
 
-``sample_offset`` samples ``O`` adaptively: an interval is halved until the offset's
-midpoint lies within ``tol`` of the chord, so linear interpolation of the samples
-is within ``tol`` of the true offset (and of the source, with ``d = 0``).
+``sample_frames`` samples adaptively: an interval is halved until the midpoints of
+the source and of its offsets up to distance ``d`` lie within ``tol / 4`` of their
+chords, so linear interpolation of the samples is within ``tol`` of the true
+offset (and of the source); one sampling serves the source and both sides.
 """
 import math
 
@@ -89,11 +90,31 @@ def piece_from_bspline(curve, label=None):
     ``derivatives(u, 2)`` vectorised over ``u``). Its knots are sampling breaks."""
     knots = getattr(curve, "knots", ())
     degree = int(getattr(curve, "degree", 3))
+    poles = np.asarray(getattr(curve, "poles", ()))
+    if degree == 1 and len(poles) == 2 and not getattr(curve, "is_rational", False):
+        return piece_from_segment(poles[0][:2], poles[1][:2], curve.domain, label)
 
     def batch(ts):  # derivatives(u_array, 2) has shape (3, k, dim)
         return np.moveaxis(np.asarray(curve.derivatives(np.asarray(ts, dtype=float), 2)), 0, 1)[..., :2]
     piece = Piece(lambda t: np.asarray(curve.derivatives(t, 2))[:, :2], curve.domain, knots, label, batch)
     piece.min_samples = 1 if degree == 1 else 4 * degree  # per knot span; a line needs one step
+    return piece
+
+
+def piece_from_segment(a, b, domain=(0.0, 1.0), label=None):
+    """The straight segment from ``a`` to ``b`` on ``domain`` (no spline evaluation needed)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    t0, t1 = float(domain[0]), float(domain[1])
+    velocity = (b - a) / (t1 - t0)
+
+    def batch(ts):
+        ts = np.asarray(ts, dtype=float).reshape(-1)
+        out = np.zeros((len(ts), 3, 2))
+        out[:, 0] = a + (ts - t0)[:, None] * velocity
+        out[:, 1] = velocity
+        return out
+    piece = Piece(lambda t: batch([t])[0], (t0, t1), (), label, batch)
+    piece.min_samples = 1
     return piece
 
 
@@ -154,13 +175,12 @@ def frame_quantities(D1, D2):
 
 
 class Samples:
-    """Samples of a piece and its offset: ``t, P, N, kappa, O`` (arrays, ordered by ``t``)."""
+    """Samples of a piece and its offset: ``t, P, N, speed, kappa, O`` (arrays, ordered by ``t``)."""
 
-    def __init__(self, piece, t, P, D1, D2, side, distance):
-        self.piece, self.t, self.P = piece, t, P
-        self.N, self.speed, self.kappa = frame_quantities(D1, D2)
+    def __init__(self, piece, t, P, N, speed, kappa, side, distance):
+        self.piece, self.t, self.P, self.N, self.speed, self.kappa = piece, t, P, N, speed, kappa
         self.side, self.distance = side, distance
-        self.O = P + (side * distance) * self.N
+        self.O = P + (side * distance) * N
 
 
 def offset_point(piece, t, side, distance):
@@ -179,61 +199,74 @@ def _chord_error(a, m, b):
     return np.hypot(*(m - a - u[:, None] * ab).T)
 
 
-def sample_offset(piece, side, distance, tol, min_samples=None):
-    """Adaptive samples of the offset of ``piece`` (``distance = 0``: of the piece itself).
+def _frames(piece, ts):
+    P, D1, D2 = piece.frames(ts)
+    N, speed, kappa = frame_quantities(D1, D2)
+    return P, N, speed, kappa
 
-    Starts from ``min_samples`` equal steps between consecutive breaks and halves
-    every interval whose offset midpoint or quarter points (these catch symmetric
-    S-shapes) are farther than ``tol / 4`` from its chord; only the halves of split
-    intervals are probed again. Results are cached on the piece."""
+
+def sample_frames(piece, tol, distance):
+    """``(t, P, N, speed, kappa)`` sampled so that the chords of ``P + c N`` are within
+    ``tol / 4`` of the curve for every ``|c| <= distance`` (the source and both offsets).
+
+    The deviation of ``P + cN`` from its chord at an interval's midpoint is at most
+    ``e_P + |c| e_N`` with ``e_P`` the distance of ``P_m`` to the chord of ``P`` and
+    ``e_N = |N_m - (N_0 + N_1)/2|``; intervals where ``e_P + d e_N > tol/4`` are halved
+    (the first pass also probes the quarter points, which catch symmetric S-shapes).
+    Starts from ``piece.min_samples`` equal steps between breaks; cached on the piece
+    per tolerance (a larger distance refines the cached samples further)."""
     if not tol > 0:
         raise InputError("tolerance must be > 0")
-    if min_samples is None:
-        min_samples = piece.min_samples
-    key = (side, float(distance), float(tol), min_samples)
-    if key in piece.cache:
-        return piece.cache[key]
+    cached = piece.cache.get(tol)
+    if cached is not None and cached[0] >= distance:
+        return cached[1]
     a, b = piece.domain
-    nodes = [a] + list(piece.breaks) + [b]
-    t = np.unique(np.concatenate([np.linspace(nodes[i], nodes[i + 1], min_samples + 1)
-                                  for i in range(len(nodes) - 1)]))
-    P, D1, D2 = piece.frames(t)
-    s = Samples(piece, t, P, D1, D2, side, distance)
-    fresh = np.ones(len(t) - 1, dtype=bool)
+    if cached is None:
+        nodes = [a] + list(piece.breaks) + [b]
+        n = piece.min_samples
+        t = np.unique(np.concatenate([np.linspace(nodes[i], nodes[i + 1], n + 1)
+                                      for i in range(len(nodes) - 1)]))
+        data = (t,) + _frames(piece, t)
+        first = True
+    else:
+        data, first = cached[1], False
+    fresh = np.ones(len(data[0]) - 1, dtype=bool)
     min_step = 1e-13 * (b - a + abs(a) + abs(b))
-    for _ in range(MAX_LEVELS):
+    for level in range(MAX_LEVELS):
+        t, P, N, speed, kappa = data
         idx = np.nonzero(fresh)[0]
         if len(idx) == 0:
             break
-        t0, t1 = s.t[idx], s.t[idx + 1]
-        probes = np.concatenate([0.5 * (t0 + t1), 0.75 * t0 + 0.25 * t1, 0.25 * t0 + 0.75 * t1])
-        Pm, D1m, D2m = piece.frames(probes)
-        m = Samples(piece, probes, Pm, D1m, D2m, side, distance)
+        t0, t1 = t[idx], t[idx + 1]
+        fractions = (0.5, 0.25, 0.75) if (first and level == 0) else (0.5,)
+        probes = np.concatenate([(1 - f) * t0 + f * t1 for f in fractions])
+        Pm, Nm, speed_m, kappa_m = _frames(piece, probes)
         n = len(idx)
         err = np.zeros(n)
-        for k in range(3):
-            err = np.maximum(err, _chord_error(s.O[idx], m.O[k * n:(k + 1) * n], s.O[idx + 1]))
+        for k, f in enumerate(fractions):
+            sl = slice(k * n, (k + 1) * n)
+            e_p = _chord_error(P[idx], Pm[sl], P[idx + 1])
+            e_n = np.hypot(*(Nm[sl] - ((1 - f) * N[idx] + f * N[idx + 1])).T)
+            err = np.maximum(err, e_p + distance * e_n)
         bad = (err > 0.25 * tol) & (t1 - t0 > min_step)
         if not bad.any():
             break
-        split = idx[bad]
-        order = np.argsort(np.concatenate([s.t, probes[:n][bad]]), kind="stable")
-        s = _merge(s, m, np.nonzero(bad)[0], order)
+        pos = idx[bad] + 1
+        mids = np.nonzero(bad)[0]  # the midpoints are the first n probes
+        data = tuple(np.insert(arr, pos, new[mids], axis=0)
+                     for arr, new in zip(data, (probes, Pm, Nm, speed_m, kappa_m)))
         flag = np.zeros(len(fresh), dtype=bool)
-        flag[split] = True
-        # each split interval becomes two fresh halves, the others are done
+        flag[idx[bad]] = True
         fresh = np.repeat(flag, np.where(flag, 2, 1))
-    piece.cache[key] = s
-    return s
+    piece.cache[tol] = (distance, data)
+    return data
 
 
-def _merge(s, m, idx, order):
-    out = Samples.__new__(Samples)
-    out.piece, out.side, out.distance = s.piece, s.side, s.distance
-    for name in ("t", "P", "N", "speed", "kappa", "O"):
-        joined = np.concatenate([getattr(s, name), getattr(m, name)[idx]])
-        setattr(out, name, joined[order])
-    return out
+def sample_offset(piece, side, distance, tol):
+    """``Samples`` of the offset of ``piece`` on ``side`` at ``distance`` (``0``: the piece itself),
+    linear interpolation within ``tol / 4`` of the true curve (``sample_frames``)."""
+    t, P, N, speed, kappa = sample_frames(piece, tol, distance)
+    return Samples(piece, t, P, N, speed, kappa, side, distance)
 
 
 def _poly_terms(poly):

@@ -47,49 +47,43 @@ class RawPath:
 
     def __init__(self, closed):
         self.closed = closed
-        self.V, self.seg_run, self.seg_t, self.runs = [], [], [], []
+        self.runs = []
+        self._V, self._run, self._t = [], [], []  # per run: vertices, run id, vertex parameters
+
+    def _last(self):
+        return self._V[-1][-1] if self._V else None
 
     def add_run(self, kind, points, piece=None, ts=None, side=0):
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
-        if self.V and np.linalg.norm(pts[0] - self.V[-1]) <= 1e-12 * (1 + np.abs(pts[0]).max()):
-            pts = pts[1:]
-            if ts is not None:
-                ts = ts[1:]
-                prev_t = self._last_t
-            else:
-                prev_t = np.nan
-        else:
-            prev_t = np.nan
-            if self.V:
-                self._bridge_from_last(pts[0])
-        r = len(self.runs)
+        ts = np.full(len(pts), np.nan) if ts is None else np.asarray(ts, dtype=float)
+        last = self._last()
+        if last is not None and np.linalg.norm(pts[0] - last) <= 1e-12 * (1 + np.abs(pts[0]).max()):
+            pts, ts = pts[1:], ts[1:]  # continues from the previous run's end
+        elif last is not None:
+            self.add_run("bridge", [pts[0]])
         self.runs.append((kind, piece, side))
-        t_seq = list(ts) if ts is not None else [np.nan] * len(pts)
-        for k, p in enumerate(pts):
-            if self.V:
-                t_prev = prev_t if k == 0 else t_seq[k - 1]
-                self.seg_run.append(r)
-                self.seg_t.append((t_prev, t_seq[k]))
-            self.V.append(p)
-        self._last_t = t_seq[-1] if len(t_seq) else np.nan
-
-    def _bridge_from_last(self, p):
-        self.runs.append(("bridge", None, 0))
-        self.seg_run.append(len(self.runs) - 1)
-        self.seg_t.append((np.nan, np.nan))
-        self.V.append(p)
-        self._last_t = np.nan
+        self._V.append(pts)
+        self._t.append(ts)
+        self._run.append(np.full(len(pts), len(self.runs) - 1))
 
     def finish(self):
-        V = np.array(self.V)
-        if self.closed and np.linalg.norm(V[0] - V[-1]) > 1e-12 * (1 + np.abs(V[0]).max()):
-            self._bridge_from_last(V[0])
-            V = np.array(self.V)
-        elif self.closed:
-            V[-1] = V[0]
+        V = np.vstack(self._V)
+        run = np.concatenate(self._run)
+        t = np.concatenate(self._t)
+        if self.closed:
+            if np.linalg.norm(V[0] - V[-1]) > 1e-12 * (1 + np.abs(V[0]).max()):
+                self.runs.append(("bridge", None, 0))
+                V = np.vstack([V, V[:1]])
+                run = np.concatenate([run, [len(self.runs) - 1]])
+                t = np.concatenate([t, [np.nan]])
+            else:
+                V[-1] = V[0]
         self.V = V
-        self.seg_run = np.array(self.seg_run, dtype=int)
-        self.seg_t = np.array(self.seg_t, dtype=float).reshape(-1, 2)
+        # segment i runs from vertex i to i + 1 and belongs to the run of vertex i + 1; its
+        # parameters are those of its ends when both lie on the same piece run
+        self.seg_run = run[1:]
+        same = run[1:] == run[:-1]
+        self.seg_t = np.column_stack([np.where(same, t[:-1], np.nan), t[1:]])
         return self
 
 
@@ -197,32 +191,39 @@ def _chunks(paths, size):
     return np.array(rows, dtype=float).reshape(-1, 7)
 
 
+def _overlapping_chunks(ch):
+    """Index pairs (i <= j) of chunks whose bounding boxes overlap: sweep and prune along x
+    (chunks sorted by xmin; the candidates of a chunk start before its xmax), then y."""
+    eps = 1e-12 * (1 + np.abs(ch[:, 3:]).max())
+    order = np.argsort(ch[:, 3], kind="stable")
+    xmin, xmax = ch[order, 3], ch[order, 4]
+    hi = np.searchsorted(xmin, xmax + eps, side="right")
+    lo = np.arange(len(order))
+    counts = hi - lo  # candidates k in [lo, hi): itself and the later-starting ones
+    a = np.repeat(lo, counts)
+    b = a + (np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts))
+    I, J = order[a], order[b]
+    keep = (ch[I, 5] <= ch[J, 6] + eps) & (ch[J, 5] <= ch[I, 6] + eps)
+    I, J = I[keep], J[keep]
+    return np.minimum(I, J), np.maximum(I, J)
+
+
 def segment_intersections(paths, size=16):
     """All crossings ``(k1, i1, a1, k2, i2, a2)`` of segments of the paths (``a``: fraction along
     the segment, in [0, 1)); neighbouring segments of one path are not compared."""
     ch = _chunks(paths, size)
     if len(ch) == 0:
         return []
-    eps = 1e-12 * (1 + np.abs(ch[:, 3:]).max())
-    ov = ((ch[:, None, 3] <= ch[None, :, 4] + eps) & (ch[None, :, 3] <= ch[:, None, 4] + eps)
-          & (ch[:, None, 5] <= ch[None, :, 6] + eps) & (ch[None, :, 5] <= ch[:, None, 6] + eps))
-    I, J = np.nonzero(np.triu(ov))
-    ka, ia, kb, ib = [], [], [], []
-    for a, b in zip(I, J):
-        k1, i0, i1 = int(ch[a, 0]), int(ch[a, 1]), int(ch[a, 2])
-        k2, j0, j1 = int(ch[b, 0]), int(ch[b, 1]), int(ch[b, 2])
-        s1 = np.arange(i0, i1)
-        s2 = np.arange(j0, j1)
-        g1, g2 = np.meshgrid(s1, s2, indexing="ij")
-        g1, g2 = g1.ravel(), g2.ravel()
-        if a == b:
-            keep = g2 > g1
-            g1, g2 = g1[keep], g2[keep]
-        ka.append(np.full(len(g1), k1))
-        ia.append(g1)
-        kb.append(np.full(len(g2), k2))
-        ib.append(g2)
-    ka, ia, kb, ib = (np.concatenate(v) for v in (ka, ia, kb, ib))
+    I, J = _overlapping_chunks(ch)
+    # all segment pairs of the overlapping chunk pairs at once: (pairs, size, size) grids
+    off = np.arange(size)
+    ia = (ch[I, 1].astype(int)[:, None, None] + off[None, :, None]) + 0 * off[None, None, :]
+    ib = (ch[J, 1].astype(int)[:, None, None] + off[None, None, :]) + 0 * off[None, :, None]
+    valid = (ia < ch[I, 2].astype(int)[:, None, None]) & (ib < ch[J, 2].astype(int)[:, None, None])
+    valid &= ~((I == J)[:, None, None] & (ib <= ia))
+    ka = np.broadcast_to(ch[I, 0].astype(int)[:, None, None], ia.shape)[valid]
+    kb = np.broadcast_to(ch[J, 0].astype(int)[:, None, None], ib.shape)[valid]
+    ia, ib = ia[valid], ib[valid]
     # neighbouring segments of the same path share a vertex: skip them
     same = ka == kb
     m_of = np.array([len(p.V) - 1 for p in paths])
@@ -292,7 +293,7 @@ class SourceDistance:
     def __init__(self, chains, tol):
         segs = []
         for ch in chains:
-            for s in ch.samples(0.25 * tol):
+            for s in ch.samples(tol):
                 segs.append(np.column_stack([s.P[:-1], s.P[1:]]))
         self.seg = np.vstack(segs)
         self.points = np.vstack([self.seg[:, :2], self.seg[-1:, 2:]])
