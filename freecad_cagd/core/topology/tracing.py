@@ -45,6 +45,8 @@ class FloatPoly:
 
         lines = ["def value_grad(x, y):"]
         for i, row in enumerate(C):
+            while len(row) > 1 and row[-1] == 0.0:
+                row = row[:-1]  # Horner only up to the row's last non-zero coefficient
             lines.append("    r%d = %s" % (i, horner(row, "y")))
             drow = [j * c for j, c in enumerate(row)][1:] or [0.0]
             lines.append("    d%d = %s" % (i, horner(drow, "y")))
