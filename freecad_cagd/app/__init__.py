@@ -21,6 +21,12 @@ _EXPORTS = {
     "load_shape": "freecad_cagd.app.sources",
     # features (one line per public make_* function)
     "make_topology_sketch": "freecad_cagd.app.topology_sketch",
+    # sketch writing (app/sketch_writer.py)
+    "fit_curve_2d": "freecad_cagd.app.sketch_writer",
+    "fill_sketch": "freecad_cagd.app.sketch_writer",
+    "plane_placement": "freecad_cagd.app.sketch_writer",
+    "to_sketch_coords": "freecad_cagd.app.sketch_writer",
+    "from_sketch_coords": "freecad_cagd.app.sketch_writer",
     "make_section": "freecad_cagd.app.section_feature",
     "compute_sections": "freecad_cagd.app.section_compute",
     "make_offset": "freecad_cagd.app.offset_feature",

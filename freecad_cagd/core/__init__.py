@@ -18,6 +18,9 @@ _EXPORTS = {
     "section_patch_implicit": "freecad_cagd.core.implicit_section",
     "line_intersections": "freecad_cagd.core.implicit_queries",
     "point_side": "freecad_cagd.core.implicit_queries",
+    # curve topology (core/topology/)
+    "CurveTopology": "freecad_cagd.core.topology.graph",
+    "parse_polynomial": "freecad_cagd.core.topology.polynomial",
 }
 
 
