@@ -79,6 +79,8 @@ def sympy_step_one(poly):
 
 
 def main():
+    analyze("x^2 + y^2 - 1").trace(1e-3)   # warm-up: imports, flint and sympy parser set-up
+    sympy_step_one("x^2 + y^2 - 1")
     print("%-34s %3s %9s %9s %6s %6s %11s %7s" % ("curve", "deg", "analyze", "trace", "comps",
                                                   "sing", "sympy-step1", "ratio"))
     for name, poly, box in CURVES:
