@@ -53,6 +53,21 @@ def test_section_command_panel_undo_and_replay():
         result["bad_count"] = len(doc.Objects) - before
         result["messages"] = messages
         bad.reject()
+        # Cancel in the progress dialog (pressed at once): preview says so, OK leaves nothing
+        QtGui.QProgressDialog.wasCanceled = lambda self: True
+        FreeCADGui.Selection.clearSelection()
+        FreeCADGui.Selection.addSelection(src, "Face1")
+        before = sorted(o.Name for o in doc.Objects)
+        cancelled = section_command.open_panel()
+        cancelled.mode.setCurrentIndex(1)
+        cancelled.start.setText("-0.5")
+        cancelled.step.setText("0.01")
+        cancelled.count.setValue(100)
+        result["cancel_preview"] = cancelled.preview()
+        result["cancel_ok"] = cancelled.accept()
+        result["cancel_same"] = sorted(o.Name for o in doc.Objects) == before
+        result["cancel_messages"] = messages[1:]
+        cancelled.reject()
     ''')
     assert "error" not in result, result.get("error")
     assert result["ok"] is True
@@ -66,3 +81,6 @@ def test_section_command_panel_undo_and_replay():
     assert result["replay_geometry"] == result["geometry"]
     assert result["bad_ok"] is False and result["bad_count"] == 0
     assert any("zero vector" in m for m in result["messages"])
+    assert result["cancel_preview"] == "preview cancelled"
+    assert result["cancel_ok"] is False and result["cancel_same"]
+    assert any("cancelled" in m for m in result["cancel_messages"])
