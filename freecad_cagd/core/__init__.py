@@ -21,6 +21,12 @@ _EXPORTS = {
     # curve topology (core/topology/)
     "CurveTopology": "freecad_cagd.core.topology.graph",
     "parse_polynomial": "freecad_cagd.core.topology.polynomial",
+    # d-offsets (core/offset_*.py)
+    "offset_chains": "freecad_cagd.core.offset_trim",
+    "critical_distances": "freecad_cagd.core.offset_critical",
+    "offset_equation_parametric": "freecad_cagd.core.offset_equation",
+    "offset_equation_implicit": "freecad_cagd.core.offset_equation",
+    "topology_change_distances": "freecad_cagd.core.offset_equation",
 }
 
 
