@@ -194,9 +194,13 @@ class CurveTopology:
                          float(e.start.point.y.mid()))
                 end = (float(fe.value.mid()) + a * float(e.end.point.y.mid()),
                        float(e.end.point.y.mid()))
-                fine[k] = trace_arc(self._float_poly, start, end, sample,
-                                    float(fs.value.mid()), float(fe.value.mid()), a, tol, hmax)
+                fine[k], ok = trace_arc(self._float_poly, start, end, sample,
+                                        float(fs.value.mid()), float(fe.value.mid()), a, tol, hmax)
+                if not ok:
+                    inaccurate.append(sample[::-1] if self.swapped else sample)
             return fine[k]
+
+        inaccurate = []
 
         out = []
         for edge in self.edges:
@@ -210,6 +214,11 @@ class CurveTopology:
             poly[0] = (sv.x, sv.y)
             poly[-1] = (ev.x, ev.y)
             out.append((edge.id, poly))
+        if inaccurate:
+            self.messages.append(
+                "tol %g: %d arc(s) closed by a straight chord where double-precision tracing "
+                "stalled (tiny oval or branches closer than rounding), e.g. near (%.12g, %.12g)"
+                % (tol, len(inaccurate), inaccurate[0][0], inaccurate[0][1]))
         return out
 
     def to_dict(self):

@@ -16,6 +16,11 @@ t = (f_y, -f_x) / |grad f|:
   halved, and grown by 1.5 after easy steps;
 * when the end vertex is within reach (distance <= 1.2 h) it is appended
   exactly: the polyline starts and ends exactly at its vertices.
+
+If the steps shrink to rounding level (a tiny oval, or branches closer than the
+noise of double-precision evaluation), the half-trace is closed by a straight
+chord to its end vertex and reported as not ok: the caller says so in its
+messages instead of failing or dropping the edge.
 """
 import math
 
@@ -63,10 +68,6 @@ class FloatPoly:
         self.value_grad = namespace["value_grad"]
 
 
-class TraceError(RuntimeError):
-    pass
-
-
 def _project(fp, q, tol):
     """Newton projection of q onto f = 0 along the gradient; (point, unit tangent there,
     or None when not converged). Converged: a step below tol/1000, or (near singular
@@ -104,7 +105,7 @@ def half_trace(fp, start, target, x_target, sign, a, tol, hmax):
     p = start
     t = _tangent(fp, *p)
     if t is None:
-        raise TraceError("sample point is singular")
+        return [p, target], False
     if (t[0] - a * t[1]) * sign < 0:
         t = (-t[0], -t[1])
     pts = [p]
@@ -115,10 +116,11 @@ def half_trace(fp, start, target, x_target, sign, a, tol, hmax):
         d = math.hypot(target[0] - p[0], target[1] - p[1])
         if d <= 1.2 * h:
             pts.append(target)
-            return pts
+            return pts, True
         steps += 1
         if steps > 2_000_000 or h < hmin:
-            raise TraceError("tracing stalled at (%.17g, %.17g)" % p)
+            pts.append(target)
+            return pts, False
         pred = (p[0] + h * t[0], p[1] + h * t[1])
         q, tq = _project(fp, pred, tol)
         if tq is not None and math.hypot(q[0] - pred[0], q[1] - pred[1]) <= 0.25 * h:
@@ -139,7 +141,8 @@ def half_trace(fp, start, target, x_target, sign, a, tol, hmax):
 
 
 def trace_arc(fp, start, end, sample, x_start, x_end, a, tol, hmax):
-    """(k, 2) polyline of one fine edge from ``start`` to ``end`` through ``sample``."""
-    left = half_trace(fp, sample, start, x_start, -1, a, tol, hmax)
-    right = half_trace(fp, sample, end, x_end, +1, a, tol, hmax)
-    return np.array(left[::-1] + right[1:], dtype=float)
+    """((k, 2) polyline of one fine edge from ``start`` to ``end`` through ``sample``,
+    ok: both halves traced within tol)."""
+    left, ok_left = half_trace(fp, sample, start, x_start, -1, a, tol, hmax)
+    right, ok_right = half_trace(fp, sample, end, x_end, +1, a, tol, hmax)
+    return np.array(left[::-1] + right[1:], dtype=float), ok_left and ok_right
