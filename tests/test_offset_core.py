@@ -228,3 +228,15 @@ def test_bad_side_join_and_empty_source():
         offset_chains(parabola_chains(), 1.0, "left", "bevel", TOL)
     with pytest.raises(InputError):
         offset_chains([], 1.0, "left", "sharp", TOL)
+
+
+def test_implicit_ellipse_through_its_topology_graph():
+    from freecad_cagd.core.offset_curve import chains_from_implicit
+    chains = chains_from_implicit("x**2/4 + y**2 - 1", (-3, 3, -3, 3), TOL)
+    assert len(chains) == 1 and chains[0].closed
+    inside = critical_distances(chains, "left", TOL)[0]
+    assert abs(inside["cusp"] - 0.5) < 1e-6 and abs(inside["collision"] - 1.0) < 1e-6
+    res = offset_chains(chains, 0.8, "left", "round", TOL)
+    assert len(res.chains) == 1 and res.chains[0].closed and len(res.corners()) == 2
+    # the two corners are on the major axis, where the swallowtails were cut off
+    assert all(abs(c[1]) < 1e-6 for c in res.corners())

@@ -401,3 +401,20 @@ def chain_pieces(pieces, gap):
             chain = chain.reversed()
         chains.append(chain)
     return chains
+
+
+def chains_from_implicit(poly, box, tol):
+    """Chains of the real curve ``poly = 0`` inside ``box``: its topology graph's edges
+    (``core.topology.analyze(...).trace``) as implicit pieces. Edges ending at singular
+    points are refused there (the normal is undefined), isolated points are dropped."""
+    from .topology import analyze
+    curve = ImplicitCurve(poly)
+    topo = analyze(poly, box)
+    singular = [v for v in topo.vertices if v.kind in ("singular", "isolated")]
+    if any(v.kind == "singular" for v in singular):
+        raise InputError("the curve has singular points: its offset normal is undefined there")
+    pieces = [piece_from_implicit(curve, pts, label=edge_id)
+              for edge_id, pts in topo.trace(0.25 * tol) if len(pts) >= 2]
+    if not pieces:
+        raise InputError("the curve has no real branch inside the box")
+    return chain_pieces(pieces, 10.0 * tol)
