@@ -112,3 +112,18 @@ def test_trace_random_bicubic_patch_sections():
         assert len(ours) == len(set(truth))
         for (a, b), (c, d) in zip(ours, sorted(set(truth))):
             assert abs(a - c) < 1e-12 and abs(b - d) < 1e-12
+
+
+def test_tiny_oval_below_rounding_is_reported_not_dropped():
+    # (x - 0.3)^2 + (y - 0.6)^2 - r^2 with r^2 = 0.09 + 0.36 - (0.3^2 + 0.6^2 in doubles):
+    # an exact oval of radius ~3e-9, far below what double-precision tracing resolves
+    d = {(2, 0): 1.0, (1, 0): -0.6, (0, 2): 1.0, (0, 1): -1.2, (0, 0): 0.3 * 0.3 + 0.6 * 0.6}
+    topo = analyze(d, (0, 1, 0, 1))
+    assert len(topo.components) == 1 and [v.kind for v in topo.vertices] == ["extreme", "extreme"]
+    calls = []
+    traces = topo.trace(1e-7, progress=lambda done, total: calls.append((done, total)))
+    assert calls == [(1, 2), (2, 2)]
+    _check_ends(topo, traces)
+    assert any("straight chord" in m for m in topo.messages)
+    for _, pl in traces:
+        assert np.hypot(pl[:, 0] - 0.3, pl[:, 1] - 0.6).max() < 1e-7

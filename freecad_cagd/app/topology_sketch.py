@@ -25,7 +25,8 @@ from .sketch_writer import fill_sketch
 
 
 def _progress(text, steps):
-    if hasattr(FreeCAD.Base, "ProgressIndicator") and FreeCAD.GuiUp:
+    """FreeCAD's progress indicator (status bar, Esc cancels), when there is one."""
+    if hasattr(FreeCAD.Base, "ProgressIndicator") and FreeCAD.GuiUp and steps > 0:
         bar = FreeCAD.Base.ProgressIndicator()
         bar.start(text, steps)
         return bar
@@ -70,10 +71,14 @@ def make_topology_sketch(poly, box=None, tol=1e-6, doc=None, name="CurveTopology
         raise InputError("tolerance must be > 0, got %r" % (tol,))
     start = time.perf_counter()
     topo = analyze(poly, box)
-    traces = topo.trace(tol / 2)
+    bar = _progress("Curve topology: tracing %d edges" % len(topo.edges), len(topo.edges))
+    try:
+        traces = topo.trace(tol / 2, progress=(lambda done, total: bar.next(True)) if bar else None)
+    finally:
+        if bar is not None:
+            bar.stop()
     polylines = [(pl, topo.edges[eid].start == topo.edges[eid].end) for eid, pl in traces]
     points = [p for p, _ in topo.singular_points]
-    bar = _progress("Curve topology: fitting %d edges" % len(polylines), 1)
     doc = doc or FreeCAD.ActiveDocument or FreeCAD.newDocument()
     sketch = doc.addObject("Sketcher::SketchObject", name)
     try:
@@ -81,9 +86,6 @@ def make_topology_sketch(poly, box=None, tol=1e-6, doc=None, name="CurveTopology
     except Exception:
         doc.removeObject(sketch.Name)
         raise
-    finally:
-        if bar is not None:
-            bar.stop()
     report = topology_report(topo, time.perf_counter() - start)
     for prop, kind, doc_text in (
             ("Polynomial", "App::PropertyString", "the curve's polynomial in x, y"),

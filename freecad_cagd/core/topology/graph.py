@@ -164,17 +164,18 @@ class CurveTopology:
         return [((v.x, v.y), v.total_branches) for v in self.vertices
                 if v.kind in ("singular", "isolated")]
 
-    def trace(self, tol=1e-7):
+    def trace(self, tol=1e-7, progress=None):
         """[(edge_id, ndarray (k, 2))]: each edge's polyline, from its start vertex to its
-        end vertex, within ``tol`` of the curve (linear interpolation included)."""
+        end vertex, within ``tol`` of the curve (linear interpolation included).
+        ``progress(done, total)`` is called after each edge (it may raise to cancel)."""
         if not tol > 0:
             from freecad_cagd.core.errors import InputError
             raise InputError("tolerance must be > 0, got %r" % (tol,))
         if tol not in self._traces:
-            self._traces[tol] = self._trace(tol)
+            self._traces[tol] = self._trace(tol, progress)
         return self._traces[tol]
 
-    def _trace(self, tol):
+    def _trace(self, tol, progress):
         dec, a = self._fine, self.shear
         if self._float_poly is None:
             self._float_poly = FloatPoly(dec.int_dict())
@@ -214,6 +215,8 @@ class CurveTopology:
             poly[0] = (sv.x, sv.y)
             poly[-1] = (ev.x, ev.y)
             out.append((edge.id, poly))
+            if progress is not None:
+                progress(len(out), len(self.edges))
         if inaccurate:
             self.messages.append(
                 "tol %g: %d arc(s) closed by a straight chord where double-precision tracing "
