@@ -145,20 +145,33 @@ def curve_deviation(geometry, pts):
     return worst
 
 
-def _as_bspline(pts, tol, closed):
-    """Approximation (tolerance tol/2, then tighter) checked by ``curve_deviation``;
-    interpolation through the points as the last resort (sparse polylines)."""
+def _approximate(pts, tol):
+    curve = Part.BSplineCurve()
     vecs = [_vec(p) for p in pts]
-    for factor in (0.5, 0.1, 0.01):
-        curve = Part.BSplineCurve()
+    curve.approximate(Points=vecs, DegMin=min(3, len(vecs) - 1), DegMax=8,
+                      Tolerance=tol, Continuity="C2", ParamType="ChordLength")
+    return curve
+
+
+def _as_bspline(pts, tol, closed):
+    """Approximation (tolerance tol/2, then tighter) checked by ``curve_deviation`` on
+    every point; dense polylines are first approximated through every 4th point (much
+    faster, and usually within tol already). Interpolation through all points is the
+    last resort (sparse polylines)."""
+    attempts = []
+    if len(pts) > 400:
+        sub = np.vstack([pts[:-1:4], pts[-1:]])
+        attempts.append((sub, 0.5))
+    attempts += [(pts, 0.5), (pts, 0.1), (pts, 0.01)]
+    for sample, factor in attempts:
         try:
-            curve.approximate(Points=vecs, DegMin=min(3, len(vecs) - 1), DegMax=8,
-                              Tolerance=tol * factor, Continuity="C2", ParamType="ChordLength")
+            curve = _approximate(sample, tol * factor)
         except Part.OCCError:
             continue
         if curve_deviation(curve, pts) <= tol:
             return curve
     curve = Part.BSplineCurve()  # passes through every point
+    vecs = [_vec(p) for p in pts]
     curve.interpolate(Points=vecs[:-1] if closed else vecs, PeriodicFlag=closed)
     return curve
 
