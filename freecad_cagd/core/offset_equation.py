@@ -116,13 +116,6 @@ class OffsetEquation:
         """The equation with ``d = distance`` (exact rational), primitive, as an ``OffsetEquation``."""
         return OffsetEquation(substitute_distance(self.poly, distance), distance, self.removed, self.source)
 
-    def residuals(self, points, distance=None):
-        """Relative values ``|F| / sum |terms|`` at the points (k, 2)."""
-        d = self.distance if distance is None else distance
-        p = np.asarray(points, float).reshape(-1, 2)
-        return _relative_values(_terms(self.poly), p[:, 0], p[:, 1],
-                                np.full(len(p), float(d if d is not None else 0.0)))
-
 
 def substitute_distance(poly, distance):
     """``F(x, y, p/q) * q^deg_d F``, primitive (an integer polynomial, d no longer present)."""
