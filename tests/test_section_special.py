@@ -179,3 +179,25 @@ def test_circles_close_across_the_seam_of_the_surface_of_revolution():
         r = np.hypot(pts[:, 0], pts[:, 1])
         assert np.ptp(r) < 1e-6  # a circle about the z axis
         assert sec.components[0].length == pytest.approx(2 * np.pi * r.mean(), rel=1e-6)
+
+
+def test_plane_touching_a_corner_or_an_edge_only_gives_an_isolated_point():
+    corner = bspline_face([[(5.0 * i, 5.0 * j, -(i + j) * 1.0) for j in range(3)] for i in range(3)],
+                          None, 2, 2, [0.0, 1.0], [0.0, 1.0])
+    sec = compute_sections(corner, (0, 0, 1), [0.0])[0]
+    assert [c.kind for c in sec.components] == ["point"]
+    assert np.allclose(sec.components[0].points[0], (0, 0, 0))
+    a, b = [0.0, 2.0, 0.0], [1.0, 0.0]  # z = 4 s (1 - s) (1 - t): top on the edge t = 0 at s = 1/2
+    ridge = bspline_face([[(5.0 * i, 10.0 * j, a[i] * b[j]) for j in range(2)] for i in range(3)],
+                         None, 2, 1, [0.0, 1.0], [0.0, 1.0])
+    sec = compute_sections(ridge, (0, 0, 1), [1.0])[0]
+    assert [c.kind for c in sec.components] == ["point"]
+    assert np.allclose(sec.components[0].points[0], (5.0, 0.0, 1.0), atol=1e-7)
+
+
+def test_a_patch_lying_in_the_plane_is_reported():
+    flat = bspline_face([[(5.0 * i, 5.0 * j, 0.0) for j in range(2)] for i in range(2)], None, 1, 1,
+                        [0.0, 1.0], [0.0, 1.0])
+    sec = compute_sections(flat, (0, 0, 1), [0.0])[0]
+    assert sec.components == []
+    assert sec.messages == ["a patch lies in the plane (its section is a region; not drawn)"]

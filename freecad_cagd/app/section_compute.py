@@ -350,7 +350,7 @@ def _section_planes(patches, n, ds, tol, method, step):
             comps, sing = join_pieces(info["pieces"], info["isolated"], info["singular"],
                                       join_tol=max(10 * tol, 1e-12))
             msgs = list(dict.fromkeys(info["messages"]))
-            if not comps:
+            if not comps and not msgs:
                 msgs.append("plane misses the shape")
             sections.append(PlaneSection(d, tuple(n), comps, sing, msgs,
                                          {"patches_hit": info["hit"], "exact_analyses": info["exact"]}))

@@ -224,6 +224,7 @@ class HeightFunction:
     def __init__(self, Pw, normal):
         Pw = np.asarray(Pw, dtype=float)
         n = np.asarray(normal, dtype=float)
+        self.Pw, self.normal = Pw, n
         self.Nb = Pw[..., :3] @ n
         self.Wb = Pw[..., 3]
         self.N = power_coefficients(self.Nb)
