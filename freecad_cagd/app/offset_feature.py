@@ -356,7 +356,8 @@ def _unit(normal):
 
 def offset_surface_section(faces, normal, offset, distance, tol=None, side="front"):
     """``SurfaceSection`` of the offset of Part ``faces`` (the ball-centre path), see core.offset_surface."""
-    from freecad_cagd.core.offset_surface import focal_distance, offset_sheets, trimmed_section_of_offset
+    from freecad_cagd.core.offset_surface import (focal_distance, offset_sheets, trace_sheets,
+                                                  trimmed_section_of_offset)
     from .convert import face_data
     d = check_distance(distance)
     n = _unit(normal)
@@ -373,14 +374,24 @@ def offset_surface_section(faces, normal, offset, distance, tol=None, side="fron
         raise InputError("no faces to offset")
     shell = Part.makeCompound(faces)
     tol = tol or default_tolerance(shell)
-    sheets, focal = [], []
-    for face in faces:
-        s = 1 if side == "front" else -1
-        if face.Orientation == "Reversed":
-            s = -s
-        surf = face_data(face).surface
-        sheets.extend(offset_sheets(surf, d, s))
-        focal.append(focal_distance(surf, s))
+    lines, focal = [], []
+    bar = None
+    if len(faces) > 1 and hasattr(FreeCAD.Base, "ProgressIndicator"):
+        bar = FreeCAD.Base.ProgressIndicator()  # its Cancel raises out of next(True)
+        bar.start("CAGD offset-surface section", len(faces))
+    try:
+        for face in faces:
+            s = 1 if side == "front" else -1
+            if face.Orientation == "Reversed":
+                s = -s
+            surf = face_data(face).surface
+            lines.extend(trace_sheets(offset_sheets(surf, d, s), n, offset, tol))
+            focal.append(focal_distance(surf, s))
+            if bar is not None:
+                bar.next(True)
+    finally:
+        if bar is not None:
+            bar.stop()
     placement = sketch_writer.plane_placement(n, offset)
     origin = np.array(placement.Base)
     e1 = np.array(placement.Rotation.multVec(FreeCAD.Vector(1, 0, 0)))
@@ -388,8 +399,7 @@ def offset_surface_section(faces, normal, offset, distance, tol=None, side="fron
 
     def distance_to_surface(points):
         return np.array([shell.distToShape(Part.Vertex(FreeCAD.Vector(*p)))[0] for p in points])
-    chains, messages = trimmed_section_of_offset(sheets, n, offset, d, tol, distance_to_surface,
-                                                 (origin, e1, e2))
+    chains, messages = trimmed_section_of_offset(lines, d, tol, distance_to_surface, (origin, e1, e2))
     comps = [SurfaceComponent(ch) for ch in chains]
     return SurfaceSection(tuple(n), offset, d, side, comps, messages, focal)
 

@@ -301,8 +301,8 @@ def focal_distance(surface, side=1, grid=24):
     return None if best <= 0 else 1.0 / best
 
 
-def section_of_offset(sheets, normal, offset, tol, grid=32):
-    """All traced curves of the sheets, joined across sheet boundaries: [(points (k, 3), closed)]."""
+def trace_sheets(sheets, normal, offset, tol, grid=32):
+    """``[(points (k, 3), closed)]``: the curves ``n . X = D`` traced on every sheet."""
     n = np.asarray(normal, dtype=float)
     n = n / np.linalg.norm(n)
     if not math.isfinite(offset):
@@ -310,20 +310,25 @@ def section_of_offset(sheets, normal, offset, tol, grid=32):
     lines = []
     for sheet in sheets:
         lines.extend((X, closed) for _ab, X, closed in trace_sheet(sheet, n, offset, tol, grid))
+    return lines
+
+
+def section_of_offset(lines, tol):
+    """The traced curves joined across sheet boundaries: [(points (k, 3), closed)]."""
     joined = join_polylines(lines, 2.0 * tol)
     # crease pieces shorter than the tolerance are swallowed by the joins around them
     return [(X, c) for X, c in joined if c or np.linalg.norm(np.diff(X, axis=0), axis=1).sum() > 4 * tol]
 
 
-def trimmed_section_of_offset(sheets, normal, offset, distance, tol, distance_to_surface, frame):
-    """The section, cut at its self-crossings, keeping the parts at distance >= d - tol from the
+def trimmed_section_of_offset(lines, distance, tol, distance_to_surface, frame):
+    """The section (``lines`` from ``trace_sheets``), joined, cut at its self-crossings, keeping the parts at distance >= d - tol from the
     surface (``distance_to_surface(points (k, 3)) -> (k,)``), like the 2D trimming of
     ``core.offset_trim``: the true ball-centre path where offset parts overlap (concave
     creases, regions where d exceeds a radius of curvature). ``frame = (origin, e1, e2)``
     gives the plane's 2D coordinates. Returns ``OffsetChain``s in 3D and messages."""
     from .offset_trim import RawPath, trim
     origin, e1, e2 = (np.asarray(v, dtype=float) for v in frame)
-    raw = section_of_offset(sheets, normal, offset, tol)
+    raw = section_of_offset(lines, tol)
     paths = []
     for X, closed in raw:
         path = RawPath(closed)
