@@ -98,7 +98,7 @@ def _decompose(g, box):
         for prec in PRECISIONS:
             try:
                 with working_precision(prec):
-                    return Decomposition(F, fbox, a, prec, cache), swapped
+                    return Decomposition(F, fbox, a, cache), swapped
             except NeedPrecision as exc:
                 last = exc
                 continue

@@ -67,7 +67,7 @@ def _factors(p):
 
 
 class FineVertex:
-    __slots__ = ("fibre", "index", "point", "X", "left", "right", "id")
+    __slots__ = ("fibre", "index", "point", "left", "right", "id")
 
     def __init__(self, fibre, index, point):
         self.fibre, self.index, self.point = fibre, index, point
@@ -93,8 +93,8 @@ class Fibre:
 class Decomposition:
     """Fibres, cells and the fine graph of F = 0 in ``box`` for the shear ``a``."""
 
-    def __init__(self, F, box, a, prec, cache):
-        self.a, self.box, self.prec = a, box, prec
+    def __init__(self, F, box, a, cache):
+        self.a, self.box = a, box
         self.F = F
         self.Fy = y_coefficients(F)
         self.dFy = y_coefficients(F.derivative(1))
@@ -290,7 +290,6 @@ class Decomposition:
                 crit_left = critical_half_branches(left_counts[fi], s) if left_counts[fi] is not None else None
                 crit_right = critical_half_branches(right_counts[fi], s) if right_counts[fi] is not None else None
                 crit.total = (crit_left, crit_right)
-        ga = to_arb(0)
         for i, (gamma, roots) in enumerate(self.cells):
             ga = to_arb(gamma)
             left, right = self.fibres[i], self.fibres[i + 1]
