@@ -217,6 +217,18 @@ def test_vertices_on_box_sides():
     assert sing[0].total_branches == 4
 
 
+@pytest.mark.parametrize("poly,box,expected", [
+    ("x^2 + y^2 - 2", (0, 1, 0, 1), [((1, 1), 0)]),                       # through a corner only
+    ("x^2 + (y-2)^2 - 1", (-1, 1, -1, 1), [((0, 1), 0)]),                 # tangent from outside
+    ("(x-1)^2 + y^2 - 1", (0, 2, 0, 1), [((0, 0), 1), ((1, 1), 2), ((2, 0), 1)]),   # from inside
+])
+def test_touching_the_box(poly, box, expected):
+    topo = analyze(poly, box)
+    got = sorted(((round(v.x, 12), round(v.y, 12)), v.branches) for v in topo.vertices)
+    assert got == sorted(((float(a), float(b)), k) for (a, b), k in expected)
+    assert all(v.on_boundary for v in topo.vertices) and len(topo.components) == 1
+
+
 def test_box_side_on_the_curve_is_moved():
     topo = analyze("y*(x^2 + y^2 - 4)", (-1, 1, 0, 1))
     assert topo.messages and "bottom" in topo.messages[0]

@@ -17,6 +17,9 @@ SWAPPED_SIDE = {"left": "bottom", "right": "top", "bottom": "left", "top": "righ
 
 class Vertex:
     """A vertex: ``id, x, y, kind, branches`` (half-branches inside the box),
+    kind "extreme" = critical point of the projection the analysis used (x, or y when it
+    ran on f(y, x), or x - a y after a shear), "regular" = such a critical point with a
+    branch on each side (vertical inflection),
     ``on_boundary``, ``at_infinity`` (on a side standing in for an infinite one),
     ``sides``, ``multiplicity`` (of y on its fibre), ``total_branches`` (whole plane)."""
 
