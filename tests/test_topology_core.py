@@ -62,6 +62,12 @@ SINGULAR_CASES = [
     ("(x^2+y^2)*(x^2+y^2-1)", None, {(0, 0): 0}),
     ("x*(x-1)*(y-x)", None, {(0, 0): 4, (1, 1): 4}),            # vertical lines
     ("(x^2+y^2-1)*((x-2)^2+y^2-1)", None, {(1, 0): 4}),        # circles touching
+    ("y^3 - x^5", (-3, 3, -3, 3), {(0, 0): 2}),                  # E8: (t^3, t^5), triple fibre root
+    ("(y^2 - x^3)*(y^2 - 2*x^3)", (-3, 3, -3, 3), {(0, 0): 4}),  # two tangent cusps
+    ("(y - x^2)*(y - 2*x^2)*(y + x^2)", (-3, 3, -3, 3), {(0, 0): 6}),   # three tangent parabolas
+    ("(x^2+y^2)^2 - 2*(x^2-y^2)", None, {(0, 0): 4}),           # lemniscate of Bernoulli
+    ("(x^2+y^2-1)*(x^2+y^2-2*x)*(x^2+y^2+2*x)", None,           # three circles: five nodes,
+     {(0, 0): 4, (0.5, 0.8660254037844386): 4, (-0.5, -0.8660254037844386): 4}),  # 2 per fibre
 ]
 
 
