@@ -201,3 +201,21 @@ def test_a_patch_lying_in_the_plane_is_reported():
     sec = compute_sections(flat, (0, 0, 1), [0.0])[0]
     assert sec.components == []
     assert sec.messages == ["a patch lies in the plane (its section is a region; not drawn)"]
+
+
+@pytest.mark.parametrize("name", ["sphere", "cylinder", "box+sphere"])
+def test_solids_give_closed_wires_across_their_faces(name):
+    from freecad_cagd.app.section_compute import default_tolerance
+    shape = {"sphere": lambda: Part.makeSphere(5),
+             "cylinder": lambda: Part.makeCylinder(2, 5),
+             "box+sphere": lambda: Part.makeBox(2, 3, 4).fuse(Part.makeSphere(1.5, FreeCAD.Vector(2, 3, 4)))}[name]()
+    n = np.array([0.3, 0.2, 1.0]) / np.linalg.norm([0.3, 0.2, 1.0])
+    tol = default_tolerance(shape.Faces)
+    heights = np.array([[v.X, v.Y, v.Z] for v in shape.Vertexes] + [[0, 0, 0]]) @ n
+    for d in (0.8, 1.7, 3.1, 4.5):
+        wires = shape.slice(FreeCAD.Vector(*n), d)
+        sec = compute_sections(shape, n, [d])[0]
+        assert [c.kind for c in sec.components] == ["closed"] * len(wires), (d, heights)
+        for c in sec.components:
+            for p in c.points[::97]:
+                assert Part.Vertex(FreeCAD.Vector(*p)).distToShape(shape)[0] <= tol

@@ -105,7 +105,13 @@ def _all_crossings(tasks):
         lines = hf.line_cache(xs, ys)
         spans.append((len(rows), len(xs), len(ys)))
         rows.extend(lines[0] - d * lines[1])
-    roots = batch_real_roots(np.array(rows)) if rows else []
+    roots = [None] * len(rows)
+    by_length = {}
+    for i, row in enumerate(rows):
+        by_length.setdefault(len(row), []).append(i)
+    for idx in by_length.values():  # faces of different degrees: one batch per length
+        for i, r in zip(idx, batch_real_roots(np.array([rows[i] for i in idx]))):
+            roots[i] = r
     out = []
     for (geo, hf, d, xs, ys), (r0, nxl, nyl) in zip(tasks, spans):
         nx, ny = nxl - 1, nyl - 1
@@ -252,7 +258,11 @@ def regular_sections(tasks):
                 p0.append(pt)
                 inward.append(dirn)
     if starts:
-        Fcs = np.array(rows)
+        P = max(r.shape[0] for r in rows)
+        Q = max(r.shape[1] for r in rows)
+        Fcs = np.zeros((len(rows), P, Q))  # zero-padded power forms (mixed degrees)
+        for k, r in enumerate(rows):
+            Fcs[k, :r.shape[0], :r.shape[1]] = r
         width = max(1, max(len(t) for t in targets))
         tarr = np.full((len(targets), width, 2), np.nan)
         for k, t in enumerate(targets):

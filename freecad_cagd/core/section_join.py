@@ -16,7 +16,8 @@ share an edge):
    beside it) are kept once: same end nodes and same middle point;
 4. chains are walked from ends and then from what is left (closed loops).
 
-Isolated points are merged the same way and dropped when a curve passes through.
+Pieces shorter than ``join_tol`` (cuts at a face corner) are dropped. Isolated
+points are merged the same way and dropped when a curve passes through.
 """
 import numpy as np
 
@@ -79,6 +80,8 @@ def join_pieces(pieces, isolated=(), singular=(), join_tol=1e-7):
 
     Returns (components [Component], singular_points [(x, y, z)])."""
     open_pieces = [np.asarray(p, float) for p, closed in pieces if not closed and len(p) >= 2]
+    # a piece shorter than the tolerance (a trimming cut at a face corner) is no curve
+    open_pieces = [p for p in open_pieces if np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)) > join_tol]
     closed_pieces = [np.asarray(p, float) for p, closed in pieces if closed and len(p) >= 3]
     components = []
     for p in closed_pieces:
