@@ -167,3 +167,23 @@ def test_cli_unreadable_file(tmp_path):
     bad.write_text("this is not STEP\n")
     proc = _cli(str(bad), "--normal", "0", "0", "1", "--offset", "1")
     assert proc.returncode == 2 and proc.stderr.startswith("error:")
+
+
+def test_isolated_and_singular_points_become_sketch_points(doc):
+    from freecad_cagd.app import make_section
+    from test_section_special import bump_face, saddle_face
+    bump = doc.addObject("Part::Feature", "Bump")
+    bump.Shape = bump_face()
+    saddle = doc.addObject("Part::Feature", "Saddle")
+    saddle.Shape = saddle_face()
+    top = make_section(bump, normal=(0, 0, 1), offsets=[0.25])
+    sketch = doc.getObject(top.SketchNames[0])
+    assert [g.TypeId for g in sketch.Geometry] == ["Part::GeomPoint"]
+    p = sketch.Placement.multVec(FreeCAD.Vector(sketch.Geometry[0].X, sketch.Geometry[0].Y, 0))
+    assert (p - FreeCAD.Vector(5, 5, 0.25)).Length < 1e-9
+    assert "1 isolated points" in top.Report[0]
+    cross = make_section(saddle, normal=(0, 0, 1), offsets=[0.0])
+    sketch = doc.getObject(cross.SketchNames[0])
+    kinds = sorted(g.TypeId for g in sketch.Geometry)
+    assert kinds.count("Part::GeomPoint") == 1 and len(kinds) == 5
+    assert "1 singular points" in cross.Report[0]
