@@ -11,6 +11,7 @@ import argparse
 import importlib
 import json
 import math
+import os
 import sys
 
 from freecad_cagd.core.errors import InputError
@@ -82,12 +83,16 @@ def main(argv=None):
     except InputError as exc:
         sys.stderr.write("error: %s\n" % " ".join(str(exc).split()))
         return 2
-    if args.json:
-        json.dump(_jsonable(result), sys.stdout, allow_nan=False)
-        sys.stdout.write("\n")
-    elif hasattr(module, "summary"):
-        sys.stdout.write(module.summary(result).rstrip("\n") + "\n")
-    else:
-        json.dump(_jsonable(result), sys.stdout, indent=1, allow_nan=False)
-        sys.stdout.write("\n")
+    try:
+        if args.json:
+            json.dump(_jsonable(result), sys.stdout, allow_nan=False)
+            sys.stdout.write("\n")
+        elif hasattr(module, "summary"):
+            sys.stdout.write(module.summary(result).rstrip("\n") + "\n")
+        else:
+            json.dump(_jsonable(result), sys.stdout, indent=1, allow_nan=False)
+            sys.stdout.write("\n")
+        sys.stdout.flush()
+    except BrokenPipeError:  # e.g. piped into `head`: the reader left, not an error of ours
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     return 0
