@@ -28,8 +28,8 @@ def run_commands(title, lines, doc=None):
     """
     doc = doc or FreeCAD.ActiveDocument
     if doc is None:
-        doc = FreeCAD.newDocument()
-        FreeCADGui.doCommand("App.newDocument()")
+        FreeCADGui.doCommand("App.newDocument()")  # recorded too, so a macro replays it
+        doc = FreeCAD.ActiveDocument
     doc.openTransaction(title)
     try:
         for line in lines:
