@@ -219,3 +219,22 @@ def test_solids_give_closed_wires_across_their_faces(name):
         for c in sec.components:
             for p in c.points[::97]:
                 assert Part.Vertex(FreeCAD.Vector(*p)).distToShape(shape)[0] <= tol
+
+
+def test_small_loop_around_a_flat_minimum_is_found():
+    # z = 16 ((s-1/2)^4 + (t-1/2)^4) on x = 10 s, y = 10 t: z = 1e-6 is the curve
+    # (x-5)^4 + (y-5)^4 = 1e-6 * 10^4 / 16, a closed loop of "radius" 0.158 round (5, 5)
+    from fractions import Fraction
+    from freecad_cagd.core.polybasis import power_to_bernstein_2d
+    quartic = [[Fraction(0)] * 5 for _ in range(5)]
+    for k in range(5):  # (s-1/2)^4 = sum C(4,k) s^k (-1/2)^(4-k)
+        c = Fraction([1, 4, 6, 4, 1][k]) * Fraction(-1, 2) ** (4 - k) * 16
+        quartic[k][0] += c
+        quartic[0][k] += c
+    z = power_to_bernstein_2d(quartic)
+    face = bspline_face([[(2.5 * i, 2.5 * j, float(z[i][j])) for j in range(5)] for i in range(5)],
+                        None, 4, 4, [0.0, 1.0], [0.0, 1.0])
+    sec = compute_sections(face, (0, 0, 1), [1e-6])[0]
+    assert [c.kind for c in sec.components] == ["closed"]
+    pts = sec.components[0].points
+    assert np.allclose((pts[:, 0] - 5) ** 4 + (pts[:, 1] - 5) ** 4, 1e-2 / 16, rtol=1e-6)

@@ -272,18 +272,24 @@ class CriticalData:
 
     ``xs``/``ys``: the cell grid lines in s and t (including 0 and 1);
     ``points``: interior critical points [(s, t, h)]; ``values``: sorted array of all
-    critical values (interior, along grid lines, at grid nodes); ``degenerate``: True
+    critical values (interior, along grid lines, at grid nodes); ``intervals``: ranges
+    of h over the small boxes where a critical point was located but Newton did not
+    converge (every offset in them is treated as critical); ``degenerate``: True
     when ``G1, G2`` share a factor in both variables (no cheap path for this patch).
     """
 
-    def __init__(self, xs, ys, points, values, degenerate):
+    def __init__(self, xs, ys, points, values, degenerate, intervals=()):
         self.xs, self.ys, self.points = xs, ys, points
         self.values = np.sort(np.asarray(values, dtype=float))
         self.degenerate = degenerate
+        self.intervals = list(intervals)
 
     def near(self, d, eps):
-        """True when ``d`` is within ``eps`` of a critical value."""
+        """True when ``d`` is within ``eps`` of a critical value (or of an interval of
+        values around a critical point Newton did not pin down)."""
         if self.degenerate:
+            return True
+        if any(lo - eps <= d <= hi + eps for lo, hi in self.intervals):
             return True
         v = self.values
         if v.size == 0:
@@ -380,7 +386,8 @@ def common_zeros(g1, g2, min_box=1.0 / 1024):
     Breadth-first Bernstein subdivision, vectorised over all boxes of a level (boxes
     where G1 or G2 has one strict sign are dropped), down to boxes of ``min_box``;
     then Newton from each remaining box centre (the box centre itself when Newton
-    does not settle in the box), duplicates merged."""
+    does not settle in the box), duplicates merged. Returns [(s, t, converged,
+    box size)]."""
     def bern(c):
         return _power_to_bernstein_matrix(c.shape[0] - 1) @ c @ _power_to_bernstein_matrix(c.shape[1] - 1).T
     b1, b2 = bern(g1)[None], bern(g2)[None]
@@ -407,9 +414,9 @@ def common_zeros(g1, g2, min_box=1.0 / 1024):
           & (np.abs(eval2(g1, s, t)) + np.abs(eval2(g2, s, t)) <= 1e-9 * scale))
     s, t = np.where(ok, s, c[:, 0]), np.where(ok, t, c[:, 1])
     out = []
-    for p in zip(s, t):
+    for p in zip(s, t, ok):
         if all(np.hypot(p[0] - q[0], p[1] - q[1]) > 1e-6 for q in out):
-            out.append((float(p[0]), float(p[1])))
+            out.append((float(p[0]), float(p[1]), bool(p[2]), size))
     return out
 
 
@@ -470,7 +477,7 @@ def _critical_data(hf):
     ctx = flint.fmpq_mpoly_ctx.get(("s", "t"), "lex")
     f1 = _to_flint(_round_rel(g1), ctx)
     f2 = _to_flint(_round_rel(g2), ctx)
-    xs, ys, points, degenerate = [0.0, 1.0], [0.0, 1.0], [], False
+    xs, ys, points, degenerate, intervals = [0.0, 1.0], [0.0, 1.0], [], False, []
     if f1.is_zero() or f2.is_zero():
         g = f2 if f1.is_zero() else f1
         if g.is_zero():  # h constant on the patch
@@ -488,12 +495,18 @@ def _critical_data(hf):
             g1 = _from_flint(f1, tuple(d + 1 for d in f1.degrees()))
             g2 = _from_flint(f2, tuple(d + 1 for d in f2.degrees()))
         if g1.shape[0] > 1 or g1.shape[1] > 1:
-            for s_p, t_p in common_zeros(g1, g2):
+            for s_p, t_p, converged, size in common_zeros(g1, g2):
                 if 1e-12 < s_p < 1 - 1e-12 and 1e-12 < t_p < 1 - 1e-12:
                     points.append((s_p, t_p, float(hf.value(s_p, t_p))))
+                    if not converged:  # h over the box, widened: all of it counts as critical
+                        grid = np.linspace(-size, size, 5)
+                        S, T = np.meshgrid(np.clip(s_p + grid, 0, 1), np.clip(t_p + grid, 0, 1))
+                        vals = hf.value(S, T)
+                        spread = float(vals.max() - vals.min())
+                        intervals.append((float(vals.min()) - spread, float(vals.max()) + spread))
     xs = sorted(set(xs + [p[0] for p in points]))
     ys = sorted(set(ys))
     xs = [x for k, x in enumerate(xs) if k == 0 or x - xs[k - 1] > 1e-9]
     ys = [y for k, y in enumerate(ys) if k == 0 or y - ys[k - 1] > 1e-9]
     values = [p[2] for p in points] + _line_critical_values(hf, xs, ys)
-    return CriticalData(np.array(xs), np.array(ys), points, values, degenerate)
+    return CriticalData(np.array(xs), np.array(ys), points, values, degenerate, intervals)
