@@ -38,6 +38,23 @@ def test_section_command_panel_undo_and_replay():
         replayed = [o for o in doc.Objects if o.TypeId == "Part::FeaturePython"][0]
         result["replay_report"] = list(replayed.Report)
         result["replay_geometry"] = [doc.getObject(n).GeometryCount for n in replayed.SketchNames]
+        # plane mode: a planar face picked from the selection, offsets relative to it
+        import Part
+        cutter = doc.addObject("Part::Feature", "Cutter")
+        cutter.Shape = Part.makePlane(1, 1, App.Vector(0, 0, 0.1), App.Vector(0, 0, 1))
+        doc.recompute()
+        FreeCADGui.Selection.clearSelection()
+        FreeCADGui.Selection.addSelection(src, "Face1")
+        by_plane = section_command.open_panel()
+        FreeCADGui.Selection.clearSelection()
+        FreeCADGui.Selection.addSelection(cutter, "Face1")
+        by_plane.pick_plane()
+        by_plane.mode.setCurrentIndex(2)
+        by_plane.offsets.setText("0 0.1")
+        result["plane_ok"] = by_plane.accept()
+        result["plane_lines"] = by_plane.last_lines
+        planed = doc.getObject([n for n in by_plane.created if n.startswith("CAGDSection")][0])
+        result["plane_report"] = [r.split(":")[0] for r in planed.Report]
         # bad input in the panel: message, nothing created (error dialogs recorded, not shown)
         from PySide import QtGui
         messages = []
@@ -79,6 +96,9 @@ def test_section_command_panel_undo_and_replay():
     assert result["after_undo"] == ["Part::Feature"]
     assert result["replay_report"] == result["report"]
     assert result["replay_geometry"] == result["geometry"]
+    assert result["plane_ok"] is True
+    assert any("plane=(App.ActiveDocument.getObject('Cutter'), 'Face1')" in l for l in result["plane_lines"])
+    assert result["plane_report"] == ["d = 0.1", "d = 0.2"]
     assert result["bad_ok"] is False and result["bad_count"] == 0
     assert any("zero vector" in m for m in result["messages"])
     assert result["cancel_preview"] == "preview cancelled"
