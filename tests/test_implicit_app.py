@@ -30,7 +30,7 @@ def test_database_of_the_die_save_reopen_recompute_json(tmp_path):
     try:
         die = make_sample("die", doc)
         obj = make_implicit_database([(die, "Face1")], doc, cache_dir=str(tmp_path / "cache"))
-        assert os.path.isfile(os.path.join(str(tmp_path / "cache"), "implicit_generic_v1_bilinear.json"))
+        assert os.path.isfile(os.path.join(str(tmp_path / "cache"), "implicit_generic_v2_bilinear.json"))
         entries = entries_of(obj)
         assert obj.PatchCount == 9 and len(obj.Report) == 9
         assert all(e.type == "bilinear" and e.degree == 2 and e.status == "ok" for e in entries)

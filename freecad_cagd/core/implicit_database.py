@@ -15,9 +15,22 @@ gives the generic quadric
     H(X) = k (X - a).(b x c) + L1 L2 = 0,
 
 whose 10 coefficients in ``x, y, z`` are polynomials in the 12 control values
-(cached as Python arithmetic text, compiled once per session). Other types (bidegree
-``(p, q)``, rational or not) have no closed generic form here: their entry is
-the exact Dixon implicitization of the patch (``implicitize.implicitize_patch``).
+(cached as Python arithmetic text, compiled once per session).
+
+Type "revolution(n)" (a patch of a surface of revolution, detected from its
+circular arcs, ``implicit_revolution``): the notes' generic revolution equation
+``sqfree(res_t(q^2 w - |p_r|^2, q z - p_z))`` in the profile's control values,
+specialised by one univariate resultant (exact, flint); degree ``2 n``. It is a
+formula, not an expanded table: expanding the generic Sylvester determinant
+(size ``3n``, 12 for the quartic profile) in the ``4 (n + 1)`` symbolic control
+values is not practical, its specialisation costs ~15 ms.
+
+Type "planar": the plane of the control net (degree 1).
+
+Other types (bidegree ``(p, q)``, rational or not) have no generic form here:
+their entry is the exact Dixon implicitization of the patch
+(``implicitize.implicitize_patch``). Each entry records ``path``
+("generic-specialised" or "direct") and ``path_reason``.
 
 Filter by evaluation: a specialisation is rejected when it is identically zero,
 has the wrong degree, or does not vanish on the patch (normalised residual
@@ -34,7 +47,7 @@ import sympy
 
 from .implicit_poly import context, fq, normalised_residuals, poly_str
 
-VERSION = 1
+VERSION = 2
 REJECT_RESIDUAL = 1e-6
 _GENERIC = {}
 
@@ -44,7 +57,15 @@ def default_cache_dir():
 
 
 def patch_type(patch):
-    """Type key: "bilinear", or "bezier(p,q)" / "rational-bezier(p,q)"."""
+    """Type key: "planar", "revolution(n)" (profile degree n), "bilinear", or "bezier(p,q)" /
+    "rational-bezier(p,q)"."""
+    from .implicitize import plane_of_net
+    from .implicit_revolution import revolution_of_patch
+    rev = revolution_of_patch(patch)
+    if rev is not None:
+        return "revolution(%d)" % rev.profile_degree
+    if plane_of_net(patch) is not None:
+        return "planar"
     p, q = patch.degree
     if (p, q) == (1, 1) and not patch.is_rational:
         return "bilinear"
@@ -101,7 +122,7 @@ class PatchEntry:
     """One patch of the database (``to_dict``/``from_dict`` for JSON and document storage)."""
 
     FIELDS = ("index", "type", "degree", "method", "seconds", "error_mean", "error_max", "status",
-              "coefficients", "inversion", "Pw", "domain", "equation")
+              "path", "path_reason", "coefficients", "inversion", "Pw", "domain", "equation")
 
     def __init__(self, **kw):
         for f in self.FIELDS:
@@ -140,6 +161,13 @@ def _normalised(coeff_map):
     return [(m, c / scale) for m, c in coeff_map] if scale > 0 else list(coeff_map)
 
 
+def _float_coefficients(H):
+    """``[(monomial, float)]`` of ``H`` scaled exactly to a largest coefficient 1 (no overflow)."""
+    coeffs = H.coeffs()
+    top = max(abs(c) for c in coeffs)
+    return [(tuple(int(e) for e in m), float(c / top)) for m, c in zip(H.monoms(), coeffs)]
+
+
 def _grid(patch, samples=7):
     g = np.linspace(0.0, 1.0, samples)
     S, T = np.meshgrid(g, g, indexing="ij")
@@ -159,15 +187,22 @@ def specialise_bilinear(patch, cache_dir=None):
     return _normalised(coeffs), "ok"
 
 
+NOT_GENERIC = ("no generic equation with symbolic control values for this type: the generic "
+               "(p, q) Dixon determinant is not expandable (bicubic: 18 x 18 matrix, degree 18 in "
+               "x, y, z with 48 symbolic control values; see docs/implicit.md)")
+
+
 def make_entry(patch, cache_dir=None):
-    """The database entry of one patch: generic specialisation if possible, else direct."""
+    """The database entry of one patch: the generic equation of its type specialised (path
+    "generic-specialised") where one exists and passes the filter by evaluation, else the
+    patch's own implicitization (path "direct"); ``path_reason`` says why."""
     from .implicitize import implicitize_patch
     kind = patch_type(patch)
     if kind == "bilinear":
         generic_entry(kind, cache_dir)  # computed once (and cached): not part of the patch's time
     start = time.perf_counter()
     pts = _grid(patch)
-    status = None
+    inversion = None
     if kind == "bilinear":
         coeffs, status = specialise_bilinear(patch, cache_dir)
         method = "generic bilinear quadric (cached), specialised"
@@ -177,25 +212,42 @@ def make_entry(patch, cache_dir=None):
             res = normalised_residuals(H, pts)
             if res.max() > REJECT_RESIDUAL:
                 status = "rejected: does not vanish on the patch (max residual %.2g)" % res.max()
-    inversion = None
-    if status != "ok":
+        if status == "ok":
+            from .implicit_inversion import bilinear_inversion, newton_inversion
+            inv = bilinear_inversion(patch) or newton_inversion(patch)
+            inv.measure(patch)
+            inversion = inv.to_dict()
+            path, reason = "generic-specialised", "generic bilinear quadric passed the filter by evaluation"
+        else:
+            reason = "generic bilinear quadric %s" % status
+    elif kind.startswith("revolution"):
+        reason = "surface of revolution detected"
+    elif kind == "planar":
+        reason = "planar control net: the plane (degree 1) is exact; a generic quadric would degenerate"
+    else:
+        reason = NOT_GENERIC
+    if inversion is None:
         result = implicitize_patch(patch)
         H = result.equation
-        coeffs = _normalised([(tuple(int(e) for e in m), float(c)) for m, c in zip(H.monoms(), H.coeffs())])
-        method = result.method + ("" if status is None else " (generic %s)" % status)
+        coeffs = _float_coefficients(H)
+        method = result.method + ("" if kind != "bilinear" else " (generic bilinear rejected)")
         inversion = result.inversion.to_dict()
-        status = "ok"
-    else:
-        from .implicit_inversion import bilinear_inversion, newton_inversion
-        inv = bilinear_inversion(patch) or newton_inversion(patch)
-        inv.measure(patch)
-        inversion = inv.to_dict()
+        expected = result.extra.get("expected_degree")
+        path = "generic-specialised" if kind.startswith("revolution") else "direct"
+        if path == "generic-specialised" and (result.residual_max > REJECT_RESIDUAL
+                                              or result.degree != expected):
+            reason += ("; generic revolution equation rejected (degree %d, expected %d, max residual "
+                       "%.2g): Dixon" % (result.degree, expected, result.residual_max))
+            result = implicitize_patch(patch, method="dixon")
+            H, path, method = result.equation, "direct", result.method
+            coeffs = _float_coefficients(H)
+            inversion = result.inversion.to_dict()
     ctx = context(("x", "y", "z"))
     H = ctx.from_dict({m: fq(c) for m, c in coeffs if c != 0.0})
     res = normalised_residuals(H, pts)
     return PatchEntry(index=list(patch.index), type=kind, degree=max(sum(m) for m, c in coeffs if c != 0),
                       method=method, seconds=time.perf_counter() - start, error_mean=float(res.mean()),
-                      error_max=float(res.max()), status=status,
+                      error_max=float(res.max()), status="ok", path=path, path_reason=reason,
                       coefficients=[(tuple(int(e) for e in m), float(c)) for m, c in coeffs if c != 0],
                       inversion=inversion, Pw=np.asarray(patch.Pw).tolist(),
                       domain=[list(d) for d in patch.domain], equation=poly_str(H))

@@ -15,7 +15,7 @@ local parameters, isolated and singular points there, messages.
 import numpy as np
 
 from .implicit_inversion import polish
-from .implicit_poly import context, fq
+from .implicit_poly import context, fq, to_fraction
 
 _CACHE = {}
 
@@ -43,13 +43,23 @@ def plane_frame(normal, offset):
 
 
 def restrict_to_plane(H, origin, e1, e2):
-    """``{(i, j): float}`` of ``G(a, b) = H(origin + a e1 + b e2)``, scaled to a largest coefficient 1."""
+    """``{(i, j): Fraction}`` of ``G(a, b) = H(origin + a e1 + b e2)``, scaled to a largest coefficient 1.
+
+    Exact: ``H`` (rational coefficients) is composed with the frame's float
+    values taken exactly, and ``G`` is handed to the topology engine without
+    rounding. Rounding ``G`` to floats is not harmless: near a nearly degenerate
+    conic (``sample:die``'s nearly cylindrical bilinear patches give
+    ``G ~ l(a, b)^2 + eps``) a relative change of 1e-16 in the coefficients
+    merges or splits branches and changes the real topology.
+    """
     ctx = context(("a", "b"))
     a, b = ctx.gens()
     G = H.compose(*[fq(o) + fq(u) * a + fq(v) * b for o, u, v in zip(origin, e1, e2)])
-    coeffs = {tuple(int(e) for e in m): float(c) for m, c in zip(G.monoms(), G.coeffs())}
-    scale = max((abs(c) for c in coeffs.values()), default=0.0)
-    return {m: c / scale for m, c in coeffs.items()} if scale else {}
+    if G.is_zero():
+        return {}
+    coeffs = G.coeffs()
+    scale = max(abs(c) for c in coeffs)
+    return {tuple(int(e) for e in m): to_fraction(c / scale) for m, c in zip(G.monoms(), coeffs)}
 
 
 def _speed(patch):

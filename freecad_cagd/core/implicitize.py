@@ -7,7 +7,9 @@
   ``t2^n2`` (``implicit_newton``), else the Dixon resultant (``implicit_dixon``);
   if that vanishes identically (base points) the exact kernel of the composition
   matrix (``implicit_linear``); Gröbner on request;
-* Bezier patches: Dixon (bilinear and bicubic alike), with inversion formulas
+* Bezier patches: the generic revolution equation when the patch is a piece of
+  a surface of revolution (``implicit_revolution``, degree ``2 deg(profile)``),
+  the plane of the net when it is planar (``plane_of_net``), else Dixon (bilinear and bicubic alike), with inversion formulas
   (``implicit_inversion``); Dokken's approximate implicitization on request.
 
 Every result is checked by evaluation ("filter by evaluation"): ``H`` must not
@@ -251,14 +253,51 @@ def implicitize_surface(numerators, denominator, method="auto"):
     return result
 
 
+REVOLUTION_METHOD = ("surface of revolution detected (circular arcs about a common axis): generic "
+                     "equation sqfree(res_t(q^2 w - |p_r|^2, q z - p_z)), w = squared distance to the axis")
+PLANAR_METHOD = "planar control net: H is its plane (degree 1)"
+PLANAR_TOLERANCE = 1e-12
+
+
+def plane_of_net(patch, rel_tol=PLANAR_TOLERANCE):
+    """``(unit normal, point)`` when the control points lie in a plane (within ``rel_tol`` times
+    the net's size), else ``None``.
+
+    A patch with a planar net lies in that plane (convex combinations, positive
+    weights). Its exact implicitization from float data is misleading: e.g. a
+    planar bilinear patch whose corners are coplanar only up to rounding
+    (``sample:die`` patch (2, 2), 5e-16) has ``k = det(b, c, d)`` of pure rounding
+    noise, and its "exact" quadric is nearly the plane pair ``L1 L2 = 0`` -- two
+    sheets 2e-8 apart, so a plane section traces the patch's curve twice.
+    """
+    P = np.asarray(patch.poles, float).reshape(-1, 3)
+    centre = P.mean(axis=0)
+    size = float(np.ptp(P, axis=0).max())
+    if size == 0.0:
+        return None
+    _, sing, vt = np.linalg.svd(P - centre)
+    if sing[1] <= rel_tol * size or sing[2] > rel_tol * size * max(1.0, np.sqrt(len(P))):
+        return None  # collinear (degenerate) or not planar
+    return vt[2], centre
+
+
+def plane_equation(normal, point):
+    """``n . (X - p)`` as a flint polynomial in ``x, y, z`` (float data taken exactly)."""
+    x, y, z = ip.context(("x", "y", "z")).gens()
+    n = [ip.fq(float(v)) for v in normal]
+    return n[0] * x + n[1] * y + n[2] * z - ip.fq(float(np.dot(normal, point)))
+
+
 def implicitize_patch(patch, method="auto", samples=7):
     """Implicit equation and inversion of a ``core.bezier.BezierPatch`` (exact in its float data).
 
-    ``method``: "auto"/"dixon" (exact, Dixon; the kernel method if base points),
-    or "approximate:D" for Dokken's approximate implicitization of degree ``D``.
+    ``method``: "auto" (a detected surface of revolution or planar net first, see the
+    module docstring, else as "dixon"), "dixon" (exact, Dixon; the kernel method if base
+    points), or "approximate:D" for Dokken's approximate implicitization of degree ``D``.
     """
     from .implicit_dixon import BasePointsError, float_pencil
     from .implicit_inversion import bilinear_inversion, dixon_kernel_inversion, newton_inversion
+    from .implicit_revolution import revolution_of_patch, revolution_equation
     start = time.perf_counter()
     g = np.linspace(0.0, 1.0, samples)
     S, T = np.meshgrid(g, g, indexing="ij")
@@ -273,6 +312,18 @@ def implicitize_patch(patch, method="auto", samples=7):
         extra["singular_value"] = sigma
         result = Implicitization(H, ("x", "y", "z"), "approximate (Dokken SVD, degree %d)" % degree,
                                  inversion=bilinear_inversion(patch) or newton_inversion(patch), extra=extra)
+    elif method == "auto" and revolution_of_patch(patch) is not None:
+        rev = revolution_of_patch(patch)
+        H, mults = revolution_equation(rev)
+        extra.update(axis_point=rev.axis_point.tolist(), axis=rev.axis.tolist(),
+                     profile_degree=rev.profile_degree, expected_degree=2 * rev.profile_degree)
+        result = Implicitization(H, ("x", "y", "z"), REVOLUTION_METHOD, index=max(mults),
+                                 inversion=newton_inversion(patch), extra=extra)
+    elif method == "auto" and plane_of_net(patch) is not None:
+        H = plane_equation(*plane_of_net(patch))
+        result = Implicitization(H, ("x", "y", "z"), PLANAR_METHOD,
+                                 inversion=bilinear_inversion(patch) or newton_inversion(patch), extra=extra)
+        result.extra["expected_degree"] = 1
     else:
         X, Y, Z, W = patch.power_form()
         inversion = bilinear_inversion(patch)
