@@ -149,7 +149,7 @@ def _near_targets(targets, a, b):
     return np.nanmin(np.where(np.isnan(dist), np.inf, dist), axis=1)
 
 
-def _trace_batch(Fc, boxes, p0, inward, targets, hmax=0.05, max_iter=4000):
+def _trace_batch(Fc, boxes, p0, inward, targets, hmax=0.15, max_iter=4000):
     """March arcs of F = 0 from ``p0`` (k, 2) into ``boxes`` (k, 4: s0, s1, t0, t1).
 
     ``targets`` (k, m, 2): the other crossings of each arc's cell (NaN padded); a step
@@ -163,7 +163,7 @@ def _trace_batch(Fc, boxes, p0, inward, targets, hmax=0.05, max_iter=4000):
     tau = np.stack([-ft, fs], axis=-1)
     tau /= np.linalg.norm(tau, axis=1)[:, None]
     tau[np.einsum("kc,kc->k", tau, inward) < 0] *= -1
-    h = np.full(K, hmax * 0.25)
+    h = np.full(K, hmax * 0.3)
     active = np.ones(K, bool)
     ok = np.ones(K, bool)
     exits = np.zeros((K, 2))
