@@ -187,3 +187,17 @@ def test_isolated_and_singular_points_become_sketch_points(doc):
     kinds = sorted(g.TypeId for g in sketch.Geometry)
     assert kinds.count("Part::GeomPoint") == 1 and len(kinds) == 5
     assert "1 singular points" in cross.Report[0]
+
+
+def test_datum_plane_drives_the_planes(doc):
+    from freecad_cagd.app import make_sample, make_section
+    src = make_sample("die", doc)
+    plane = doc.addObject("App::Plane", "Datum")
+    plane.Placement = FreeCAD.Placement(FreeCAD.Vector(0, 0, 60), FreeCAD.Rotation())
+    feature = make_section(src, plane=plane, offsets=[0.0, 5.0])
+    assert [r.split(":")[0] for r in feature.Report] == ["d = 60", "d = 65"]
+    plane.Placement = FreeCAD.Placement(FreeCAD.Vector(0, 0, 62), FreeCAD.Rotation())
+    doc.recompute()
+    assert [r.split(":")[0] for r in feature.Report] == ["d = 62", "d = 67"]
+    sketch = doc.getObject(feature.SketchNames[1])
+    assert abs(sketch.Placement.Base.z - 67.0) < 1e-9
