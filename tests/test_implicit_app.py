@@ -33,7 +33,11 @@ def test_database_of_the_die_save_reopen_recompute_json(tmp_path):
         assert os.path.isfile(os.path.join(str(tmp_path / "cache"), "implicit_generic_v2_bilinear.json"))
         entries = entries_of(obj)
         assert obj.PatchCount == 9 and len(obj.Report) == 9
-        assert all(e.type == "bilinear" and e.degree == 2 and e.status == "ok" for e in entries)
+        # patch (2, 2) has corners coplanar up to rounding (5e-16): its entry is its plane
+        kinds = {tuple(e.index): (e.type, e.degree, e.path) for e in entries}
+        assert kinds.pop((2, 2)) == ("planar", 1, "direct")
+        assert set(kinds.values()) == {("bilinear", 2, "generic-specialised")}
+        assert all(e.status == "ok" and e.path_reason for e in entries)
         assert obj.MaxError < 1e-7  # the notes report a mean of 5.5e-9
         # the stored equation vanishes on the face (OpenCASCADE points), the inversion returns parameters
         face = die.Shape.Faces[0]
@@ -100,7 +104,9 @@ def test_cli_curve_surface_face_and_errors():
     code, out, err = _cli("sample:die", "--face", "1", "--json")
     assert code == 0, err
     res = json.loads(out)
-    assert len(res["patches"]) == 9 and all(p["degree"] == 2 for p in res["patches"])
+    assert len(res["patches"]) == 9
+    assert [p["degree"] for p in res["patches"] if p["patch"] != [2, 2]] == [2] * 8
+    assert [p["degree"] for p in res["patches"] if p["patch"] == [2, 2]] == [1]
     assert all(p["inversion_accuracy"] < 1e-6 and len(p["inversion"]) == 2 for p in res["patches"])
     for bad in (["--curve", "sin(t)", "t"], ["--curve", "1", "2"], ["--surface", "s", "t", "s+t", "--method",
                                                                      "nonsense"],

@@ -49,6 +49,7 @@ from .implicit_poly import context, fq, normalised_residuals, poly_str
 
 VERSION = 2
 REJECT_RESIDUAL = 1e-6
+EXACT_DIGITS = 40  # exact coefficients are stored when none is longer (else normalised floats only)
 _GENERIC = {}
 
 
@@ -122,7 +123,7 @@ class PatchEntry:
     """One patch of the database (``to_dict``/``from_dict`` for JSON and document storage)."""
 
     FIELDS = ("index", "type", "degree", "method", "seconds", "error_mean", "error_max", "status",
-              "path", "path_reason", "coefficients", "inversion", "Pw", "domain", "equation")
+              "path", "path_reason", "coefficients", "inversion", "Pw", "domain", "equation", "exact")
 
     def __init__(self, **kw):
         for f in self.FIELDS:
@@ -140,8 +141,13 @@ class PatchEntry:
         return cls(**data)
 
     def equation_poly(self):
-        """``H`` as a flint polynomial (float coefficients taken exactly)."""
+        """``H`` as a flint polynomial: the exact rational coefficients when stored (``exact``:
+        short ones, e.g. a revolution equation from snapped data), else the normalised float
+        coefficients taken exactly."""
+        from fractions import Fraction
         ctx = context(("x", "y", "z"))
+        if self.exact:
+            return ctx.from_dict({tuple(m): fq(Fraction(c)) for m, c in self.exact})
         return ctx.from_dict({m: fq(c) for m, c in self.coefficients if c != 0.0})
 
     def patch(self):
@@ -226,9 +232,10 @@ def make_entry(patch, cache_dir=None):
         reason = "planar control net: the plane (degree 1) is exact; a generic quadric would degenerate"
     else:
         reason = NOT_GENERIC
+    exact = None
     if inversion is None:
         result = implicitize_patch(patch)
-        H = result.equation
+        H = exact = result.equation
         coeffs = _float_coefficients(H)
         method = result.method + ("" if kind != "bilinear" else " (generic bilinear rejected)")
         inversion = result.inversion.to_dict()
@@ -239,18 +246,23 @@ def make_entry(patch, cache_dir=None):
             reason += ("; generic revolution equation rejected (degree %d, expected %d, max residual "
                        "%.2g): Dixon" % (result.degree, expected, result.residual_max))
             result = implicitize_patch(patch, method="dixon")
-            H, path, method = result.equation, "direct", result.method
+            H = exact = result.equation
+            path, method = "direct", result.method
             coeffs = _float_coefficients(H)
             inversion = result.inversion.to_dict()
     ctx = context(("x", "y", "z"))
     H = ctx.from_dict({m: fq(c) for m, c in coeffs if c != 0.0})
     res = normalised_residuals(H, pts)
+    if exact is not None and any(len(str(c)) > EXACT_DIGITS for c in exact.coeffs()):
+        exact = None
+    if exact is not None:
+        exact = [[[int(e) for e in m], str(c)] for m, c in zip(exact.monoms(), exact.coeffs())]
     return PatchEntry(index=list(patch.index), type=kind, degree=max(sum(m) for m, c in coeffs if c != 0),
                       method=method, seconds=time.perf_counter() - start, error_mean=float(res.mean()),
                       error_max=float(res.max()), status="ok", path=path, path_reason=reason,
                       coefficients=[(tuple(int(e) for e in m), float(c)) for m, c in coeffs if c != 0],
                       inversion=inversion, Pw=np.asarray(patch.Pw).tolist(),
-                      domain=[list(d) for d in patch.domain], equation=poly_str(H))
+                      domain=[list(d) for d in patch.domain], equation=poly_str(H), exact=exact)
 
 
 def build_database(patches, cache_dir=None, progress=None):

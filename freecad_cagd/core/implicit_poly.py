@@ -92,11 +92,11 @@ def poly_str(poly, max_digits=30):
     if all(len(str(c)) <= max_digits for c in coeffs):
         return str(poly)
     names = poly.context().names()
-    scale = max(abs(float(c)) for c in coeffs)
+    scale = max(abs(c) for c in coeffs)  # exact: huge integer coefficients overflow floats
     terms = []
     for m, c in zip(poly.monoms(), poly.coeffs()):
         mono = "*".join(n if int(e) == 1 else "%s^%d" % (n, int(e)) for n, e in zip(names, m) if int(e))
-        terms.append("%.17g" % (float(c) / scale) + ("*" + mono if mono else ""))
+        terms.append("%.17g" % float(c / scale) + ("*" + mono if mono else ""))
     return " + ".join(terms).replace("+ -", "- ")
 
 

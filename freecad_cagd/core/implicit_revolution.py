@@ -88,20 +88,42 @@ def revolution_of_patch(patch, samples=5):
     return None
 
 
+SNAP_DENOMINATOR = 1000
+SNAP_TOLERANCE = 1e-12
+
+
+def snap_rational(values, scale):
+    """``values`` as Fractions with denominators ``<= 1000`` when *all* of them are within
+    ``1e-12 scale`` of such a fraction (model data typed as fractions, e.g. ``-13/3``), else the
+    floats taken exactly. Exact properties of the model (a plane tangent along a circle, the
+    notes' two isolated points of the section by ``y = 1``) then survive the float storage."""
+    from fractions import Fraction
+    flat = [float(v) for v in np.ravel(values)]
+    snapped = [Fraction(v).limit_denominator(SNAP_DENOMINATOR) for v in flat]
+    if all(abs(float(f) - v) <= SNAP_TOLERANCE * scale for f, v in zip(snapped, flat)):
+        return snapped
+    return [Fraction(v) for v in flat]
+
+
 def _power(bernstein_values):
     """Exact power-basis coefficients (Fractions, low to high) of a 1-D Bernstein polynomial."""
     from .polybasis import bernstein_to_power
     from fractions import Fraction
-    return bernstein_to_power([Fraction(float(v)) for v in bernstein_values])
+    return bernstein_to_power([v if isinstance(v, Fraction) else Fraction(float(v)) for v in bernstein_values])
 
 
 def revolution_equation(rev):
-    """``H`` (flint, ``x, y, z``) of the surface of ``rev`` and the multiplicities of the resultant."""
+    """``H`` (flint, ``x, y, z``) of the surface of ``rev`` and the multiplicities of the resultant.
+
+    The profile, axis point and axis are first passed through ``snap_rational``."""
     ctx = ip.context(("t", "w", "z"))
     t, w, z = ctx.gens()
-    A, n = rev.axis_point, rev.axis
     Pw = rev.profile_Pw
-    rel = Pw[:, :3] - np.outer(Pw[:, 3], A)  # homogeneous (X - A) w
+    scale = float(np.abs(Pw).max())
+    prof = np.array(snap_rational(Pw, scale), dtype=object).reshape(Pw.shape)
+    A = snap_rational(rev.axis_point, scale)
+    nq = [ip.fq(v) for v in snap_rational(rev.axis, 1.0)]
+    rel = [[prof[j, k] - prof[j, 3] * A[k] for j in range(len(prof))] for k in range(3)]  # (X - A) w
 
     def poly(values):
         out = ctx.constant(0)
@@ -110,18 +132,117 @@ def revolution_equation(rev):
                 out = out + ip.fq(c) * t ** e
         return out
 
-    q = poly(Pw[:, 3])
-    comps = [poly(rel[:, k]) for k in range(3)]
-    nq = [ip.fq(float(v)) for v in n]
+    q = poly(list(prof[:, 3]))
+    comps = [poly(rel[k]) for k in range(3)]
     nn = sum(v * v for v in nq)
     dot = sum(c * v for c, v in zip(comps, nq))
-    S = sum(c * c for c in comps) - dot * dot * (1 / nn)  # |p_r|^2 with the float axis taken exactly
+    S = sum(c * c for c in comps) - dot * dot * (1 / nn)  # |p_r|^2 (the axis need not be unit)
     res = (q * q * w - S).resultant(q * z - dot, "t")
     if res.is_zero():
         raise ValueError("degenerate profile: the resultant vanishes identically")
     radical, mults = ip.radical(res)
     out = ip.context(("x", "y", "z"))
-    X = [g - ip.fq(float(a)) for g, a in zip(out.gens(), A)]
+    X = [g - ip.fq(a) for g, a in zip(out.gens(), A)]
     zX = sum(c * v for c, v in zip(X, nq))
     wX = sum(c * c for c in X) - zX * zX * (1 / nn)
     return ip.primitive(radical.compose(out.constant(0), wX, zX)), mults
+
+
+def _bernstein_to_power_float(values):
+    return np.array([float(c) for c in _power(values)])
+
+
+def revolution_inversion(patch, rev):
+    """Inversion formulas of a patch of a surface of revolution (``Inversion``, local ``(s, t)``).
+
+    With ``z(X)``, ``r(X) = sqrt(w(X))`` (module docstring), the profile parameter
+    ``tau`` is the foot point of ``(r, z)`` on the profile curve ``(r(tau), z(tau))``:
+    candidates are the real roots of ``q z(X) - p_z`` and of ``q^2 w(X) - |p_r|^2``
+    (univariate, degree ``n`` and ``2n``), the closest one polished by Gauss-Newton.
+    The arc parameter ``sigma`` is closed form: the arc at ``tau`` is the rational
+    quadratic with control points ``Q_0, Q_1, Q_2`` (de Casteljau of the patch's rows
+    at ``tau``) and weights ``w_i``; the barycentric coordinates ``l_i`` of ``X`` in
+    the triangle ``Q_0 Q_1 Q_2`` are proportional to ``w_i B_i(sigma)``, so
+    ``sigma / (1 - sigma) = sqrt(l_2 w_0 / (l_0 w_2))``. Well defined off the axis.
+    """
+    from .implicit_inversion import Inversion, polish
+    from .bernstein import bernstein
+    Pw = np.asarray(patch.Pw, float)
+    if rev.arc_direction == "t":
+        Pw = Pw.transpose(1, 0, 2)  # rows = arcs' control points: arcs along the first parameter
+    A, n = rev.axis_point, rev.axis
+    prof = rev.profile_Pw
+    rel = prof[:, :3] - np.outer(prof[:, 3], A)
+    q = _bernstein_to_power_float(prof[:, 3])
+    pz = _bernstein_to_power_float(rel @ n)
+    radial = rel - np.outer(rel @ n, n)
+    pr = [_bernstein_to_power_float(radial[:, k]) for k in range(3)]
+    S = sum(np.polynomial.polynomial.polymul(c, c) for c in pr)
+    q2 = np.polynomial.polynomial.polymul(q, q)
+    val = np.polynomial.polynomial.polyval
+
+    def profile_rz(tau):
+        w = val(tau, q)
+        return np.sqrt(np.maximum(val(tau, S), 0.0)) / np.abs(w), val(tau, pz) / w
+
+    def pad(a, b):
+        out = np.zeros(max(len(a), len(b)))
+        out[:len(a)] += a
+        out[:len(b)] -= b
+        return out
+
+    def profile_parameter(r, z):
+        cands = []
+        for poly in (pad(q * z, pz), pad(q2 * r * r, S)):
+            if np.any(poly[1:]):
+                roots = np.polynomial.polynomial.polyroots(np.trim_zeros(poly, "b"))
+                cands.extend(x.real for x in roots if abs(x.imag) < 1e-6 and -0.1 <= x.real <= 1.1)
+        cands.extend(np.linspace(0.0, 1.0, 9))
+        cands = np.array(cands)
+        rr, zz = profile_rz(cands)
+        tau = float(cands[np.argmin((rr - r) ** 2 + (zz - z) ** 2)])
+        h = 1e-7
+        for _ in range(6):  # Gauss-Newton on (r(tau) - r, z(tau) - z)
+            f0 = np.array(profile_rz(tau)) - (r, z)
+            d = (np.array(profile_rz(tau + h)) - np.array(profile_rz(tau - h))) / (2 * h)
+            dd = float(d @ d)
+            if dd == 0.0:
+                break
+            step = float(d @ f0) / dd
+            tau -= step
+            if abs(step) < 1e-15:
+                break
+        return tau
+
+    def invert(points):
+        out = np.empty((len(points), 2))
+        for k, X in enumerate(points):
+            rel_x = X - A
+            z = float(rel_x @ n)
+            r = float(np.linalg.norm(rel_x - z * n))
+            tau = profile_parameter(r, z)
+            Q = np.einsum("ij...,j->i...", Pw, bernstein(Pw.shape[1] - 1, np.array([tau]))[0])  # (3, 4)
+            w = Q[:, 3]
+            P = Q[:, :3] / w[:, None]
+            M = np.c_[P[0] - P[1], P[2] - P[1]]
+            lam, *_ = np.linalg.lstsq(M, X - P[1], rcond=None)
+            l0, l2 = max(lam[0], 0.0), max(lam[1], 0.0)
+            if l0 == 0.0:
+                sigma = 1.0
+            else:
+                rho = np.sqrt(l2 * w[0] / (l0 * w[2]))
+                sigma = rho / (1.0 + rho)
+            out[k] = (sigma, tau) if rev.arc_direction == "s" else (tau, sigma)
+        # a few Gauss-Newton steps on |P(s, t) - X|, kept where they bring the point closer
+        better = polish(patch, points, out, iterations=3)
+        err0 = np.linalg.norm(patch.evaluate(out[:, 0], out[:, 1]) - points, axis=1)
+        err1 = np.linalg.norm(patch.evaluate(better[:, 0], better[:, 1]) - points, axis=1)
+        keep = err1 < err0
+        out[keep] = better[keep]
+        return out
+
+    return Inversion("surface of revolution: profile foot point (roots of q z - p_z, q^2 w - |p_r|^2) "
+                     "and closed-form arc parameter from barycentric coordinates", invert,
+                     ["t: foot point of (r(X), z(X)) on the profile (r(t), z(t))",
+                      "s / (1 - s) = sqrt(l2 w0 / (l0 w2)), l_i barycentric coordinates of X in the arc's "
+                      "control triangle at t"])

@@ -297,7 +297,7 @@ def implicitize_patch(patch, method="auto", samples=7):
     """
     from .implicit_dixon import BasePointsError, float_pencil
     from .implicit_inversion import bilinear_inversion, dixon_kernel_inversion, newton_inversion
-    from .implicit_revolution import revolution_of_patch, revolution_equation
+    from .implicit_revolution import revolution_of_patch, revolution_equation, revolution_inversion
     start = time.perf_counter()
     g = np.linspace(0.0, 1.0, samples)
     S, T = np.meshgrid(g, g, indexing="ij")
@@ -318,7 +318,7 @@ def implicitize_patch(patch, method="auto", samples=7):
         extra.update(axis_point=rev.axis_point.tolist(), axis=rev.axis.tolist(),
                      profile_degree=rev.profile_degree, expected_degree=2 * rev.profile_degree)
         result = Implicitization(H, ("x", "y", "z"), REVOLUTION_METHOD, index=max(mults),
-                                 inversion=newton_inversion(patch), extra=extra)
+                                 inversion=revolution_inversion(patch, rev), extra=extra)
     elif method == "auto" and plane_of_net(patch) is not None:
         H = plane_equation(*plane_of_net(patch))
         result = Implicitization(H, ("x", "y", "z"), PLANAR_METHOD,
