@@ -77,7 +77,7 @@ def main():
     count = 2000
     start = time.perf_counter()
     for k in range(count):
-        cdb.specialise_bilinear(patches[k % len(patches)])
+        cdb.specialise("bilinear", patches[k % len(patches)])
     report("bilinear patch specialisation (per patch)", (time.perf_counter() - start) / count)
     t, entries = best_of(lambda: [cdb.make_entry(p) for p in patches])
     report("die: 9 database entries (specialise + filter + error)", t)

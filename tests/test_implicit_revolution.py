@@ -109,6 +109,8 @@ def test_planar_net_is_its_plane():
     assert [tuple(p.index) for p in planar] == [(2, 2)]
     res = implicitize_patch(planar[0])
     assert res.degree == 1 and res.residual_max < 1e-13
+    st = np.random.default_rng(4).uniform(0, 1, (20, 2))
+    assert np.abs(res.inversion(planar[0].evaluate(st[:, 0], st[:, 1])) - st).max() < 1e-12
     # the Dixon quadric of the rounded data is degree 2 (two sheets ~2e-8 apart)
     assert implicitize_patch(planar[0], method="dixon").degree == 2
 
@@ -136,3 +138,22 @@ def test_cli_face_of_sample_revolution():
     for p in res["patches"]:
         assert p["degree"] == 8 and p["expected_degree"] == 8 and "revolution" in p["method"]
         assert p["residual_max"] < 1e-12 and p["inversion_accuracy"] < 1e-9
+
+
+def test_rational_bilinear_generic_entry_matches_dixon(tmp_path):
+    from freecad_cagd.core.bezier import BezierPatch
+    rng = np.random.default_rng(21)
+    for _ in range(3):
+        pts = rng.uniform(-3, 3, (2, 2, 3))
+        w = rng.uniform(0.5, 2.0, (2, 2, 1))
+        patch = BezierPatch(np.concatenate([pts * w, w], axis=2))
+        e = cdb.make_entry(patch, cache_dir=str(tmp_path))
+        assert (e.type, e.degree, e.path) == ("rational-bilinear", 2, "generic-specialised")
+        assert e.error_max < 1e-10 and len(e.inversion["formulas"]) == 2
+        # the Dixon quadric of the same patch (exact) has the same normalised coefficients
+        dixon = _normalised_coefficients(implicitize_patch(patch, method="dixon").equation)
+        mine = _normalised_coefficients(e.equation_poly())
+        sign = np.sign(mine[max(dixon, key=lambda m: abs(dixon[m]))]) * np.sign(max(dixon.values(), key=abs))
+        assert max(abs(sign * mine.get(m, 0.0) - c) for m, c in dixon.items()) < 1e-9
+        st = rng.uniform(0, 1, (10, 2))
+        assert np.abs(e.inverse()(patch.evaluate(st[:, 0], st[:, 1])) - st).max() < 1e-9

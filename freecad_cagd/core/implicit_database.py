@@ -25,6 +25,12 @@ formula, not an expanded table: expanding the generic Sylvester determinant
 (size ``3n``, 12 for the quartic profile) in the ``4 (n + 1)`` symbolic control
 values is not practical, its specialisation costs ~15 ms.
 
+Type "rational-bilinear" (rational degree (1, 1)): with the homogeneous power
+form ``A + B s + C t + D s t`` and ``(a, b, c, d) = adj[A B C D] (x, y, z, 1)``,
+``H = a d - b c`` and the exact inversion ``s = b / a``, ``t = c / a``; the 10
+coefficients (degree 6 in the 16 homogeneous control values) are cached like
+the bilinear ones.
+
 Type "planar": the plane of the control net (degree 1).
 
 Other types (bidegree ``(p, q)``, rational or not) have no generic form here:
@@ -58,8 +64,8 @@ def default_cache_dir():
 
 
 def patch_type(patch):
-    """Type key: "planar", "revolution(n)" (profile degree n), "bilinear", or "bezier(p,q)" /
-    "rational-bezier(p,q)"."""
+    """Type key: "planar", "revolution(n)" (profile degree n), "bilinear", "rational-bilinear",
+    or "bezier(p,q)" / "rational-bezier(p,q)"."""
     from .implicitize import plane_of_net
     from .implicit_revolution import revolution_of_patch
     rev = revolution_of_patch(patch)
@@ -68,8 +74,8 @@ def patch_type(patch):
     if plane_of_net(patch) is not None:
         return "planar"
     p, q = patch.degree
-    if (p, q) == (1, 1) and not patch.is_rational:
-        return "bilinear"
+    if (p, q) == (1, 1):
+        return "rational-bilinear" if patch.is_rational else "bilinear"
     return "%sbezier(%d,%d)" % ("rational-" if patch.is_rational else "", p, q)
 
 
@@ -89,8 +95,37 @@ def _derive_bilinear():
             "inversion": {"s": str(L1 / k), "t": str(-L2 / k)}}
 
 
+def _derive_rational_bilinear():
+    """Generic rational bilinear quadric and inversion (sympy, homogeneous control values symbolic).
+
+    Homogeneous power form ``Xh(s, t) = A + B s + C t + D s t`` (``A = P00``,
+    ``B = P10 - P00``, ``C = P01 - P00``, ``D = P11 - P10 - P01 + P00``, vectors
+    ``(wx, wy, wz, w)``) and ``M = [A B C D]``: ``xi = (x, y, z, 1)`` is a surface point iff
+    ``M^-1 xi`` is proportional to ``(1, s, t, s t)``, i.e. with ``(a, b, c, d) = adj(M) xi``
+
+        H = a d - b c = 0,     s = b / a,   t = c / a
+
+    (exact rational inversion). The 10 coefficients are degree-6 polynomials in the
+    16 control values (66 or 116 terms each)."""
+    ctrl = sympy.symbols("X00 Y00 Z00 W00 X10 Y10 Z10 W10 X01 Y01 Z01 W01 X11 Y11 Z11 W11")
+    P = {key: sympy.Matrix(ctrl[4 * k:4 * k + 4]) for k, key in enumerate(("00", "10", "01", "11"))}
+    A, B, C = P["00"], P["10"] - P["00"], P["01"] - P["00"]
+    D = P["11"] - P["10"] - P["01"] + P["00"]
+    adj = sympy.Matrix.hstack(A, B, C, D).adjugate()
+    X = sympy.symbols("x y z")
+    forms = [(adj[i, :] * sympy.Matrix(list(X) + [1]))[0] for i in range(4)]
+    H = sympy.Poly(sympy.expand(forms[0] * forms[3] - forms[1] * forms[2]), *X)
+    return {"symbols": [str(s) for s in ctrl],
+            "coefficients": {",".join(map(str, m)): sympy.pycode(cf) for m, cf in H.terms()},
+            "inversion": {"s": "b / a", "t": "c / a", "(a, b, c, d)": "adj(M) (x, y, z, 1)"}}
+
+
+_DERIVE = {"bilinear": _derive_bilinear, "rational-bilinear": _derive_rational_bilinear}
+
+
 def generic_entry(kind, cache_dir=None):
-    """The compiled generic data of type ``kind`` (only "bilinear"), cached in memory and on disk."""
+    """The compiled generic data of type ``kind`` ("bilinear" or "rational-bilinear"), cached in
+    memory and on disk."""
     folder = cache_dir or default_cache_dir()
     path = os.path.join(folder, "implicit_generic_v%d_%s.json" % (VERSION, kind))
     if path in _GENERIC:
@@ -103,7 +138,7 @@ def generic_entry(kind, cache_dir=None):
         except (OSError, ValueError):
             data = None
     if data is None:
-        data = _derive_bilinear()
+        data = _DERIVE[kind]()
         try:
             os.makedirs(folder, exist_ok=True)
             with open(path, "w") as fh:
@@ -156,10 +191,11 @@ class PatchEntry:
 
     def inverse(self):
         """The inversion as a callable ``Inversion`` (exact formulas when stored, else rebuilt)."""
-        from .implicit_inversion import bilinear_inversion
+        from .implicit_inversion import bilinear_inversion, rational_bilinear_inversion
         from .implicitize import implicitize_patch
         patch = self.patch()
-        return bilinear_inversion(patch) or implicitize_patch(patch).inversion
+        return (bilinear_inversion(patch) or rational_bilinear_inversion(patch)
+                or implicitize_patch(patch).inversion)
 
 
 def _normalised(coeff_map):
@@ -180,11 +216,16 @@ def _grid(patch, samples=7):
     return patch.evaluate(S.ravel(), T.ravel())
 
 
-def specialise_bilinear(patch, cache_dir=None):
-    """``(coefficients, status)`` of the generic bilinear equation at this patch."""
-    gen = generic_entry("bilinear", cache_dir)
-    values = [float(v) for corner in ((0, 0), (1, 0), (0, 1), (1, 1)) for v in patch.poles[corner]]
-    coeffs = list(zip(gen["monomials"], gen["func"](*values)))
+def _control_values(kind, patch):
+    if kind == "bilinear":
+        return [float(v) for corner in ((0, 0), (1, 0), (0, 1), (1, 1)) for v in patch.poles[corner]]
+    return [float(v) for corner in ((0, 0), (1, 0), (0, 1), (1, 1)) for v in patch.Pw[corner]]
+
+
+def specialise(kind, patch, cache_dir=None):
+    """``(coefficients, status)`` of the generic equation of ``kind`` at this patch."""
+    gen = generic_entry(kind, cache_dir)
+    coeffs = list(zip(gen["monomials"], gen["func"](*_control_values(kind, patch))))
     scale = max(abs(c) for _, c in coeffs)
     if scale == 0.0:
         return coeffs, "rejected: identically zero"
@@ -204,14 +245,14 @@ def make_entry(patch, cache_dir=None):
     patch's own implicitization (path "direct"); ``path_reason`` says why."""
     from .implicitize import implicitize_patch
     kind = patch_type(patch)
-    if kind == "bilinear":
+    if kind in _DERIVE:
         generic_entry(kind, cache_dir)  # computed once (and cached): not part of the patch's time
     start = time.perf_counter()
     pts = _grid(patch)
     inversion = None
-    if kind == "bilinear":
-        coeffs, status = specialise_bilinear(patch, cache_dir)
-        method = "generic bilinear quadric (cached), specialised"
+    if kind in _DERIVE:
+        coeffs, status = specialise(kind, patch, cache_dir)
+        method = "generic %s quadric (cached), specialised" % kind
         if status == "ok":
             ctx = context(("x", "y", "z"))
             H = ctx.from_dict({m: fq(c) for m, c in coeffs if c != 0.0})
@@ -219,13 +260,13 @@ def make_entry(patch, cache_dir=None):
             if res.max() > REJECT_RESIDUAL:
                 status = "rejected: does not vanish on the patch (max residual %.2g)" % res.max()
         if status == "ok":
-            from .implicit_inversion import bilinear_inversion, newton_inversion
-            inv = bilinear_inversion(patch) or newton_inversion(patch)
+            from .implicit_inversion import bilinear_inversion, rational_bilinear_inversion, newton_inversion
+            inv = bilinear_inversion(patch) or rational_bilinear_inversion(patch) or newton_inversion(patch)
             inv.measure(patch)
             inversion = inv.to_dict()
-            path, reason = "generic-specialised", "generic bilinear quadric passed the filter by evaluation"
+            path, reason = "generic-specialised", "generic %s quadric passed the filter by evaluation" % kind
         else:
-            reason = "generic bilinear quadric %s" % status
+            reason = "generic %s quadric %s" % (kind, status)
     elif kind.startswith("revolution"):
         reason = "surface of revolution detected"
     elif kind == "planar":
@@ -237,7 +278,7 @@ def make_entry(patch, cache_dir=None):
         result = implicitize_patch(patch)
         H = exact = result.equation
         coeffs = _float_coefficients(H)
-        method = result.method + ("" if kind != "bilinear" else " (generic bilinear rejected)")
+        method = result.method + ("" if kind not in _DERIVE else " (generic %s rejected)" % kind)
         inversion = result.inversion.to_dict()
         expected = result.extra.get("expected_degree")
         path = "generic-specialised" if kind.startswith("revolution") else "direct"

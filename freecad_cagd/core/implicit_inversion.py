@@ -70,6 +70,77 @@ def bilinear_inversion(patch):
     return Inversion("exact (bilinear: dot products with c x d and b x d)", invert, formulas)
 
 
+def rational_bilinear_inversion(patch):
+    """Exact inversion of a rational bilinear patch, or ``None`` (``M`` singular).
+
+    ``Xh(s, t) = A + B s + C t + D s t`` (homogeneous power form, ``M = [A B C D]``):
+    ``M^-1 (x, y, z, 1) = lambda (1, s, t, s t)``, so ``s = b / a``, ``t = c / a``
+    with ``(a, b, c, d) = M^-1 (x, y, z, 1)``.
+    """
+    if patch.degree != (1, 1) or not patch.is_rational:
+        return None
+    P = np.asarray(patch.Pw, float)
+    A, B, C = P[0, 0], P[1, 0] - P[0, 0], P[0, 1] - P[0, 0]
+    M = np.c_[A, B, C, P[1, 1] - P[1, 0] - P[0, 1] + P[0, 0]]
+    if np.linalg.cond(M) > 1e12:
+        return None
+    Minv = np.linalg.inv(M)
+
+    def invert(points):
+        abcd = np.c_[points, np.ones(len(points))] @ Minv.T
+        return abcd[:, 1:3] / abcd[:, :1]
+
+    rows = ["%r*x + %r*y + %r*z + %r" % tuple(r) for r in Minv]
+    return Inversion("exact (rational bilinear: M^-1 (x, y, z, 1) ~ (1, s, t, st))", invert,
+                     ["s = (%s) / (%s)" % (rows[1], rows[0]), "t = (%s) / (%s)" % (rows[2], rows[0])])
+
+
+def planar_bilinear_inversion(patch, normal):
+    """Exact inversion of a planar polynomial bilinear patch (a non-parallelogram quad), or ``None``.
+
+    In plane coordinates (2-D cross product ``u x v``) ``q = P - a = b s + c t + d s t``
+    crossed with ``c + d s`` gives ``(b x d) s^2 + (b x c - q x d) s - q x c = 0`` (the root
+    nearest ``[0, 1]``), then ``t = (q - b s).(c + d s) / |c + d s|^2``.
+    """
+    if patch.degree != (1, 1) or patch.is_rational:
+        return None
+    a, b, c, d = bilinear_coefficients(patch)
+    n = np.asarray(normal, float)
+    e1 = b / np.linalg.norm(b)
+    e2 = np.cross(n, e1)
+    flat = lambda v: np.stack([v @ e1, v @ e2], axis=-1)
+    b2, c2, d2 = flat(b), flat(c), flat(d)
+    cross = lambda u, v: u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+    A = cross(b2, d2)
+    scale = np.linalg.norm(b2) * np.linalg.norm(c2)
+    if scale == 0.0:
+        return None
+
+    def invert(points):
+        q = flat(points - a)
+        B = cross(b2, c2) - cross(q, d2)
+        C = -cross(q, c2)
+        if abs(A) <= 1e-14 * scale:
+            roots = np.stack([-C / B, -C / B], axis=1)
+        else:
+            disc = np.sqrt(np.maximum(B * B - 4 * A * C, 0.0))
+            # stable quadratic formula
+            qq = -0.5 * (B + np.copysign(disc, B))
+            r1 = qq / A
+            with np.errstate(divide="ignore", invalid="ignore"):
+                r2 = np.where(qq != 0, C / qq, r1)
+            roots = np.stack([r1, r2], axis=1)
+        far = np.abs(roots - 0.5)
+        s_ = roots[np.arange(len(q)), np.argmin(far, axis=1)]
+        leg = c2 + d2 * s_[:, None]
+        t_ = ((q - b2 * s_[:, None]) * leg).sum(axis=1) / (leg * leg).sum(axis=1)
+        return np.c_[s_, t_]
+
+    return Inversion("exact (planar bilinear: quadratic in s from 2-D cross products)", invert,
+                     ["(b x d) s^2 + (b x c - q x d) s - q x c = 0, q = P - a (plane coordinates)",
+                      "t = (q - b s).(c + d s) / |c + d s|^2"])
+
+
 def polish(patch, points, params, iterations=8, step=1e-6):
     """Gauss-Newton on ``|P(s, t) - p|^2`` from ``params`` (vectorised)."""
     st = np.array(params, float)

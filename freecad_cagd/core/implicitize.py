@@ -296,7 +296,8 @@ def implicitize_patch(patch, method="auto", samples=7):
     points), or "approximate:D" for Dokken's approximate implicitization of degree ``D``.
     """
     from .implicit_dixon import BasePointsError, float_pencil
-    from .implicit_inversion import bilinear_inversion, dixon_kernel_inversion, newton_inversion
+    from .implicit_inversion import (bilinear_inversion, dixon_kernel_inversion, newton_inversion,
+                                    planar_bilinear_inversion, rational_bilinear_inversion)
     from .implicit_revolution import revolution_of_patch, revolution_equation, revolution_inversion
     start = time.perf_counter()
     g = np.linspace(0.0, 1.0, samples)
@@ -320,13 +321,14 @@ def implicitize_patch(patch, method="auto", samples=7):
         result = Implicitization(H, ("x", "y", "z"), REVOLUTION_METHOD, index=max(mults),
                                  inversion=revolution_inversion(patch, rev), extra=extra)
     elif method == "auto" and plane_of_net(patch) is not None:
-        H = plane_equation(*plane_of_net(patch))
-        result = Implicitization(H, ("x", "y", "z"), PLANAR_METHOD,
-                                 inversion=bilinear_inversion(patch) or newton_inversion(patch), extra=extra)
+        normal, point = plane_of_net(patch)
+        result = Implicitization(plane_equation(normal, point), ("x", "y", "z"), PLANAR_METHOD,
+                                 inversion=planar_bilinear_inversion(patch, normal) or newton_inversion(patch),
+                                 extra=extra)
         result.extra["expected_degree"] = 1
     else:
         X, Y, Z, W = patch.power_form()
-        inversion = bilinear_inversion(patch)
+        inversion = bilinear_inversion(patch) or rational_bilinear_inversion(patch)
         try:
             H, mats, rows, cols, mults = dixon_implicit(X, Y, Z, W)
             used = "Dixon resultant (%dx%d)" % (mats[0].nrows(), mats[0].nrows())
