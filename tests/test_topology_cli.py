@@ -48,3 +48,10 @@ def test_bad_input_exit_2_one_line(args):
     assert proc.returncode == 2
     assert proc.stdout == ""
     assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_uncertified_curve_exit_2_one_line():
+    proc = _run("--poly", "(x-1/3)^2 + (y-1/7)^2 - 2^(-300)", "--box", "0", "1", "0", "1", "--json")
+    assert proc.returncode == 2 and proc.stdout == ""
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "could not certify" in lines[0] and "Traceback" not in proc.stderr

@@ -252,3 +252,36 @@ def test_parse_and_bad_input():
             analyze("x^2 + y^2 - 1", box)
     with pytest.raises(InputError):
         analyze({(0, 0): 2})
+
+
+# ---------------------------------------------------------------- hard failures, progress
+def test_uncertifiable_curve_is_refused_with_a_clear_input_error():
+    # an oval of radius 2^-150 around (1/3, 1/7): no swap or shear brings its two
+    # x-extremes apart in double precision, so no rational sample fits between them
+    with pytest.raises(InputError) as info:
+        analyze("(x-1/3)^2 + (y-1/7)^2 - 2^(-300)", box=(0, 1, 0, 1))
+    from freecad_cagd.core.topology import UncertifiedTopology
+    assert isinstance(info.value, UncertifiedTopology)
+    message = str(info.value)
+    assert "could not certify" in message and "[0, 1] x [0, 1]" in message and "\n" not in message
+
+
+def test_progress_reports_and_can_cancel():
+    seen = []
+    topo = analyze("(x^2+y^2-1)*(x^2+y^2-4)", progress=lambda done, total: seen.append((done, total)))
+    assert seen and all(0 <= d < t for d, t in seen)
+    assert len(topo.components) == 2
+
+    class Stop(Exception):
+        pass
+
+    def cancel(done, total):
+        raise Stop()
+
+    with pytest.raises(Stop):
+        analyze("(x^2+y^2-1)*(x^2+y^2-4)", progress=cancel)
+    traced = []
+    topo.trace(1e-4, progress=lambda done, total: traced.append((done, total)))
+    assert traced[-1] == (len(topo.edges), len(topo.edges))
+    with pytest.raises(Stop):
+        analyze("x^2 + y^2 - 9").trace(1e-4, progress=cancel)

@@ -1,36 +1,96 @@
-"""``make_topology_sketch``: the topology of a plane curve f(x, y) = 0 as a Sketcher sketch.
+"""``make_topology_sketch``: the topology of a plane curve f(x, y) = 0 as a parametric sketch.
 
-The curve's exact topology (``freecad_cagd.core.topology.analyze``) is traced edge
-by edge within tol/2 (``CurveTopology.trace``) and each edge polyline is fitted
-within tol/2 (``sketch_writer.fit_curve_2d``), so every sketch curve is within tol
-of the true curve. Singular and isolated points become sketch points; all the
-generated geometry is Block-constrained. The sketch lies in the XY plane (x, y
-of the polynomial = sketch coordinates) and keeps the input and a report:
+``make_topology_sketch(poly, box, tol)`` creates a "CAGD Curve topology"
+``Part::FeaturePython`` (proxy :class:`CurveTopologyFeature`) that owns one
+``Sketcher::SketchObject`` in the XY plane (x, y of the polynomial = sketch
+coordinates) and returns the sketch. The feature's inputs are
 
-* ``Polynomial`` (string), ``Box`` (the box used, four floats), ``Tolerance``;
-* ``TopologyReport``: JSON with components, singular points (with their numbers
-  of half-branches), isolated points, vertex and edge counts and notes;
-* ``Label2``: a one-line summary of the report.
+* ``Polynomial`` (text in x, y), ``Box`` (empty = the whole plane, else xmin,
+  xmax, ymin, ymax; +-inf allowed), ``Tolerance``;
+
+changing any of them recomputes the sketch. Its outputs are ``TopologyReport``
+(JSON: components, singular points with their numbers of half-branches, isolated
+points, vertex and edge counts, the box used, notes), ``Label2`` (a one-line
+summary, also on the sketch) and ``Shape`` (the sketch geometry as a compound).
+The sketch links back through its ``TopologyFeature`` property, so it is
+recomputed after the feature.
+
+Computation (``execute``): the exact topology (``core.topology.analyze``), each
+edge traced within tol/2 (``CurveTopology.trace``) and fitted within tol/2
+(``sketch_writer.fill_sketch``), so every sketch curve is within tol of the true
+curve; singular and isolated points become sketch points; all generated geometry
+is Block-constrained. Bad input (or a curve whose topology cannot be certified)
+raises in ``execute``: FreeCAD marks the feature with the message, and the sketch
+keeps its previous geometry.
+
+Progress and cancel: the analysis reports to 0-50 %, the tracing to 50-100 %.
+``PROGRESS_FACTORY(title, total) -> (step(done, total) -> bool, stop())`` is used
+when the GUI has installed one (a Qt dialog with Cancel: ``step`` returns False);
+otherwise, in the GUI, FreeCAD's ``Base.ProgressIndicator``, whose
+``next(True)`` raises ``Base.FreeCADAbort`` (a ``BaseException``, FreeCAD 0.20.2)
+when the user pressed Esc. Either way ``TopologyCancelled`` is raised, and
+``make_topology_sketch`` removes what it created.
 """
 import json
 import math
 import time
 
 import FreeCAD
+import Part
 
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.topology import analyze
+from freecad_cagd.core.topology.analysis import normalize_box
+from freecad_cagd.core.topology.polynomial import as_coefficients
 
 from .sketch_writer import fill_sketch
 
+PROGRESS_FACTORY = None  # set by the GUI: (title, total) -> (step(done, total) -> bool, stop())
+STEPS = 100
 
-def _progress(text, steps):
-    """FreeCAD's progress indicator (status bar, Esc cancels), when there is one."""
-    if hasattr(FreeCAD.Base, "ProgressIndicator") and FreeCAD.GuiUp and steps > 0:
-        bar = FreeCAD.Base.ProgressIndicator()
-        bar.start(text, steps)
-        return bar
-    return None
+
+class TopologyCancelled(Exception):
+    """The user cancelled a curve topology computation."""
+
+
+class _Progress:
+    """Maps the analysis to steps 0-50 and the tracing to 50-100 of one progress display;
+    raises ``TopologyCancelled`` when the user cancels."""
+
+    def __init__(self, title):
+        self.done = 0
+        self.step = self.bar = None
+        if PROGRESS_FACTORY is not None:
+            self.step, self.stop_display = PROGRESS_FACTORY(title, STEPS)
+        elif FreeCAD.GuiUp and hasattr(FreeCAD.Base, "ProgressIndicator"):
+            self.bar = FreeCAD.Base.ProgressIndicator()
+            self.bar.start(title, STEPS)
+
+    def _advance(self, target):
+        target = min(STEPS, max(self.done, int(target)))
+        if self.step is not None:
+            self.done = target
+            if self.step(target, STEPS) is False:
+                raise TopologyCancelled("curve topology cancelled by the user: nothing was changed")
+        elif self.bar is not None:
+            try:
+                while self.done < target:
+                    self.bar.next(True)
+                    self.done += 1
+            except FreeCAD.Base.FreeCADAbort:
+                raise TopologyCancelled("curve topology cancelled by the user: nothing was changed")
+
+    def analysis(self, done, total):
+        self._advance(50 * done / max(total, 1))
+
+    def tracing(self, done, total):
+        self._advance(50 + 50 * done / max(total, 1))
+
+    def stop(self):
+        if self.step is not None:
+            self.stop_display()
+        elif self.bar is not None:
+            self.bar.stop()
 
 
 def topology_report(topo, seconds):
@@ -59,46 +119,153 @@ def report_summary(report):
     return "; ".join(parts)
 
 
-def make_topology_sketch(poly, box=None, tol=1e-6, doc=None, name="CurveTopology"):
-    """Sketch (XY plane) of the real curve ``poly`` = 0 in ``box`` (xmin, xmax, ymin, ymax;
-    +-inf allowed, None = whole plane): edges as fitted curves within ``tol``, singular
-    and isolated points as sketch points. InputError for bad input (nothing created)."""
+def polynomial_text(poly):
+    """Text of an accepted polynomial input (a dict {(i, j): c} written exactly)."""
+    if isinstance(poly, str):
+        return poly
+    if isinstance(poly, dict):
+        coeffs = as_coefficients(poly)
+        return " + ".join("(%s)*x^%d*y^%d" % (c, i, j) for (i, j), c in sorted(coeffs.items()))
+    return str(poly)
+
+
+def _check_tolerance(tol):
     try:
         tol = float(tol)
     except (TypeError, ValueError):
         raise InputError("tolerance must be a number, got %r" % (tol,))
     if not (tol > 0 and math.isfinite(tol)):
         raise InputError("tolerance must be > 0, got %r" % (tol,))
+    return tol
+
+
+def compute_topology(poly, box, tol):
+    """(CurveTopology, [(polyline, closed)], points, seconds): analysis and tracing with
+    progress (``TopologyCancelled`` on cancel)."""
+    tol = _check_tolerance(tol)
     start = time.perf_counter()
-    topo = analyze(poly, box)
-    bar = _progress("Curve topology: tracing %d edges" % len(topo.edges), len(topo.edges))
+    progress = _Progress("Curve topology")
     try:
-        traces = topo.trace(tol / 2, progress=(lambda done, total: bar.next(True)) if bar else None)
+        topo = analyze(poly, box, progress=progress.analysis)
+        traces = topo.trace(tol / 2, progress=progress.tracing)
     finally:
-        if bar is not None:
-            bar.stop()
+        progress.stop()
     polylines = [(pl, topo.edges[eid].start == topo.edges[eid].end) for eid, pl in traces]
     points = [p for p, _ in topo.singular_points]
+    return topo, polylines, points, time.perf_counter() - start
+
+
+class CurveTopologyFeature:
+    """Proxy of the "CAGD Curve topology" ``Part::FeaturePython`` (module docstring)."""
+
+    def __init__(self, obj):
+        obj.Proxy = self
+        self._add_properties(obj)
+
+    @staticmethod
+    def _add_properties(obj):
+        def add(kind, name, group, doc):
+            if name not in obj.PropertiesList:
+                obj.addProperty(kind, name, group, doc)
+        add("App::PropertyString", "Polynomial", "Curve", "f(x, y): the curve is f = 0 (^ or ** for powers)")
+        add("App::PropertyFloatList", "Box", "Curve",
+            "xmin, xmax, ymin, ymax (inf allowed); empty: the whole plane")
+        add("App::PropertyFloat", "Tolerance", "Curve", "max distance of the sketch curves to the curve")
+        add("App::PropertyString", "SketchName", "Output", "The sketch owned by this feature")
+        add("App::PropertyString", "TopologyReport", "Output", "JSON report of the topology")
+        obj.setEditorMode("SketchName", 2)
+        obj.setEditorMode("TopologyReport", 1)
+
+    # FreeCAD 0.20 (__getstate__) and 1.x (dumps/loads); the state must not be None
+    def __getstate__(self):
+        return {"type": "CAGDCurveTopology", "version": 1}
+
+    def __setstate__(self, state):
+        return None
+
+    def dumps(self):
+        return self.__getstate__()
+
+    def loads(self, state):
+        return None
+
+    def execute(self, obj):
+        self.error = None
+        try:
+            box = list(obj.Box) or None
+            if box is not None and len(box) != 4:
+                raise InputError("Box must be empty (whole plane) or four numbers xmin xmax ymin ymax, "
+                                 "got %d" % len(box))
+            topo, polylines, points, seconds = compute_topology(obj.Polynomial, box, obj.Tolerance)
+            sketch, created = self._sketch(obj)
+            fill_sketch(sketch, polylines, points=points, tol=obj.Tolerance / 2)
+        except Exception as exc:
+            self.error = exc  # make_topology_sketch re-raises it; FreeCAD marks the feature
+            raise
+        report = topology_report(topo, seconds)
+        obj.TopologyReport = json.dumps(report)
+        obj.Label2 = sketch.Label2 = report_summary(report)
+        shapes = [g.toShape() for g in sketch.Geometry]
+        obj.Shape = Part.makeCompound(shapes) if shapes else Part.Compound([])
+        if created:  # created during this recompute: not in its schedule
+            sketch.recompute()
+        FreeCAD.Console.PrintMessage("CAGD Curve topology %s: %s\n" % (obj.Label, obj.Label2))
+        for note in report["messages"]:
+            FreeCAD.Console.PrintWarning("CAGD Curve topology %s: %s\n" % (obj.Label, note))
+
+    @staticmethod
+    def _sketch(obj):
+        """(the owned sketch, created now): recreated if it was deleted."""
+        doc = obj.Document
+        sketch = doc.getObject(obj.SketchName) if obj.SketchName else None
+        if sketch is not None:
+            return sketch, False
+        sketch = doc.addObject("Sketcher::SketchObject", "CurveTopology")
+        own_sketch(obj, sketch)
+        return sketch, True
+
+
+def own_sketch(feature, sketch):
+    """Link ``sketch`` to ``feature`` (the sketch depends on it: recomputed after it)."""
+    if "TopologyFeature" not in sketch.PropertiesList:
+        sketch.addProperty("App::PropertyLink", "TopologyFeature", "CurveTopology",
+                           "The CAGD Curve topology feature that writes this sketch")
+    sketch.TopologyFeature = feature
+    sketch.setEditorMode("TopologyFeature", 1)
+    feature.SketchName = sketch.Name
+
+
+def make_topology_sketch(poly, box=None, tol=1e-6, doc=None, name="CurveTopology"):
+    """Sketch (XY plane) of the real curve ``poly`` = 0 in ``box`` (xmin, xmax, ymin, ymax;
+    +-inf allowed, None = whole plane), owned by a parametric "CAGD Curve topology"
+    feature (``sketch.TopologyFeature``): edges as fitted curves within ``tol``, singular
+    and isolated points as sketch points. InputError for bad input (also
+    ``UncertifiedTopology``), ``TopologyCancelled`` on cancel; then nothing is left in
+    the document."""
+    tol = _check_tolerance(tol)
+    text = polynomial_text(poly)
+    as_coefficients(text)  # InputError now, before anything is created
+    box = [float(v) for v in normalize_box(box)] if box is not None else []
     doc = doc or FreeCAD.ActiveDocument or FreeCAD.newDocument()
+    feature = doc.addObject("Part::FeaturePython", name + "Feature")
     sketch = doc.addObject("Sketcher::SketchObject", name)
     try:
-        fill_sketch(sketch, polylines, points=points, tol=tol / 2)
-    except Exception:
-        doc.removeObject(sketch.Name)
+        proxy = CurveTopologyFeature(feature)
+        feature.Label = "CAGD Curve topology"
+        feature.Polynomial = text
+        feature.Box = box
+        feature.Tolerance = tol
+        own_sketch(feature, sketch)
+        doc.recompute()
+        error = getattr(proxy, "error", None)
+        if error is not None:
+            raise error
+        if not feature.isValid() or not sketch.isValid():
+            raise InputError("curve topology failed: %s"
+                             % " ".join((feature.getStatusString() + " " + sketch.getStatusString()).split()))
+    except BaseException:
+        for obj in (sketch, feature):
+            if doc.getObject(obj.Name) is not None:
+                doc.removeObject(obj.Name)
         raise
-    report = topology_report(topo, time.perf_counter() - start)
-    for prop, kind, doc_text in (
-            ("Polynomial", "App::PropertyString", "the curve's polynomial in x, y"),
-            ("Box", "App::PropertyFloatList", "box used: xmin, xmax, ymin, ymax"),
-            ("Tolerance", "App::PropertyFloat", "max distance of the sketch curves to the curve"),
-            ("TopologyReport", "App::PropertyString", "JSON report of the topology")):
-        sketch.addProperty(kind, prop, "CurveTopology", doc_text)
-    sketch.Polynomial = poly if isinstance(poly, str) else str(poly)
-    sketch.Box = report["box"]
-    sketch.Tolerance = tol
-    sketch.TopologyReport = json.dumps(report)
-    sketch.Label2 = report_summary(report)
-    for prop in ("Polynomial", "Box", "Tolerance", "TopologyReport"):
-        sketch.setEditorMode(prop, 1)  # read-only: the sketch is a result, not an input
-    doc.recompute()
     return sketch

@@ -1,13 +1,20 @@
 """``CAGD_CurveTopology``: a task panel asking for a polynomial f(x, y) (and optionally a
 box and a tolerance); OK records and runs ``freecad_cagd.app.make_topology_sketch`` through
-``FreeCADGui.doCommand`` in one undo transaction and shows the report in the panel and
-the report view. Bad input: a dialog, nothing created, the panel stays open."""
+``FreeCADGui.doCommand`` in one undo transaction (a parametric "CAGD Curve topology"
+feature and its sketch) and shows the report in the panel and the report view.
+
+While it computes (on OK and on every later recompute of the feature) a Qt progress
+dialog with Cancel is shown (installed as ``topology_sketch.PROGRESS_FACTORY``);
+Cancel aborts the transaction: nothing is created, the report view and the panel
+say so. Bad input or an uncertifiable curve: a dialog, nothing created, the panel
+stays open."""
 import json
 import math
 
 import FreeCAD
 import FreeCADGui
 
+from .implicitize_command import qt_progress
 from .resources import icon
 from .transaction import run_commands, show_error
 
@@ -74,16 +81,19 @@ class TopologyTaskPanel:
             return False
         doc = FreeCAD.ActiveDocument
         before = set(o.Name for o in doc.Objects) if doc else set()
+        _CANCELLED.clear()
         if not run_commands(TITLE, lines):
+            if _CANCELLED:
+                self.report.setText("cancelled: nothing was created")
+                FreeCAD.Console.PrintMessage("%s: cancelled, nothing was created\n" % TITLE)
             return False
         doc = FreeCAD.ActiveDocument
-        created = [o for o in doc.Objects if o.Name not in before and hasattr(o, "TopologyReport")]
+        created = [o for o in doc.Objects if o.Name not in before and hasattr(o, "TopologyFeature")]
         if created:
             sketch = created[-1]
             self.sketch_name = sketch.Name
-            report = json.loads(sketch.TopologyReport)
+            report = json.loads(sketch.TopologyFeature.TopologyReport)
             self.report.setText(sketch.Label2)
-            FreeCAD.Console.PrintMessage("%s: %s\n" % (TITLE, sketch.Label2))
             for note in report.get("messages", []):
                 FreeCAD.Console.PrintWarning("%s: %s\n" % (TITLE, note))
         if FreeCAD.GuiUp and FreeCADGui.ActiveDocument:
@@ -112,4 +122,26 @@ class CurveTopologyCommand:
         FreeCADGui.Control.showDialog(TopologyTaskPanel())
 
 
+_CANCELLED = []  # non-empty after the user pressed Cancel in the progress dialog
+
+
+def _cancellable_progress(title, total):
+    """``qt_progress`` that also records a Cancel (so the panel can say why OK failed)."""
+    step, stop = qt_progress(title, total)
+
+    def recording_step(done, total):
+        going_on = step(done, total)
+        if not going_on:
+            _CANCELLED.append(True)
+        return going_on
+
+    return recording_step, stop
+
+
+def _install_progress():
+    from freecad_cagd.app import topology_sketch
+    topology_sketch.PROGRESS_FACTORY = _cancellable_progress
+
+
+_install_progress()
 FreeCADGui.addCommand("CAGD_CurveTopology", CurveTopologyCommand())

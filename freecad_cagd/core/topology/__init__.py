@@ -11,8 +11,8 @@ roots with balls), ``fibres`` (points of one fibre), ``decomposition`` (fibres,
 cells, arcs in a box), ``bounds`` (a finite box for the whole plane), ``graph``
 (``CurveTopology``), ``tracing`` (predictor-corrector), ``analysis`` (``analyze``).
 """
-from .analysis import analyze
+from .analysis import UncertifiedTopology, analyze
 from .graph import CurveTopology
 from .polynomial import parse_polynomial
 
-__all__ = ["analyze", "CurveTopology", "parse_polynomial"]
+__all__ = ["analyze", "CurveTopology", "parse_polynomial", "UncertifiedTopology"]

@@ -12,6 +12,12 @@
    whenever they cannot decide (``NeedPrecision``).
 4. A box side lying on the curve is moved outwards by 1/1024 of the box size
    (reported in ``messages``).
+
+When no candidate can be certified (precision exhausted, no generic shear) the
+result is refused with ``UncertifiedTopology`` (an ``InputError``: the command
+line exits 2 with its one-line message, the GUI shows it), never guessed.
+``progress(done, total)`` is called as fibres and cells are computed; it may
+raise any exception to cancel, which propagates unchanged.
 """
 import math
 from fractions import Fraction
@@ -29,7 +35,13 @@ SHEARS = (0, 1, -1, 2, -2, 3, -3, 5, -5, 7, -7, 11, -11)
 PRECISIONS = (64, 128, 256, 512, 1024, 2048, 4096)
 
 
-def _box(box):
+class UncertifiedTopology(InputError):
+    """The topology of this curve could not be certified (the message says what failed)."""
+
+
+def normalize_box(box):
+    """``box`` as four numbers (Fractions/ints kept, others floats); InputError if malformed
+    or empty."""
     if box is None:
         return (-math.inf, math.inf, -math.inf, math.inf)
     try:
@@ -46,11 +58,12 @@ def _box(box):
     return tuple(values)
 
 
-def analyze(poly, box=None):
+def analyze(poly, box=None, progress=None):
     """``CurveTopology`` of the real curve poly = 0 inside ``box`` (xmin, xmax, ymin, ymax),
-    +-inf allowed; ``poly`` a string, a sympy expression or {(i, j): coefficient}."""
+    +-inf allowed; ``poly`` a string, a sympy expression or {(i, j): coefficient}.
+    ``progress(done, total)``: see the module docstring."""
     coeffs = as_coefficients(poly)
-    box = _box(box)
+    box = normalize_box(box)
     f = to_mpoly(coeffs)
     factors = squarefree_factors(f)
     g = product(factors)
@@ -68,7 +81,7 @@ def analyze(poly, box=None):
     box = tuple(Fraction(v) for v in box)
     for _ in range(8):
         try:
-            dec, swapped = _decompose(g, box)
+            dec, swapped = _decompose(g, box, progress)
         except SideOnCurve as exc:
             box = _move_side(box, exc.side)
             messages.append("box side %s lies on the curve: moved outwards to %s"
@@ -85,8 +98,9 @@ def _move_side(box, side):
             "bottom": (x0, x1, y0 - step, y1), "top": (x0, x1, y0, y1 + step)}[side]
 
 
-def _decompose(g, box):
-    """(Decomposition, swapped) for the first candidate in generic position."""
+def _decompose(g, box, progress):
+    """(Decomposition, swapped) for the first candidate in generic position; a candidate
+    failing a consistency check (ArithmeticError) is abandoned like a non-generic one."""
     last = None
     transposed = g.compose(Y_GEN, X_GEN)
     tbox = (box[2], box[3], box[0], box[1])
@@ -98,15 +112,19 @@ def _decompose(g, box):
         for prec in PRECISIONS:
             try:
                 with working_precision(prec):
-                    return Decomposition(F, fbox, a, cache), swapped
+                    return Decomposition(F, fbox, a, cache, progress), swapped
             except NeedPrecision as exc:
                 last = exc
                 continue
-            except (NotGeneric, LeadingCoefficientVanishes) as exc:
+            except (NotGeneric, LeadingCoefficientVanishes, ArithmeticError) as exc:
                 last = exc
                 break
             except SideOnCurve as exc:
                 if swapped:  # report the side in the caller's coordinates
                     raise SideOnCurve(SWAPPED_SIDE[exc.side])
                 raise
-    raise ArithmeticError("no shear in %s put the curve in generic position (%s)" % (SHEARS, last))
+    raise UncertifiedTopology(
+        "could not certify the topology of the curve in the box [%.6g, %.6g] x [%.6g, %.6g]: no "
+        "coordinate change (swap, shears x + a y, a in %s) was certified up to %d bits (last "
+        "failure: %s); try another box or a simpler polynomial"
+        % (tuple(float(v) for v in box) + (list(SHEARS[1:]), PRECISIONS[-1], last)))

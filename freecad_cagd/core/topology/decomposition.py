@@ -93,8 +93,9 @@ class Fibre:
 class Decomposition:
     """Fibres, cells and the fine graph of F = 0 in ``box`` for the shear ``a``."""
 
-    def __init__(self, F, box, a, cache):
+    def __init__(self, F, box, a, cache, progress=None):
         self.a, self.box = a, box
+        self.progress = progress
         self.F = F
         self.Fy = y_coefficients(F)
         self.dFy = y_coefficients(F.derivative(1))
@@ -191,10 +192,16 @@ class Decomposition:
                 exact = Fraction(-int(p[0]), int(p[1]))
             self.fibres.append(Fibre(root, key, cache["data"][key], tags & set(SIDES), exact))
 
+    def _tick(self, done):
+        """Progress: one step per fibre, then one per cell."""
+        if self.progress is not None:
+            self.progress(done, 2 * len(self.fibres))
+
     def _build_points(self):
         x0, x1, y0, y1 = (to_arb(v) for v in self.box)
         a = self.a
-        for fib in self.fibres:
+        for k, fib in enumerate(self.fibres):
+            self._tick(k)
             fib.points, fib.critical_index = fibre_points(fib.data, fib.value)
             # crossings of sides y = c
             for side, c in (("bottom", self.box[2]), ("top", self.box[3])):
@@ -274,6 +281,7 @@ class Decomposition:
         self.cells = []
         counts = []
         for i in range(len(self.fibres) - 1):
+            self._tick(len(self.fibres) + i)
             gamma = simplest_between(self.fibres[i].value, self.fibres[i + 1].value)
             roots = self._sample_roots(gamma)
             counts.append(len(roots))
