@@ -8,8 +8,9 @@ within the default tolerance 1e-7 of the model size, joined wires); FreeCAD's =
 ``face.slice`` for one plane and ``face.slices`` for the family. Prints both times,
 per plane, and the ratio FreeCAD / ours (> 1: we are faster), plus the number of
 wires each finds (where they differ, the tests establish the truth by dense sampling).
-Times are wall-clock, best of two runs for one plane; numpy's BLAS is limited to one
-thread so both sides use one core.
+Times are wall-clock, best of two runs for one plane, with the CPU-time ratio beside
+(steadier on a shared machine); numpy's BLAS is limited to one thread so both sides
+use one core.
 """
 import os
 import sys
@@ -48,13 +49,15 @@ def offsets_for(face, normal, count):
 
 
 def timed(fn, repeat=1):
+    """(best wall time, CPU time of that run, result)."""
     best = None
     for _ in range(repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         out = fn()
-        dt = time.perf_counter() - t
-        best = dt if best is None else min(best, dt)
-    return best, out
+        dt, dc = time.perf_counter() - t, time.process_time() - c
+        if best is None or dt < best[0]:
+            best = (dt, dc)
+    return best[0], best[1], out
 
 
 def main():
@@ -63,25 +66,26 @@ def main():
     cases = [("sample:die", sample_face("die"), (0.0, 0.0, 1.0)),
              ("bicubic 3x3 patches", wavy_face(3), (0.0, 0.0, 1.0)),
              ("bicubic 10x10 patches", wavy_face(10), (0.0, 0.0, 1.0))]
-    print("%-24s %7s %12s %12s %8s %s" % ("face", "planes", "ours [s]", "FreeCAD [s]", "ratio", "wires ours/FreeCAD"))
+    print("%-24s %7s %12s %12s %8s %10s %s" % ("face", "planes", "ours [s]", "FreeCAD [s]", "ratio",
+                                             "CPU ratio", "wires ours/FreeCAD"))
     for name, face, normal in cases:
         n = FreeCAD.Vector(*normal)
         for count in (1, 100):
             ds = offsets_for(face, normal, count)
-            t_ours, secs = timed(lambda: compute_sections(face, normal, ds), repeat=2 if count == 1 else 1)
+            t_ours, c_ours, secs = timed(lambda: compute_sections(face, normal, ds), repeat=2 if count == 1 else 1)
             if count == 1:
-                t_occ, occ = timed(lambda: [face.slice(n, ds[0])], repeat=2)
+                t_occ, c_occ, occ = timed(lambda: [face.slice(n, ds[0])], repeat=2)
             else:
-                t_occ, occ = timed(lambda: [face.slice(n, d) for d in ds])
-                t_slices, _ = timed(lambda: face.slices(n, ds))
+                t_occ, c_occ, occ = timed(lambda: [face.slice(n, d) for d in ds])
+                t_slices, c_slices, _ = timed(lambda: face.slices(n, ds))
             ours_w = sum(sum(1 for c in s.components if c.kind != "point") for s in secs)
             occ_w = sum(len(w) for w in occ)
-            print("%-24s %7d %12.4f %12.4f %8.2f %d/%d   (%.2f ms/plane ours, %.2f ms/plane FreeCAD)"
-                  % (name, count, t_ours, t_occ, t_occ / t_ours, ours_w, occ_w,
+            print("%-24s %7d %12.4f %12.4f %8.2f %10.2f %d/%d   (%.2f ms/plane ours, %.2f ms/plane FreeCAD)"
+                  % (name, count, t_ours, t_occ, t_occ / t_ours, c_occ / c_ours, ours_w, occ_w,
                      1e3 * t_ours / count, 1e3 * t_occ / count))
             if count > 1:
-                print("%-24s %7s %12s %12.4f %8.2f   (Shape.slices on the same planes)"
-                      % ("", "", "", t_slices, t_slices / t_ours))
+                print("%-24s %7s %12s %12.4f %8.2f %10.2f   (Shape.slices on the same planes)"
+                      % ("", "", "", t_slices, t_slices / t_ours, c_slices / c_ours))
 
 
 if __name__ == "__main__":
