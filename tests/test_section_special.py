@@ -238,3 +238,28 @@ def test_small_loop_around_a_flat_minimum_is_found():
     assert [c.kind for c in sec.components] == ["closed"]
     pts = sec.components[0].points
     assert np.allclose((pts[:, 0] - 5) ** 4 + (pts[:, 1] - 5) ** 4, 1e-2 / 16, rtol=1e-6)
+
+
+@pytest.mark.parametrize("name,d", [("bicubic", 0.3), ("bicubic", -0.2), ("revolution", 0.9)])
+def test_linear_interpolation_of_the_points_is_within_the_tolerance(name, d):
+    # reference: the same section with a 100 times smaller tolerance (its chords are
+    # 100 times closer to the curve); every chord midpoint of ours must be within tol
+    from freecad_cagd.app.samples import sample_face
+    from freecad_cagd.app.section_compute import default_tolerance
+    face = sample_face(name)
+    tol = default_tolerance([face])
+    ours = compute_sections(face, (0, 0, 1), [d])[0]
+    fine = compute_sections(face, (0, 0, 1), [d], tol=tol / 100)[0]
+    ref = np.vstack([c.points for c in fine.components])
+    worst = 0.0
+    for c in ours.components:
+        for m in 0.5 * (c.points[1:] + c.points[:-1])[::20]:
+            k = int(np.argmin(np.einsum("ij,ij->i", ref - m, ref - m)))
+            best = np.inf
+            for j in (k - 1, k):
+                if 0 <= j < len(ref) - 1:
+                    a, ab = ref[j], ref[j + 1] - ref[j]
+                    w = min(max(float((m - a) @ ab / (ab @ ab)), 0.0), 1.0)
+                    best = min(best, float(np.linalg.norm(a + w * ab - m)))
+            worst = max(worst, best)
+    assert worst <= tol

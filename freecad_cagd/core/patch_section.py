@@ -26,7 +26,7 @@ function (:mod:`freecad_cagd.core.height_critical`):
 
 All output polylines are then densified: for each segment the midpoint is
 projected onto ``F = 0`` and lifted; with 3-D sagitta ``e`` the segment is cut into
-``ceil(sqrt(e / (tol/2)))`` parts (sagitta falls with the square of the length),
+``ceil(sqrt(e / (0.15 tol)))`` parts (sagitta falls with the square of the length),
 the new points again Newton-projected onto ``F = 0``. Output points therefore lie
 on the surface (they are surface points) and on the plane up to rounding.
 """
@@ -351,7 +351,7 @@ def _densify_group(polylines, ds, C5, tol):
     mid = np.where((np.linalg.norm(mid - lin, axis=1) <= seglen)[:, None], mid, lin)
     A3, B3, M3 = _lift_group(C5, A), _lift_group(C5, B), _lift_group(C5, mid)
     sag = np.linalg.norm(M3 - 0.5 * (A3 + B3), axis=1)
-    nsub = np.clip(np.ceil(np.sqrt(sag / (0.25 * tol))), 1, 4000).astype(int)
+    nsub = np.clip(np.ceil(np.sqrt(sag / (0.15 * tol))), 1, 4000).astype(int)
     reps = nsub - 1
     total = int(reps.sum())
     sidx = np.repeat(np.arange(A.shape[0]), reps)
