@@ -26,10 +26,14 @@ keeps its previous geometry.
 Progress and cancel: the analysis reports to 0-50 %, the tracing to 50-100 %.
 ``PROGRESS_FACTORY(title, total) -> (step(done, total) -> bool, stop())`` is used
 when the GUI has installed one (a Qt dialog with Cancel: ``step`` returns False);
-otherwise, in the GUI, FreeCAD's ``Base.ProgressIndicator``, whose
-``next(True)`` raises ``Base.FreeCADAbort`` (a ``BaseException``, FreeCAD 0.20.2)
-when the user pressed Esc. Either way ``TopologyCancelled`` is raised, and
-``make_topology_sketch`` removes what it created.
+otherwise, in the GUI, FreeCAD's ``Base.ProgressIndicator``. Measured on FreeCAD
+0.20.2: after Esc (and "Yes" in FreeCAD's "abort?" question) ``next(True)`` raises
+``RuntimeError("abort progress indicator")`` (FreeCAD 1.x may raise
+``Base.FreeCADAbort``, a ``BaseException``: both are caught), but only for the
+outermost indicator: inside ``doc.recompute()`` (which runs its own) ours is
+ignored. So ``make_topology_sketch`` computes *before* creating anything (where
+Esc works) and hands the result to the first ``execute``. Either way
+``TopologyCancelled`` is raised and nothing is left in the document.
 """
 import json
 import math
@@ -77,7 +81,7 @@ class _Progress:
                 while self.done < target:
                     self.bar.next(True)
                     self.done += 1
-            except FreeCAD.Base.FreeCADAbort:
+            except (RuntimeError, getattr(FreeCAD.Base, "FreeCADAbort", RuntimeError)):
                 raise TopologyCancelled("curve topology cancelled by the user: nothing was changed")
 
     def analysis(self, done, total):
@@ -141,12 +145,16 @@ def _check_tolerance(tol):
 
 def compute_topology(poly, box, tol):
     """(CurveTopology, [(polyline, closed)], points, seconds): analysis and tracing with
-    progress (``TopologyCancelled`` on cancel)."""
+    progress (``TopologyCancelled`` on cancel); ``box`` None or empty = whole plane."""
+    box = list(box) if box is not None else []
+    if box and len(box) != 4:
+        raise InputError("Box must be empty (whole plane) or four numbers xmin xmax ymin ymax, "
+                         "got %d" % len(box))
     tol = _check_tolerance(tol)
     start = time.perf_counter()
     progress = _Progress("Curve topology")
     try:
-        topo = analyze(poly, box, progress=progress.analysis)
+        topo = analyze(poly, box or None, progress=progress.analysis)
         traces = topo.trace(tol / 2, progress=progress.tracing)
     finally:
         progress.stop()
@@ -189,14 +197,19 @@ class CurveTopologyFeature:
     def loads(self, state):
         return None
 
+    @staticmethod
+    def inputs(obj):
+        """The inputs that determine the result."""
+        return (obj.Polynomial, tuple(obj.Box), obj.Tolerance)
+
     def execute(self, obj):
         self.error = None
+        done, self.precomputed = getattr(self, "precomputed", None), None
         try:
-            box = list(obj.Box) or None
-            if box is not None and len(box) != 4:
-                raise InputError("Box must be empty (whole plane) or four numbers xmin xmax ymin ymax, "
-                                 "got %d" % len(box))
-            topo, polylines, points, seconds = compute_topology(obj.Polynomial, box, obj.Tolerance)
+            if done is not None and done[0] == self.inputs(obj):
+                topo, polylines, points, seconds = done[1]
+            else:
+                topo, polylines, points, seconds = compute_topology(obj.Polynomial, obj.Box, obj.Tolerance)
             sketch, created = self._sketch(obj)
             fill_sketch(sketch, polylines, points=points, tol=obj.Tolerance / 2)
         except Exception as exc:
@@ -244,8 +257,8 @@ def make_topology_sketch(poly, box=None, tol=1e-6, doc=None, name="CurveTopology
     the document."""
     tol = _check_tolerance(tol)
     text = polynomial_text(poly)
-    as_coefficients(text)  # InputError now, before anything is created
     box = [float(v) for v in normalize_box(box)] if box is not None else []
+    result = compute_topology(text, box, tol)  # errors and cancel before anything is created
     doc = doc or FreeCAD.ActiveDocument or FreeCAD.newDocument()
     feature = doc.addObject("Part::FeaturePython", name + "Feature")
     sketch = doc.addObject("Sketcher::SketchObject", name)
@@ -256,6 +269,7 @@ def make_topology_sketch(poly, box=None, tol=1e-6, doc=None, name="CurveTopology
         feature.Box = box
         feature.Tolerance = tol
         own_sketch(feature, sketch)
+        proxy.precomputed = (proxy.inputs(feature), result)
         doc.recompute()
         error = getattr(proxy, "error", None)
         if error is not None:
