@@ -84,6 +84,28 @@ def main():
     print("    die error: mean %.3g, max %.3g (notes: mean 5.5e-9)" % (
         np.mean([e.error_mean for e in entries]), max(e.error_max for e in entries)))
 
+    # rational bilinear: the cached generic quadric (adjugate form) specialised
+    net = np.concatenate([rng.uniform(-3, 3, (2, 2, 3)), np.ones((2, 2, 1))], axis=2)
+    net[..., :] *= rng.uniform(0.5, 2.0, (2, 2, 1))
+    rb = BezierPatch(net)
+    cdb.generic_entry("rational-bilinear")
+    start = time.perf_counter()
+    for _ in range(count):
+        cdb.specialise("rational-bilinear", rb)
+    report("rational bilinear patch specialisation (per patch)", (time.perf_counter() - start) / count)
+    t_dix, _ = best_of(lambda: implicitize_patch(rb, method="dixon"))
+    report("rational bilinear patch, Dixon (direct, for comparison)", t_dix)
+
+    # surfaces of revolution: detected on the patch, generic revolution equation vs Dixon
+    rev = patches_of_face(sample_face("revolution"))
+    t_gen, res_g = best_of(lambda: implicitize_patch(rev[0]))
+    t_dix, res_d = best_of(lambda: implicitize_patch(rev[0], method="dixon"), repeat=1)
+    report("sample:revolution patch, generic revolution (degree %d)" % res_g.degree, t_gen)
+    report("sample:revolution patch, Dixon as before (degree %d)" % res_d.degree, t_dix)
+    print("    Dixon / generic ratio: %.0f" % (t_dix / t_gen))
+    t, entries = best_of(lambda: [cdb.make_entry(p) for p in rev], repeat=1)
+    report("sample:revolution: 6 database entries", t)
+
     # line x = y = z against the bicubic S: through H vs OpenCASCADE's curve-surface intersection
     from freecad_cagd.core.implicit_queries import line_intersections
     H = implicitize_surface(nums, den).equation
@@ -114,6 +136,17 @@ def main():
     report("die, 10 planes: implicit path vs Shape.slice", t_imp, t_occ)
     report("die, 10 planes: parametric path vs Shape.slice", t_par, t_occ)
     print("    implicit / parametric ratio: %.2f" % (t_imp / t_par))
+    fallbacks = sum(1 for sec in secs_i for m in sec.messages if "parametric path used" in m)
+    print("    die implicit sections falling back to the parametric path: %d plane(s)" % fallbacks)
+    rev_face = sample_face("revolution")
+    bb = rev_face.BoundBox
+    offsets = list(np.linspace(bb.ZMin, bb.ZMax, 7)[1:-1])
+    compute_sections(rev_face, normal, offsets[:1], method="implicit")
+    t_imp, _ = best_of(lambda: compute_sections(rev_face, normal, offsets, method="implicit"), repeat=1)
+    t_par, _ = best_of(lambda: compute_sections(rev_face, normal, offsets), repeat=1)
+    t_occ, _ = best_of(lambda: [rev_face.slice(FreeCAD.Vector(*normal), float(d)) for d in offsets], repeat=1)
+    report("revolution, 5 planes: implicit path vs Shape.slice", t_imp, t_occ)
+    report("revolution, 5 planes: parametric path vs Shape.slice", t_par, t_occ)
 
 
 if __name__ == "__main__":

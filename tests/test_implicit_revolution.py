@@ -157,3 +157,19 @@ def test_rational_bilinear_generic_entry_matches_dixon(tmp_path):
         assert max(abs(sign * mine.get(m, 0.0) - c) for m, c in dixon.items()) < 1e-9
         st = rng.uniform(0, 1, (10, 2))
         assert np.abs(e.inverse()(patch.evaluate(st[:, 0], st[:, 1])) - st).max() < 1e-9
+
+
+def test_revolution_implicit_sections_equal_parametric():
+    face = sample_face("revolution")
+    bb = face.BoundBox
+    offsets = [bb.ZMin + 0.3 * (bb.ZMax - bb.ZMin), bb.ZMin + 0.55 * (bb.ZMax - bb.ZMin)]
+    implicit = compute_sections(face, (0, 0, 1), offsets, method="implicit")
+    parametric = compute_sections(face, (0, 0, 1), offsets)
+    for a, b in zip(implicit, parametric):
+        assert not [m for m in a.messages if "parametric path used" in m], a.messages
+        assert [c.kind for c in a.components] == [c.kind for c in b.components]
+        for ca, cb in zip(a.components, b.components):
+            assert abs(ca.length - cb.length) < 1e-5 * cb.length
+            # a horizontal section of a surface about z is a circle: constant radius
+            rad = np.hypot(ca.points[:, 0], ca.points[:, 1])
+            assert np.ptp(rad) < 1e-6 * rad.mean()

@@ -148,22 +148,19 @@ def revolution_equation(rev):
     return ip.primitive(radical.compose(out.constant(0), wX, zX)), mults
 
 
-def _bernstein_to_power_float(values):
-    return np.array([float(c) for c in _power(values)])
-
-
-def revolution_inversion(patch, rev):
+def revolution_inversion(patch, rev, samples=257):
     """Inversion formulas of a patch of a surface of revolution (``Inversion``, local ``(s, t)``).
 
     With ``z(X)``, ``r(X) = sqrt(w(X))`` (module docstring), the profile parameter
-    ``tau`` is the foot point of ``(r, z)`` on the profile curve ``(r(tau), z(tau))``:
-    candidates are the real roots of ``q z(X) - p_z`` and of ``q^2 w(X) - |p_r|^2``
-    (univariate, degree ``n`` and ``2n``), the closest one polished by Gauss-Newton.
+    ``tau`` is the foot point of ``(r, z)`` on the profile curve ``(r(tau), z(tau))``
+    (closest of ``samples`` profile points, then Gauss-Newton on ``(r(tau) - r, z(tau) - z)``).
     The arc parameter ``sigma`` is closed form: the arc at ``tau`` is the rational
     quadratic with control points ``Q_0, Q_1, Q_2`` (de Casteljau of the patch's rows
     at ``tau``) and weights ``w_i``; the barycentric coordinates ``l_i`` of ``X`` in
     the triangle ``Q_0 Q_1 Q_2`` are proportional to ``w_i B_i(sigma)``, so
-    ``sigma / (1 - sigma) = sqrt(l_2 w_0 / (l_0 w_2))``. Well defined off the axis.
+    ``sigma / (1 - sigma) = sqrt(l_2 w_0 / (l_0 w_2))``. Well defined off the axis; a few
+    Gauss-Newton steps on ``|P(s, t) - X|`` follow, kept where they bring the point closer.
+    Vectorised over the points.
     """
     from .implicit_inversion import Inversion, polish
     from .bernstein import bernstein
@@ -172,68 +169,52 @@ def revolution_inversion(patch, rev):
         Pw = Pw.transpose(1, 0, 2)  # rows = arcs' control points: arcs along the first parameter
     A, n = rev.axis_point, rev.axis
     prof = rev.profile_Pw
-    rel = prof[:, :3] - np.outer(prof[:, 3], A)
-    q = _bernstein_to_power_float(prof[:, 3])
-    pz = _bernstein_to_power_float(rel @ n)
-    radial = rel - np.outer(rel @ n, n)
-    pr = [_bernstein_to_power_float(radial[:, k]) for k in range(3)]
-    S = sum(np.polynomial.polynomial.polymul(c, c) for c in pr)
-    q2 = np.polynomial.polynomial.polymul(q, q)
-    val = np.polynomial.polynomial.polyval
+    deg = len(prof) - 1
 
     def profile_rz(tau):
-        w = val(tau, q)
-        return np.sqrt(np.maximum(val(tau, S), 0.0)) / np.abs(w), val(tau, pz) / w
+        h = bernstein(deg, tau) @ prof  # (k, 4) homogeneous profile points
+        rel = h[:, :3] / h[:, 3:] - A
+        z = rel @ n
+        return np.linalg.norm(rel - z[:, None] * n, axis=1), z
 
-    def pad(a, b):
-        out = np.zeros(max(len(a), len(b)))
-        out[:len(a)] += a
-        out[:len(b)] -= b
-        return out
+    grid = np.linspace(0.0, 1.0, samples)
+    grid_r, grid_z = profile_rz(grid)
 
     def profile_parameter(r, z):
-        cands = []
-        for poly in (pad(q * z, pz), pad(q2 * r * r, S)):
-            if np.any(poly[1:]):
-                roots = np.polynomial.polynomial.polyroots(np.trim_zeros(poly, "b"))
-                cands.extend(x.real for x in roots if abs(x.imag) < 1e-6 and -0.1 <= x.real <= 1.1)
-        cands.extend(np.linspace(0.0, 1.0, 9))
-        cands = np.array(cands)
-        rr, zz = profile_rz(cands)
-        tau = float(cands[np.argmin((rr - r) ** 2 + (zz - z) ** 2)])
+        near = np.argmin((grid_r[None, :] - r[:, None]) ** 2 + (grid_z[None, :] - z[:, None]) ** 2, axis=1)
+        tau = grid[near]
         h = 1e-7
         for _ in range(6):  # Gauss-Newton on (r(tau) - r, z(tau) - z)
-            f0 = np.array(profile_rz(tau)) - (r, z)
-            d = (np.array(profile_rz(tau + h)) - np.array(profile_rz(tau - h))) / (2 * h)
-            dd = float(d @ d)
-            if dd == 0.0:
-                break
-            step = float(d @ f0) / dd
-            tau -= step
-            if abs(step) < 1e-15:
+            r0, z0 = profile_rz(tau)
+            rp, zp = profile_rz(tau + h)
+            rm, zm = profile_rz(tau - h)
+            dr, dz = (rp - rm) / (2 * h), (zp - zm) / (2 * h)
+            dd = dr * dr + dz * dz
+            step = np.where(dd > 0, (dr * (r0 - r) + dz * (z0 - z)) / np.where(dd > 0, dd, 1.0), 0.0)
+            tau = tau - step
+            if np.max(np.abs(step)) < 1e-15:
                 break
         return tau
 
     def invert(points):
-        out = np.empty((len(points), 2))
-        for k, X in enumerate(points):
-            rel_x = X - A
-            z = float(rel_x @ n)
-            r = float(np.linalg.norm(rel_x - z * n))
-            tau = profile_parameter(r, z)
-            Q = np.einsum("ij...,j->i...", Pw, bernstein(Pw.shape[1] - 1, np.array([tau]))[0])  # (3, 4)
-            w = Q[:, 3]
-            P = Q[:, :3] / w[:, None]
-            M = np.c_[P[0] - P[1], P[2] - P[1]]
-            lam, *_ = np.linalg.lstsq(M, X - P[1], rcond=None)
-            l0, l2 = max(lam[0], 0.0), max(lam[1], 0.0)
-            if l0 == 0.0:
-                sigma = 1.0
-            else:
-                rho = np.sqrt(l2 * w[0] / (l0 * w[2]))
-                sigma = rho / (1.0 + rho)
-            out[k] = (sigma, tau) if rev.arc_direction == "s" else (tau, sigma)
-        # a few Gauss-Newton steps on |P(s, t) - X|, kept where they bring the point closer
+        rel = points - A
+        z = rel @ n
+        r = np.linalg.norm(rel - z[:, None] * n, axis=1)
+        tau = profile_parameter(r, z)
+        Q = np.einsum("ijc,kj->kic", Pw, bernstein(Pw.shape[1] - 1, tau))  # (k, 3, 4) arc control points
+        w = Q[:, :, 3]
+        P = Q[:, :, :3] / w[:, :, None]
+        u, v, q = P[:, 0] - P[:, 1], P[:, 2] - P[:, 1], points - P[:, 1]
+        uu, uv, vv = (u * u).sum(1), (u * v).sum(1), (v * v).sum(1)
+        qu, qv = (q * u).sum(1), (q * v).sum(1)
+        det = uu * vv - uv * uv
+        det = np.where(det == 0, 1e-300, det)
+        l0 = np.maximum((vv * qu - uv * qv) / det, 0.0)
+        l2 = np.maximum((uu * qv - uv * qu) / det, 0.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rho = np.sqrt(l2 * w[:, 0] / (l0 * w[:, 2]))
+            sigma = np.where(l0 > 0, rho / (1.0 + rho), 1.0)
+        out = np.c_[sigma, tau] if rev.arc_direction == "s" else np.c_[tau, sigma]
         better = polish(patch, points, out, iterations=3)
         err0 = np.linalg.norm(patch.evaluate(out[:, 0], out[:, 1]) - points, axis=1)
         err1 = np.linalg.norm(patch.evaluate(better[:, 0], better[:, 1]) - points, axis=1)
@@ -241,7 +222,7 @@ def revolution_inversion(patch, rev):
         out[keep] = better[keep]
         return out
 
-    return Inversion("surface of revolution: profile foot point (roots of q z - p_z, q^2 w - |p_r|^2) "
+    return Inversion("surface of revolution: profile foot point (Gauss-Newton from 257 profile samples) "
                      "and closed-form arc parameter from barycentric coordinates", invert,
                      ["t: foot point of (r(X), z(X)) on the profile (r(t), z(t))",
                       "s / (1 - s) = sqrt(l2 w0 / (l0 w2)), l_i barycentric coordinates of X in the arc's "
