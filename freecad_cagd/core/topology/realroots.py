@@ -1,9 +1,11 @@
 """Certified real roots with arb balls (python-flint).
 
 * ``real_roots_exact(p)``: the real roots of a square-free integer polynomial,
-  from Arb's certified complex root isolation (``fmpz_poly.complex_roots``,
-  real roots come back with an exactly zero imaginary part), sorted, as
-  disjoint real balls at the working precision.
+  sorted, as disjoint real balls: first by ``real_roots_balls`` on its exact
+  coefficients at the working precision (a few times faster, no factorisation),
+  and if that does not certify, by Arb's adaptive certified complex root
+  isolation (``fmpz_poly.complex_roots``: real roots come back with an exactly
+  zero imaginary part).
 * ``real_roots_balls(coeffs)``: the real roots of a square-free real polynomial
   whose coefficients are balls (a fibre polynomial f(alpha, y) over an algebraic
   alpha). ``acb_poly.roots`` isolates all complex roots in disjoint balls; a root
@@ -50,6 +52,10 @@ def real_roots_exact(p):
         return []
     if p.degree() == 1:
         return [flint.arb(flint.fmpq(-p[0], p[1]))]
+    try:
+        return real_roots_balls([flint.arb(c) for c in p.coeffs()])
+    except NeedPrecision:
+        pass
     roots = [r.real for r, _ in p.complex_roots() if r.imag.is_zero()]
     return _disjoint_sorted(roots)
 
