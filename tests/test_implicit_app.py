@@ -177,7 +177,7 @@ def test_gui_command_on_a_die_face_with_undo():
     assert result["links"] == [["Sample_die", ["Face1"]]]
     assert result["type"] == "ImplicitDatabase" and result["count"] == 9
     assert result["rows"] == 9 and result["cell"] == "2"
-    assert result["header"][:3] == ["Patch", "Type", "Implicit degree"]
+    assert result["header"][:3] == ["Patch", "Type", "Implicit degree"] and "Path" in result["header"]
     assert "ImplicitDatabase" in result["objects"]
     assert result["after_undo"] == ["Sample_die"]
     assert result["factory_installed"] is True

@@ -69,12 +69,12 @@ def _progress(total):
 
 
 def report_lines(entries):
-    """One line per patch: patch, type, implicit degree, method, time, error (mean / max)."""
+    """One line per patch: patch, type, implicit degree, method, path (why), time, error (mean / max)."""
     lines = []
     for e in entries:
-        lines.append("%s patch %s | %s | degree %d | %s | %.2f ms | error mean %.3g max %.3g" % (
-            getattr(e, "face", ""), tuple(e.index), e.type, e.degree, e.method, 1e3 * e.seconds,
-            e.error_mean, e.error_max))
+        lines.append("%s patch %s | %s | degree %d | %s | %s (%s) | %.2f ms | error mean %.3g max %.3g" % (
+            getattr(e, "face", ""), tuple(e.index), e.type, e.degree, e.method, e.path, e.path_reason,
+            1e3 * e.seconds, e.error_mean, e.error_max))
     return lines
 
 
@@ -91,7 +91,7 @@ class ImplicitDatabase:
         add = [("App::PropertyLinkSubList", "Source", "Faces implicitized (their patches)"),
                ("Part::PropertyPartShape", "SourceShape", "Shape used when no Source link is given"),
                ("App::PropertyString", "Entries", "The database as JSON (per patch: H, inversion, error)"),
-               ("App::PropertyStringList", "Report", "patch | type | degree | method | time | error"),
+               ("App::PropertyStringList", "Report", "patch | type | degree | method | path | time | error"),
                ("App::PropertyInteger", "PatchCount", "Number of patches"),
                ("App::PropertyFloat", "MeanError", "Mean of the per-patch mean normalised |H|"),
                ("App::PropertyFloat", "MaxError", "Max normalised |H| over all sample points"),

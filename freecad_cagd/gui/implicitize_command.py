@@ -3,7 +3,7 @@
 The command records one ``make_implicit_database`` call (``doCommand``, one undo
 transaction); while it runs, a Qt progress dialog with Cancel (installed as the
 app module's ``PROGRESS_FACTORY``) shows the patches done; Cancel aborts the
-transaction and leaves nothing in the document. The report (patch, type, implicit degree, method, time, error) is shown in a
+transaction and leaves nothing in the document. The report (patch, type, implicit degree, method, path, time, error) is shown in a
 non-modal table.
 """
 import json
@@ -14,7 +14,7 @@ import FreeCADGui
 from .resources import icon
 from .transaction import run_commands, show_error
 
-COLUMNS = ("Patch", "Type", "Implicit degree", "Method", "Time (ms)", "Error mean", "Error max")
+COLUMNS = ("Patch", "Type", "Implicit degree", "Method", "Path", "Time (ms)", "Error mean", "Error max")
 _DIALOGS = []
 
 
@@ -50,7 +50,8 @@ def report_rows(obj):
     rows = []
     for e in json.loads(obj.Entries)["entries"]:
         rows.append(("%s %s" % (e.get("face") or "", tuple(e["index"])), e["type"], str(e["degree"]),
-                     e["method"], "%.2f" % (1e3 * e["seconds"]), "%.3g" % e["error_mean"],
+                     e["method"], "%s (%s)" % (e.get("path"), e.get("path_reason")),
+                     "%.2f" % (1e3 * e["seconds"]), "%.3g" % e["error_mean"],
                      "%.3g" % e["error_max"]))
     return rows
 
