@@ -356,8 +356,14 @@ def _gcd_lines(g, ctx):
     return [], _univariate_real_roots_flint(swapped), False
 
 
+_INVERSES = {}
+
+
 def _power_to_bernstein_matrix(n):
-    return np.linalg.inv(bernstein_to_power_matrix(n))
+    """Float matrix ``B`` with ``b = B @ a`` (Bernstein from power coefficients), cached."""
+    if n not in _INVERSES:
+        _INVERSES[n] = np.linalg.inv(bernstein_to_power_matrix(n))
+    return _INVERSES[n]
 
 
 def _split_batch(b, axis):
@@ -420,6 +426,12 @@ def common_zeros(g1, g2, min_box=1.0 / 1024):
     return out
 
 
+def _one_signed(c):
+    """True when the power form ``c`` has Bernstein coefficients of one strict sign on [0,1]^2."""
+    b = _power_to_bernstein_matrix(c.shape[0] - 1) @ c @ _power_to_bernstein_matrix(c.shape[1] - 1).T
+    return bool(np.all(b > 0) or np.all(b < 0))
+
+
 def _from_flint(f, shape):
     c = np.zeros(shape)
     for mon, val in zip(f.monoms(), f.coeffs()):
@@ -475,9 +487,11 @@ def _critical_data(hf):
     import flint
     g1, g2 = hf.gradient_numerators()
     ctx = flint.fmpq_mpoly_ctx.get(("s", "t"), "lex")
+    xs, ys, points, degenerate, intervals = [0.0, 1.0], [0.0, 1.0], [], False, []
+    if _one_signed(g1) or _one_signed(g2):  # no interior critical point (convex hull)
+        return CriticalData(np.array(xs), np.array(ys), [], _line_critical_values(hf, xs, ys), False)
     f1 = _to_flint(_round_rel(g1), ctx)
     f2 = _to_flint(_round_rel(g2), ctx)
-    xs, ys, points, degenerate, intervals = [0.0, 1.0], [0.0, 1.0], [], False, []
     if f1.is_zero() or f2.is_zero():
         g = f2 if f1.is_zero() else f1
         if g.is_zero():  # h constant on the patch
