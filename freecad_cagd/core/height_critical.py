@@ -154,19 +154,11 @@ _EMPTY = np.zeros(0)
 
 def line_polynomials(c, xs, ys):
     """Restrictions of ``c`` (power [i, j]) to the lines s = x (x in xs) and t = y (y in ys):
-    rows of univariate power coefficients (in t for s-lines, in s for t-lines), padded to
-    a common length."""
-    n = max(c.shape)
-    rows = []
-    for x in xs:
-        row = np.zeros(n)
-        row[:c.shape[1]] = [poly_eval_1d(c[:, j], x) for j in range(c.shape[1])]
-        rows.append(row)
-    for y in ys:
-        row = np.zeros(n)
-        row[:c.shape[0]] = [poly_eval_1d(c[i, :], y) for i in range(c.shape[0])]
-        rows.append(row)
-    return np.array(rows)
+    an array of univariate power coefficients per line (in t for s-lines, in s for
+    t-lines), each of its natural length (no padded leading zeros)."""
+    rows = [np.array([poly_eval_1d(c[:, j], x) for j in range(c.shape[1])]) for x in xs]
+    rows += [np.array([poly_eval_1d(c[i, :], y) for i in range(c.shape[0])]) for y in ys]
+    return rows
 
 
 def _pmul(a, b):
@@ -460,27 +452,24 @@ def _polish(g1, g2, s, t):
 
 
 def _line_critical_values(hf, xs, ys):
-    """Critical values of h along the grid lines s = x (x in xs), t = y (y in ys) and at the nodes."""
-    vals = []
+    """Critical values of h along the grid lines s = x (x in xs), t = y (y in ys) and at the
+    nodes: h(x, t) is critical where G2(x, t) = 0, h(s, y) where G1(s, y) = 0 (batched
+    roots); a line along which h is constant contributes its value."""
     g1, g2 = hf.gradient_numerators()
-    for x in xs:  # along s = x, h(t): critical where G2(x, t) = 0
-        c = np.array([poly_eval_1d(g2[:, j], x) for j in range(g2.shape[1])])
-        r = real_roots(c)
-        if r is None:  # h constant along the line: its value is critical
-            vals.append(float(hf.value(x, 0.5)))
+    S, T = [], []
+    for rows, fixed, vertical in ((line_polynomials(g2, xs, []), xs, True),
+                                  (line_polynomials(g1, [], ys), ys, False)):
+        if not rows:
             continue
-        vals.extend(float(v) for v in hf.value(np.full(r.size, x), r))
-    for y in ys:
-        c = np.array([poly_eval_1d(g1[i, :], y) for i in range(g1.shape[0])])
-        r = real_roots(c)
-        if r is None:
-            vals.append(float(hf.value(0.5, y)))
-            continue
-        vals.extend(float(v) for v in hf.value(r, np.full(r.size, y)))
+        for value, r in zip(fixed, batch_real_roots(np.array(rows))):
+            r = np.array([0.5]) if r is None else r
+            S.extend(np.full(r.size, value) if vertical else r)
+            T.extend(r if vertical else np.full(r.size, value))
     for x in xs:
         for y in ys:
-            vals.append(float(hf.value(x, y)))
-    return vals
+            S.append(x)
+            T.append(y)
+    return [float(v) for v in hf.value(np.array(S, float), np.array(T, float))]
 
 
 def _critical_data(hf):

@@ -104,7 +104,7 @@ def _all_crossings(tasks):
     for geo, hf, d, xs, ys in tasks:
         lines = hf.line_cache(xs, ys)
         spans.append((len(rows), len(xs), len(ys)))
-        rows.extend(lines[0] - d * lines[1])
+        rows.extend(n - d * w for n, w in zip(*lines))
     roots = [None] * len(rows)
     by_length = {}
     for i, row in enumerate(rows):
