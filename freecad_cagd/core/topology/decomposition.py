@@ -98,10 +98,12 @@ class Decomposition:
         self.progress = progress
         self.F = F
         self.Fy = y_coefficients(F)
-        self.dFy = y_coefficients(F.derivative(1))
-        self.dFx = y_coefficients(F.derivative(0))
+        self.dFy = [j * c for j, c in enumerate(self.Fy)][1:]   # F_Y
+        self.dFx = _trim([c.derivative() for c in self.Fy])     # F_X
         self.n = len(self.Fy) - 1
         self.xlo, self.xhi = x_range(box, a)
+        self.box_arb = tuple(to_arb(v) for v in box)
+        self.xlo_arb, self.xhi_arb = to_arb(self.xlo), to_arb(self.xhi)
         lc = self.Fy[-1]
         if cache.get("lc_checked") != a:
             for root in real_roots_exact(integer_poly(_squarefree(lc))):
@@ -120,7 +122,7 @@ class Decomposition:
 
     # ---------------------------------------------------------------- fibres
     def _in_range(self, root, poly):
-        lo, hi = to_arb(self.xlo), to_arb(self.xhi)
+        lo, hi = self.xlo_arb, self.xhi_arb
         if root > hi or root < lo:
             return False
         if root > lo and root < hi:
@@ -198,7 +200,7 @@ class Decomposition:
             self.progress(done, 2 * len(self.fibres))
 
     def _build_points(self):
-        x0, x1, y0, y1 = (to_arb(v) for v in self.box)
+        x0, x1, y0, y1 = self.box_arb
         a = self.a
         for k, fib in enumerate(self.fibres):
             self._tick(k)
@@ -267,7 +269,7 @@ class Decomposition:
         return real_roots_exact(P)
 
     def _build_cells(self):
-        x0, x1, y0, y1 = (to_arb(v) for v in self.box)
+        x0, x1, y0, y1 = self.box_arb
         a = self.a
         self.vertices, self.edges = [], []
         index = {}
@@ -337,6 +339,13 @@ class Decomposition:
             lc = self.Fy[-1](flint.fmpq(gamma.numerator, gamma.denominator))
             out.append(len(self._sample_roots(gamma)) if lc != 0 else None)
         return tuple(out)
+
+
+def _trim(polys):
+    """Drop trailing zero polynomials."""
+    while polys and polys[-1].is_zero():
+        polys.pop()
+    return polys
 
 
 def substitute_y_x(Fy, gamma):

@@ -88,7 +88,11 @@ def real_roots_balls(coeffs):
 
 
 def to_arb(value):
-    value = Fraction(value)
+    """The exact ball of a rational (int, Fraction, or anything Fraction accepts)."""
+    if type(value) is int:
+        return flint.arb(value)
+    if type(value) is not Fraction:
+        value = Fraction(value)
     return flint.arb(flint.fmpq(value.numerator, value.denominator))
 
 
