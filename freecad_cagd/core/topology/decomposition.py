@@ -27,7 +27,7 @@ import flint
 
 from .fibres import FactorData, arc_target, critical_half_branches, fibre_points
 from .polynomial import X_GEN, Y_GEN, integer_poly, substitute_y, x_only_poly, y_coefficients
-from .realroots import NeedPrecision, real_roots_exact, simplest_between, to_arb
+from .realroots import NeedPrecision, real_roots_exact, sample_roots_exact, simplest_between, to_arb
 
 
 class SideOnCurve(Exception):
@@ -266,7 +266,7 @@ class Decomposition:
     # ----------------------------------------------------------------- cells
     def _sample_roots(self, gamma):
         P = integer_poly(substitute_y_x(self.Fy, gamma))
-        return real_roots_exact(P)
+        return sample_roots_exact(P)
 
     def _build_cells(self):
         x0, x1, y0, y1 = self.box_arb

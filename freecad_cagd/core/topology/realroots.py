@@ -1,11 +1,16 @@
 """Certified real roots with arb balls (python-flint).
 
 * ``real_roots_exact(p)``: the real roots of a square-free integer polynomial,
-  sorted, as disjoint real balls: first by ``real_roots_balls`` on its exact
-  coefficients at the working precision (a few times faster, no factorisation),
-  and if that does not certify, by Arb's adaptive certified complex root
-  isolation (``fmpz_poly.complex_roots``: real roots come back with an exactly
-  zero imaginary part).
+  from Arb's certified complex root isolation (``fmpz_poly.complex_roots``,
+  real roots come back with an exactly zero imaginary part), sorted, as
+  disjoint real balls. (``acb_poly.roots`` on the exact coefficients is 2-3
+  times faster, but its differently sized fibre balls sent the benchmark's
+  6-circle curve through every shear and precision, 3 times slower: not used
+  for fibre values.)
+* ``sample_roots_exact(p)``: the same for the polynomial F(gamma, Y) of a
+  rational sample abscissa, whose roots only count the arcs of a cell and locate
+  them against the box: ``acb_poly.roots`` first (faster), ``complex_roots``
+  when that does not certify.
 * ``real_roots_balls(coeffs)``: the real roots of a square-free real polynomial
   whose coefficients are balls (a fibre polynomial f(alpha, y) over an algebraic
   alpha). ``acb_poly.roots`` isolates all complex roots in disjoint balls; a root
@@ -52,12 +57,18 @@ def real_roots_exact(p):
         return []
     if p.degree() == 1:
         return [flint.arb(flint.fmpq(-p[0], p[1]))]
-    try:
-        return real_roots_balls([flint.arb(c) for c in p.coeffs()])
-    except NeedPrecision:
-        pass
     roots = [r.real for r, _ in p.complex_roots() if r.imag.is_zero()]
     return _disjoint_sorted(roots)
+
+
+def sample_roots_exact(p):
+    """Sorted real roots (arb) of the square-free fmpz_poly ``p`` (sample fibres)."""
+    if p.degree() >= 2:
+        try:
+            return real_roots_balls([flint.arb(c) for c in p.coeffs()])
+        except NeedPrecision:
+            pass
+    return real_roots_exact(p)
 
 
 def real_roots_balls(coeffs):
