@@ -33,6 +33,7 @@ from freecad_cagd.core.errors import InputError
 
 from . import sketch_writer
 from .section_compute import compute_sections
+from .view_hooks import attach_view
 
 MODES = ["List", "Range"]
 METHODS = ["parametric", "implicit"]
@@ -351,6 +352,7 @@ def make_section(source, normal=(0, 0, 1), offsets=None, start=None, step=None, 
     obj = doc.addObject("Part::FeaturePython", "CAGDSection")
     try:
         SectionFeature(obj)
+        attach_view(obj, "CAGD_Section")
         obj.Label = "CAGD Section"
         obj.Source = [(o, list(subs)) if subs else o for o, subs in links]
         obj.Normal = FreeCAD.Vector(*n)

@@ -1,0 +1,31 @@
+"""View providers for the workbench's features, without the app layer importing the GUI.
+
+The GUI registers a factory at start-up (``InitGui.py`` imports
+``freecad_cagd.gui.view_providers``); ``make_*`` functions call
+``attach_view(obj, icon_name)`` after creating a feature. Headless there is no
+factory and no ViewObject, and nothing happens.
+"""
+_factory = None
+
+
+def register_view_factory(factory):
+    """``factory(view_object, icon_name)`` gives new features their view provider."""
+    global _factory
+    _factory = factory
+
+
+def attach_view(obj, icon_name):
+    """Attach the registered view provider (tree icon, owned sketches as children) to ``obj``."""
+    vobj = getattr(obj, "ViewObject", None)
+    if _factory is not None and vobj is not None:
+        _factory(vobj, icon_name)
+
+
+def owned_objects(obj):
+    """The objects a feature owns: its ``SketchNames`` (list) or ``SketchName`` (one)."""
+    doc = obj.Document
+    names = list(getattr(obj, "SketchNames", []) or [])
+    single = getattr(obj, "SketchName", "")
+    if single:
+        names.append(single)
+    return [o for o in (doc.getObject(n) for n in names) if o is not None]
