@@ -61,7 +61,8 @@ def curve_distance(evaluate, domain, q, coarse=4000):
     """Distance from q to a parametric curve: best of dense samples, refined by golden section."""
     t = np.linspace(domain[0], domain[1], coarse)
     P = evaluate(t)
-    best = np.array([np.argmin(np.hypot(*(P - p).T)) for p in q])
+    best = np.concatenate([np.argmin(((q[k:k + 200, None, :] - P[None]) ** 2).sum(-1), axis=1)
+                           for k in range(0, len(q), 200)])
     h = (domain[1] - domain[0]) / (coarse - 1)
     a = np.clip(t[best] - h, *domain)
     b = np.clip(t[best] + h, *domain)

@@ -25,35 +25,11 @@ import math
 
 import numpy as np
 
-from .offset_curve import frame_quantities, sample_offset
+from .offset_curve import frame_quantities, maximise, sample_offset
 from .offset_trim import CORNER_ANGLE, SIDES, _turn
 
 GRID_POINTS = 700
 MAX_NEWTON = 60
-GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
-
-
-def _curvature(piece, t):
-    P, D1, D2 = piece.frames([t])
-    return frame_quantities(D1, D2)[2][0]
-
-
-def _maximise(f, lo, hi, iterations=60):
-    """Golden-section search for the maximum of a unimodal ``f`` on ``[lo, hi]``."""
-    a, b = lo, hi
-    c, d = b - GOLDEN * (b - a), a + GOLDEN * (b - a)
-    fc, fd = f(c), f(d)
-    for _ in range(iterations):
-        if fc > fd:
-            b, d, fd = d, c, fc
-            c = b - GOLDEN * (b - a)
-            fc = f(c)
-        else:
-            a, c, fc = c, d, fd
-            d = a + GOLDEN * (b - a)
-            fd = f(d)
-    t = 0.5 * (a + b)
-    return t, f(t)
 
 
 def cusp_distance(chains, side, tol):
@@ -67,7 +43,7 @@ def cusp_distance(chains, side, tol):
             if k[i] <= best:
                 continue
             lo, hi = s.t[max(i - 1, 0)], s.t[min(i + 1, len(s.t) - 1)]
-            t, kmax = _maximise(lambda u: side * _curvature(piece, u), lo, hi)
+            t, kmax = maximise(lambda u: side * piece.curvature(u), lo, hi)
             if kmax < k[i]:
                 t, kmax = s.t[i], k[i]
             if kmax > best:

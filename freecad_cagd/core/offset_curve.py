@@ -66,6 +66,11 @@ class Piece:
     def point(self, t):
         return self.derivs(t)[0]
 
+    def curvature(self, t):
+        """Signed curvature ``(x'y'' - y'x'') / |P'|^3`` at ``t``."""
+        _, (x1, y1), (x2, y2) = self.derivs(t)
+        return (x1 * y2 - y1 * x2) / math.hypot(x1, y1) ** 3
+
     def reversed(self):
         a, b = self.domain
         sign = np.array([[1.0], [-1.0], [1.0]])
@@ -262,10 +267,81 @@ def sample_frames(piece, tol, distance):
     return data
 
 
+GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+def maximise(f, lo, hi, iterations=60):
+    """Golden-section search for the maximum of a unimodal ``f`` on ``[lo, hi]``."""
+    a, b = lo, hi
+    c, d = b - GOLDEN * (b - a), a + GOLDEN * (b - a)
+    fc, fd = f(c), f(d)
+    for _ in range(iterations):
+        if fc > fd:
+            b, d, fd = d, c, fc
+            c = b - GOLDEN * (b - a)
+            fc = f(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + GOLDEN * (b - a)
+            fd = f(d)
+    t = 0.5 * (a + b)
+    return t, f(t)
+
+
+def _bisect(f, lo, hi, iterations=60):
+    """A root of ``f`` in ``[lo, hi]`` where ``f(lo)``, ``f(hi)`` differ in sign."""
+    flo = f(lo)
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        fm = f(mid)
+        if (fm > 0) == (flo > 0):
+            lo, flo = mid, fm
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def cusp_parameters(piece, t, kappa, side, distance):
+    """Parameters where the offset has a cusp: ``s k(t) = 1/d`` (``O' = P'(1 - s d k)`` vanishes).
+
+    Sign changes of ``s k - 1/d`` between samples are bisected; a local maximum of
+    ``s k`` between samples that still stays below ``1/d`` there is maximised (golden
+    section) and, if it exceeds ``1/d``, gives a cusp on each side of it (a swallowtail
+    narrower than the sampling)."""
+    def h(u):
+        return side * piece.curvature(u) - 1.0 / distance
+    hs = side * kappa - 1.0 / distance
+    out = []
+    for i in np.nonzero(np.sign(hs[:-1]) * np.sign(hs[1:]) < 0)[0]:
+        out.append(_bisect(h, t[i], t[i + 1]))
+    mid, left, right = hs[1:-1], hs[:-2], hs[2:]
+    reach = 2.0 * (np.abs(mid - left) + np.abs(right - mid))  # how far s k may rise in between
+    near = np.nonzero((mid < 0) & (mid + reach > 0) & (mid > left) & (mid >= right))[0] + 1
+    for i in near:  # local maxima of s k below 1 / d at the samples that might exceed it between
+        tm, km = maximise(lambda u: side * piece.curvature(u), t[i - 1], t[i + 1])
+        if km > 1.0 / distance:
+            out.extend([_bisect(h, t[i - 1], tm), _bisect(h, tm, t[i + 1])])
+    return sorted(out)
+
+
 def sample_offset(piece, side, distance, tol):
     """``Samples`` of the offset of ``piece`` on ``side`` at ``distance`` (``0``: the piece itself),
-    linear interpolation within ``tol / 4`` of the true curve (``sample_frames``)."""
+    linear interpolation within ``tol / 4`` of the true curve (``sample_frames``), with the
+    cusps of the offset (``cusp_parameters``) and, between two cusps, four more samples
+    inserted, so that even a swallowtail narrower than the sampling has crossing segments."""
     t, P, N, speed, kappa = sample_frames(piece, tol, distance)
+    if distance > 0:
+        cusps = cusp_parameters(piece, t, kappa, side, distance)
+        if cusps:
+            extra = list(cusps)
+            for a, b in zip(cusps[:-1], cusps[1:]):
+                extra.extend(np.linspace(a, b, 6)[1:-1])
+            extra = np.array(sorted(set(extra) - set(t.tolist())))
+            if len(extra):
+                Pe, Ne, se, ke = _frames(piece, extra)
+                order = np.argsort(np.concatenate([t, extra]), kind="stable")
+                t, P, N, speed, kappa = (np.concatenate([a, b])[order] for a, b in
+                                         ((t, extra), (P, Pe), (N, Ne), (speed, se), (kappa, ke)))
     return Samples(piece, t, P, N, speed, kappa, side, distance)
 
 

@@ -424,7 +424,7 @@ def trim(paths, dist, distance, tol):
     crossings = segment_intersections(paths)
     cuts = _cuts_per_path(paths, crossings, distance)
     subs = _split(paths, cuts)
-    keep_tol = max(4.0 * tol, 1e-9 * distance)
+    keep_tol = max(0.5 * tol, 1e-12 * distance)  # both polylines are within tol/4 of the curves
     kept = []
     for sub in subs:
         if len(sub.pts) < 2:
