@@ -48,6 +48,7 @@ from freecad_cagd.core.topology.analysis import normalize_box
 from freecad_cagd.core.topology.polynomial import as_coefficients
 
 from .sketch_writer import fill_sketch
+from .view_hooks import attach_view
 
 PROGRESS_FACTORY = None  # set by the GUI: (title, total) -> (step(done, total) -> bool, stop())
 STEPS = 100
@@ -264,6 +265,7 @@ def make_topology_sketch(poly, box=None, tol=1e-6, doc=None, name="CurveTopology
     sketch = doc.addObject("Sketcher::SketchObject", name)
     try:
         proxy = CurveTopologyFeature(feature)
+        attach_view(feature, "CAGD_CurveTopology")  # GUI: icon, the sketch as its tree child
         feature.Label = "CAGD Curve topology"
         feature.Polynomial = text
         feature.Box = box
