@@ -98,6 +98,18 @@ def main():
         sys.stdout.flush()
     print("ratio = our full analysis / sympy's discriminant + real-root isolation only "
           "(sympy skipped above degree 8); FreeCAD has no equivalent operation")
+    # the speed goal: bidegree-(3, 3) sections on [0, 1]^2, CPU time (robust to other load)
+    best = []
+    for k in range(20):
+        poly = bicubic(k)
+        times = []
+        for _ in range(5):
+            t = time.process_time()
+            analyze(poly, (0, 1, 0, 1))
+            times.append(time.process_time() - t)
+        best.append(min(times))
+    print("bicubic patch sections, 20 seeds: analyze mean %.2f ms, max %.2f ms (best of 5 CPU times each)"
+          % (1000 * sum(best) / len(best), 1000 * max(best)))
 
 
 if __name__ == "__main__":
