@@ -21,6 +21,7 @@ _EXPORTS = {
     "load_shape": "freecad_cagd.app.sources",
     # features (one line per public make_* function)
     "make_topology_sketch": "freecad_cagd.app.topology_sketch",
+    "TopologyCancelled": "freecad_cagd.app.topology_sketch",
     # sketch writing (app/sketch_writer.py)
     "fit_curve_2d": "freecad_cagd.app.sketch_writer",
     "fill_sketch": "freecad_cagd.app.sketch_writer",

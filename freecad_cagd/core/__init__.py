@@ -21,6 +21,7 @@ _EXPORTS = {
     # curve topology (core/topology/)
     "CurveTopology": "freecad_cagd.core.topology.graph",
     "parse_polynomial": "freecad_cagd.core.topology.polynomial",
+    "UncertifiedTopology": "freecad_cagd.core.topology.analysis",
     # d-offsets (core/offset_*.py)
     "offset_chains": "freecad_cagd.core.offset_trim",
     "critical_distances": "freecad_cagd.core.offset_critical",
