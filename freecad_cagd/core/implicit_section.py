@@ -15,7 +15,7 @@ local parameters, isolated and singular points there, messages.
 import numpy as np
 
 from .implicit_inversion import polish
-from .implicit_poly import context, fq, to_fraction
+from .implicit_poly import context, fq, to_fraction, total_degree
 
 _CACHE = {}
 
@@ -42,15 +42,21 @@ def plane_frame(normal, offset):
     return offset * n, e1, np.cross(n, e1)
 
 
-def restrict_to_plane(H, origin, e1, e2):
-    """``{(i, j): Fraction}`` of ``G(a, b) = H(origin + a e1 + b e2)``, scaled to a largest coefficient 1.
+EXACT_RESTRICTION_DEGREE = 8
 
-    Exact: ``H`` (rational coefficients) is composed with the frame's float
-    values taken exactly, and ``G`` is handed to the topology engine without
-    rounding. Rounding ``G`` to floats is not harmless: near a nearly degenerate
-    conic (``sample:die``'s nearly cylindrical bilinear patches give
-    ``G ~ l(a, b)^2 + eps``) a relative change of 1e-16 in the coefficients
-    merges or splits branches and changes the real topology.
+
+def restrict_to_plane(H, origin, e1, e2):
+    """``{(i, j): coefficient}`` of ``G(a, b) = H(origin + a e1 + b e2)``, scaled to a largest coefficient 1.
+
+    ``H`` (rational coefficients) is composed exactly with the frame's float
+    values. For ``deg H <= 8`` (bilinear quadrics, planes, revolution equations)
+    ``G`` is handed to the topology engine exactly (Fractions): rounding it is not
+    harmless near a nearly degenerate conic, where a relative change of 1e-16
+    merges or splits branches. Above that (a bicubic's degree 18) the exact
+    coefficients have thousands of digits and the topology engine becomes far
+    slower than with floats (measured: one bicubic patch-plane took 50 s with
+    float coefficients, and had not finished in a few minutes with exact ones), so
+    ``G`` is rounded to floats there.
     """
     ctx = context(("a", "b"))
     a, b = ctx.gens()
@@ -59,7 +65,8 @@ def restrict_to_plane(H, origin, e1, e2):
         return {}
     coeffs = G.coeffs()
     scale = max(abs(c) for c in coeffs)
-    return {tuple(int(e) for e in m): to_fraction(c / scale) for m, c in zip(G.monoms(), coeffs)}
+    convert = to_fraction if total_degree(H) <= EXACT_RESTRICTION_DEGREE else float
+    return {tuple(int(e) for e in m): convert(c / scale) for m, c in zip(G.monoms(), coeffs)}
 
 
 def _speed(patch):
