@@ -10,7 +10,8 @@ For a side ``s`` (+1 left, -1 right) of a curve with signed curvature ``k``:
   each other on that side: pairs with ``(P(b) - P(a)) . P'(a) = 0 = (P(b) - P(a)) . P'(b)``,
   ``s (P(b) - P(a)) . N(a) > 0`` and ``s (P(a) - P(b)) . N(b) > 0``. The offsets of the
   two parts first touch at the midpoint when ``d`` reaches half that width (the
-  "bottleneck"; its centre is on the medial axis). Candidates are the cells of a
+  "bottleneck"; its centre is on the medial axis) - provided that the disc on that
+  width is empty of other curve points (else other parts met earlier). Candidates are the cells of a
   grid of sample pairs where both functions change sign, refined by Newton; a pair
   on one chain must be joined by an arc longer than its width (the arc leaves and
   reaches the normal segment perpendicularly), which rules out the neighbouring
@@ -29,7 +30,7 @@ from .offset_curve import frame_quantities, maximise, sample_offset
 from .offset_trim import CORNER_ANGLE, SIDES, _turn
 
 GRID_POINTS = 700
-MAX_NEWTON = 60
+MAX_NEWTON = 500
 
 
 def cusp_distance(chains, side, tol):
@@ -124,6 +125,7 @@ def _newton_double_normal(pa, a, pb, b):
 def collision_distance(chains, side, tol):
     """(half the narrowest facing double-normal width on ``side``, (P, Q)) or (None, None)."""
     pieces, ids, ts, chain_ids, arc, loop, P, T = _grid(chains, tol)
+    dense = np.vstack([sample_offset(p, 1, 0.0, tol).P for p in pieces])
     D = P[None, :, :] - P[:, None, :]                     # D[i, j] = P_j - P_i
     g1 = np.einsum("ijk,ik->ij", D, T)
     g2 = np.einsum("ijk,jk->ij", D, T)
@@ -172,6 +174,11 @@ def collision_distance(chains, side, tol):
         Na = np.array([-Ta[1], Ta[0]])
         Nb = np.array([-Tb[1], Tb[0]])
         if side * (Pb - Pa) @ Na > 0 and side * (Pa - Pb) @ Nb > 0 and width / 2 < best:
+            # only a double normal whose ball is empty is where the offsets first meet
+            centre = 0.5 * (Pa + Pb)
+            margin = max(10 * tol, 1e-9 * size) if sol is not None else 2 * spacing  # grid pairs
+            if np.hypot(*(dense - centre).T).min() < width / 2 - margin:
+                continue
             best, pair = width / 2, (Pa, Pb)
     if pair is None:
         return None, None
