@@ -40,7 +40,8 @@ def _normalised_coefficients(poly):
 def test_sample_revolution_detected_with_the_notes_equation():
     face = sample_face("revolution")
     _, nums, den = parse_rational(["(2*t-1)/(1+t**2)", "0", "(1-t+t**2)/(2+t+t**2)"], ["t"])
-    notes = _normalised_coefficients(implicitize_revolution(nums, den).equation)  # exact (sympy-checked)
+    notes_H = implicitize_revolution(nums, den).equation  # exact (sympy-checked in test_implicit_core)
+    notes = _normalised_coefficients(notes_H)
     entries = [cdb.make_entry(p) for p in patches_of_face(face)]
     assert len(entries) == 6
     for patch, e in zip(patches_of_face(face), entries):
@@ -53,6 +54,9 @@ def test_sample_revolution_detected_with_the_notes_equation():
         mine = _normalised_coefficients(e.equation_poly())
         assert set(m for m, c in mine.items() if abs(c) > 1e-9) == set(notes)
         assert max(abs(mine.get(m, 0.0) - c) for m, c in notes.items()) < 1e-9
+        # exactly (snapped profile data, every 120-degree patch): H = lambda H_notes
+        H = e.equation_poly()
+        assert (H * notes_H.coeffs()[0] - notes_H * H.coeffs()[0]).is_zero()
     # the notes' section by y = 1 from the face's stored equation: two isolated points, those of the
     # notes' exact equation, where (independently, exact sympy) H and its gradient vanish
     c2 = context(("x", "z"))

@@ -115,15 +115,29 @@ def _power(bernstein_values):
 def revolution_equation(rev):
     """``H`` (flint, ``x, y, z``) of the surface of ``rev`` and the multiplicities of the resultant.
 
-    The profile, axis point and axis are first passed through ``snap_rational``."""
+    With ``zeta_j = (P_j - w_j A) . n`` and the radial parts ``r_j`` of ``P_j - w_j A``:
+    when the profile is a meridian (all ``r_j`` parallel to one ``u``) ``|p_r|^2 = rho(t)^2``
+    with ``rho_j = r_j . u``, else the sum of the squares of the three components. These,
+    the axis point and the axis are passed through ``snap_rational`` (meridians at 120
+    degrees have irrational Cartesian poles but rational ``rho``)."""
     ctx = ip.context(("t", "w", "z"))
     t, w, z = ctx.gens()
     Pw = rev.profile_Pw
+    A, n = rev.axis_point, rev.axis
+    rel = Pw[:, :3] - np.outer(Pw[:, 3], A)
+    zeta = rel @ n
+    radial = rel - np.outer(zeta, n)
+    u = radial[int(np.argmax(np.linalg.norm(radial, axis=1)))]
+    u = u / np.linalg.norm(u)
     scale = float(np.abs(Pw).max())
-    prof = np.array(snap_rational(Pw, scale), dtype=object).reshape(Pw.shape)
-    A = snap_rational(rev.axis_point, scale)
-    nq = [ip.fq(v) for v in snap_rational(rev.axis, 1.0)]
-    rel = [[prof[j, k] - prof[j, 3] * A[k] for j in range(len(prof))] for k in range(3)]  # (X - A) w
+    meridian = np.abs(np.cross(radial, u)).max() <= SNAP_TOLERANCE * scale
+    # a meridian: one signed radial coordinate; else (a basis curve not coplanar with the
+    # axis) the three radial components, |p_r|^2 = sum of their squares
+    radial_parts = [radial @ u] if meridian else [radial[:, k] for k in range(3)]
+    q, zeta = snap_rational(Pw[:, 3], scale), snap_rational(zeta, scale)
+    radial_parts = [snap_rational(v, scale) for v in radial_parts]
+    A = snap_rational(A, scale)
+    nq = [ip.fq(v) for v in snap_rational(n, 1.0)]
 
     def poly(values):
         out = ctx.constant(0)
@@ -132,18 +146,16 @@ def revolution_equation(rev):
                 out = out + ip.fq(c) * t ** e
         return out
 
-    q = poly(list(prof[:, 3]))
-    comps = [poly(rel[k]) for k in range(3)]
+    q, zeta = poly(q), poly(zeta)
+    S = sum(poly(v) ** 2 for v in radial_parts)
     nn = sum(v * v for v in nq)
-    dot = sum(c * v for c, v in zip(comps, nq))
-    S = sum(c * c for c in comps) - dot * dot * (1 / nn)  # |p_r|^2 (the axis need not be unit)
-    res = (q * q * w - S).resultant(q * z - dot, "t")
+    res = (q * q * w - S).resultant(q * z - zeta, "t")
     if res.is_zero():
         raise ValueError("degenerate profile: the resultant vanishes identically")
     radical, mults = ip.radical(res)
     out = ip.context(("x", "y", "z"))
     X = [g - ip.fq(a) for g, a in zip(out.gens(), A)]
-    zX = sum(c * v for c, v in zip(X, nq))
+    zX = sum(c * v for c, v in zip(X, nq))  # axial coordinate (n is unit up to rounding if not snapped)
     wX = sum(c * c for c in X) - zX * zX * (1 / nn)
     return ip.primitive(radical.compose(out.constant(0), wX, zX)), mults
 
