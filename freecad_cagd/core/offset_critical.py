@@ -31,6 +31,7 @@ from .offset_trim import CORNER_ANGLE, SIDES, _turn
 
 GRID_POINTS = 700
 MAX_NEWTON = 500
+MAX_STALE = 40
 
 
 def cusp_distance(chains, side, tol):
@@ -146,11 +147,12 @@ def collision_distance(chains, side, tol):
     I, J = I[face_i & face_j], J[face_i & face_j]
     approx = np.hypot(*(P[J] - P[I]).T)
     spacing = float(np.hypot(*np.diff(P, axis=0).T).max()) if len(P) > 1 else 0.0
-    # narrowest first; stop when no cell can beat the best (and after MAX_NEWTON cells:
-    # a circle has a whole family of double normals)
+    # narrowest first; stop when no cell can beat the best, after MAX_STALE cells without
+    # improvement or MAX_NEWTON cells (a circle has a whole family of double normals)
+    stale = 0  # valid candidates since the last real improvement (a family of double normals)
     for n in np.argsort(approx)[:MAX_NEWTON]:
         i, j = I[n], J[n]
-        if approx[n] / 2 > best + 2 * spacing:
+        if approx[n] / 2 > best + 2 * spacing or stale > MAX_STALE:
             break
         pa, pb = pieces[ids[i]], pieces[ids[j]]
         sol = None
@@ -179,6 +181,7 @@ def collision_distance(chains, side, tol):
             margin = max(10 * tol, 1e-9 * size) if sol is not None else 2 * spacing  # grid pairs
             if np.hypot(*(dense - centre).T).min() < width / 2 - margin:
                 continue
+            stale = 0 if width / 2 < best - tol else stale + 1
             best, pair = width / 2, (Pa, Pb)
     if pair is None:
         return None, None
