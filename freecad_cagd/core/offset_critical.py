@@ -175,14 +175,15 @@ def collision_distance(chains, side, tol):
             continue  # a facing pair of one chain is joined by an arc longer than their distance
         Na = np.array([-Ta[1], Ta[0]])
         Nb = np.array([-Tb[1], Tb[0]])
-        if side * (Pb - Pa) @ Na > 0 and side * (Pa - Pb) @ Nb > 0 and width / 2 < best:
+        if side * (Pb - Pa) @ Na > 0 and side * (Pa - Pb) @ Nb > 0:
             # only a double normal whose ball is empty is where the offsets first meet
             centre = 0.5 * (Pa + Pb)
             margin = max(10 * tol, 1e-9 * size) if sol is not None else 2 * spacing  # grid pairs
             if np.hypot(*(dense - centre).T).min() < width / 2 - margin:
                 continue
             stale = 0 if width / 2 < best - tol else stale + 1
-            best, pair = width / 2, (Pa, Pb)
+            if width / 2 < best:
+                best, pair = width / 2, (Pa, Pb)
     if pair is None:
         return None, None
     return best, pair
