@@ -15,6 +15,8 @@ _EXPORTS = {
     "implicitize_space_curve": "freecad_cagd.core.implicitize",
     "implicitize_surface": "freecad_cagd.core.implicitize",
     "implicitize_patch": "freecad_cagd.core.implicitize",
+    "revolution_of_patch": "freecad_cagd.core.implicit_revolution",
+    "revolution_equation": "freecad_cagd.core.implicit_revolution",
     "section_patch_implicit": "freecad_cagd.core.implicit_section",
     "line_intersections": "freecad_cagd.core.implicit_queries",
     "point_side": "freecad_cagd.core.implicit_queries",
