@@ -39,6 +39,7 @@ from freecad_cagd.core.offset_trim import JOINS, SIDES, check_distance, offset_c
 
 from . import sketch_writer
 from .convert import curve_from_part
+from .feature_proxy import FeatureProxy, add_property as _add, remove_feature
 
 
 # ---------------------------------------------------------------- planar sources
@@ -197,22 +198,8 @@ def _shape_of(sketch, indices, placement):
     return Part.makeCompound(edges) if edges else Part.Compound([])
 
 
-class _OwnsSketch:
+class _OwnsSketch(FeatureProxy):
     """Shared by both proxies: the owned sketch (created on demand, linked back)."""
-
-    KIND = "CAGD"
-
-    def __getstate__(self):
-        return {"type": self.KIND, "version": 1}
-
-    def __setstate__(self, state):
-        return None
-
-    def dumps(self):
-        return self.__getstate__()
-
-    def loads(self, state):
-        return None
 
     @staticmethod
     def sketch(obj):
@@ -232,11 +219,6 @@ class _OwnsSketch:
         sk.Label = label
         obj.Shape = _shape_of(sk, written["curves"], placement)
         sk.recompute()
-
-
-def _add(obj, kind, name, group, doc):
-    if name not in obj.PropertiesList:
-        obj.addProperty(kind, name, group, doc)
 
 
 class OffsetFeature(_OwnsSketch):
@@ -275,12 +257,6 @@ class OffsetFeature(_OwnsSketch):
         FreeCAD.Console.PrintMessage("CAGD Offset %s:\n  %s\n" % (obj.Label, "\n  ".join(report)))
 
 
-def _remove_all(doc, obj):
-    if "SketchName" in obj.PropertiesList and obj.SketchName and doc.getObject(obj.SketchName):
-        doc.removeObject(obj.SketchName)
-    doc.removeObject(obj.Name)
-
-
 def _finish(doc, obj, what):
     """Recompute; on any failure remove what was made and raise ``InputError``."""
     try:
@@ -288,7 +264,7 @@ def _finish(doc, obj, what):
         if not obj.isValid():
             raise InputError("%s failed: %s" % (what, " ".join(obj.getStatusString().split())))
     except Exception:
-        _remove_all(doc, obj)
+        remove_feature(obj)
         raise
     return obj
 
@@ -313,7 +289,7 @@ def make_offset(source, distance, side="both", join="sharp", tol=None, doc=None)
         obj.Join = join
         obj.Tolerance = tol or 0.0
     except Exception:
-        _remove_all(doc, obj)
+        remove_feature(obj)
         raise
     return _finish(doc, obj, "offset")
 
@@ -492,6 +468,6 @@ def make_offset_surface_section(source_faces_or_shape, normal, offset, distance,
         obj.Side = side
         obj.Tolerance = tol or 0.0
     except Exception:
-        _remove_all(doc, obj)
+        remove_feature(obj)
         raise
     return _finish(doc, obj, "offset-surface section")

@@ -32,6 +32,7 @@ import Part
 from freecad_cagd.core.errors import InputError
 
 from . import sketch_writer
+from .feature_proxy import FeatureProxy, add_property, remove_feature
 from .section_compute import compute_sections
 from .view_hooks import attach_view
 
@@ -152,8 +153,10 @@ def range_offsets(start, step, count):
 
 
 # ---------------------------------------------------------------- the proxy
-class SectionFeature:
+class SectionFeature(FeatureProxy):
     """Proxy of the "CAGD Section" ``Part::FeaturePython`` (see the module docstring)."""
+
+    KIND = "CAGDSection"
 
     def __init__(self, obj):
         obj.Proxy = self
@@ -162,8 +165,7 @@ class SectionFeature:
     @staticmethod
     def _add_properties(obj):
         def add(kind, name, group, doc):
-            if name not in obj.PropertiesList:
-                obj.addProperty(kind, name, group, doc)
+            add_property(obj, kind, name, group, doc)
         add("App::PropertyLinkSubList", "Source", "Section", "Faces (or whole shapes) to section")
         add("App::PropertyVector", "Normal", "Section", "Plane normal n (planes n.x = d)")
         add("App::PropertyEnumeration", "OffsetMode", "Section", "List of offsets or Start/Step/Count")
@@ -182,19 +184,6 @@ class SectionFeature:
         obj.Method = METHODS
         obj.setEditorMode("SketchNames", 2)
         obj.setEditorMode("Report", 1)
-
-    # FreeCAD 0.20 (__getstate__) and 1.x (dumps/loads); the state must not be None
-    def __getstate__(self):
-        return {"type": "CAGDSection", "version": 1}
-
-    def __setstate__(self, state):
-        return None
-
-    def dumps(self):
-        return self.__getstate__()
-
-    def loads(self, state):
-        return None
 
     def planes(self, obj):
         """(normal, offsets) of the feature's current properties."""
@@ -372,10 +361,6 @@ def make_section(source, normal=(0, 0, 1), offsets=None, start=None, step=None, 
         if not obj.isValid():
             raise InputError("section failed: %s" % " ".join(obj.getStatusString().split()))
     except Exception:
-        names = list(obj.SketchNames) if "SketchNames" in obj.PropertiesList else []
-        for nm in names:
-            if doc.getObject(nm) is not None:
-                doc.removeObject(nm)
-        doc.removeObject(obj.Name)
+        remove_feature(obj)
         raise
     return obj

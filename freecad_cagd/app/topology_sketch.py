@@ -47,6 +47,7 @@ from freecad_cagd.core.topology import analyze
 from freecad_cagd.core.topology.analysis import normalize_box
 from freecad_cagd.core.topology.polynomial import as_coefficients
 
+from .feature_proxy import FeatureProxy, add_property, remove_feature
 from .sketch_writer import fill_sketch
 from .view_hooks import attach_view
 
@@ -164,8 +165,10 @@ def compute_topology(poly, box, tol):
     return topo, polylines, points, time.perf_counter() - start
 
 
-class CurveTopologyFeature:
+class CurveTopologyFeature(FeatureProxy):
     """Proxy of the "CAGD Curve topology" ``Part::FeaturePython`` (module docstring)."""
+
+    KIND = "CAGDCurveTopology"
 
     def __init__(self, obj):
         obj.Proxy = self
@@ -174,8 +177,7 @@ class CurveTopologyFeature:
     @staticmethod
     def _add_properties(obj):
         def add(kind, name, group, doc):
-            if name not in obj.PropertiesList:
-                obj.addProperty(kind, name, group, doc)
+            add_property(obj, kind, name, group, doc)
         add("App::PropertyString", "Polynomial", "Curve", "f(x, y): the curve is f = 0 (^ or ** for powers)")
         add("App::PropertyFloatList", "Box", "Curve",
             "xmin, xmax, ymin, ymax (inf allowed); empty: the whole plane")
@@ -184,19 +186,6 @@ class CurveTopologyFeature:
         add("App::PropertyString", "TopologyReport", "Output", "JSON report of the topology")
         obj.setEditorMode("SketchName", 2)
         obj.setEditorMode("TopologyReport", 1)
-
-    # FreeCAD 0.20 (__getstate__) and 1.x (dumps/loads); the state must not be None
-    def __getstate__(self):
-        return {"type": "CAGDCurveTopology", "version": 1}
-
-    def __setstate__(self, state):
-        return None
-
-    def dumps(self):
-        return self.__getstate__()
-
-    def loads(self, state):
-        return None
 
     @staticmethod
     def inputs(obj):
@@ -280,8 +269,6 @@ def make_topology_sketch(poly, box=None, tol=1e-6, doc=None, name="CurveTopology
             raise InputError("curve topology failed: %s"
                              % " ".join((feature.getStatusString() + " " + sketch.getStatusString()).split()))
     except BaseException:
-        for obj in (sketch, feature):
-            if doc.getObject(obj.Name) is not None:
-                doc.removeObject(obj.Name)
+        remove_feature(feature, sketch)
         raise
     return sketch

@@ -54,6 +54,7 @@ class _Panel:
     """Shared parts: the form, the critical-distance box, OK/Cancel."""
 
     TITLE = ""
+    CANNOT = ""
 
     def _base(self):
         self.last_lines = None
@@ -61,11 +62,33 @@ class _Panel:
         self.form.setWindowTitle(self.TITLE)
         self.layout = QtGui.QFormLayout(self.form)
 
-    def _critical_box(self):
+    def _distance_and_side(self, distance_label, side_label, sides):
+        self.distance = QtGui.QLineEdit("1")
+        self.layout.addRow(distance_label, self.distance)
+        self.side = QtGui.QComboBox()
+        self.side.addItems(sides)
+        self.layout.addRow(side_label, self.side)
+
+    def _tolerance_and_critical(self):
+        """The tolerance field and the critical-distance box, updated when the side changes."""
+        self.tol = QtGui.QLineEdit("auto")
+        self.layout.addRow("Tolerance:", self.tol)
         self.critical = QtGui.QPlainTextEdit()
         self.critical.setReadOnly(True)
         self.layout.addRow(QtGui.QLabel("Critical distances (the offset stops being a faithful copy):"))
         self.layout.addRow(self.critical)
+        self.side.currentIndexChanged.connect(self.update_critical)
+        self.update_critical()
+
+    def update_critical(self, *_):
+        """Show the critical distances (``critical_lines``) for the chosen side; returns the text."""
+        from freecad_cagd.core.errors import InputError
+        try:
+            lines = self.critical_lines()
+        except (InputError, ValueError) as exc:
+            lines = ["%s: %s" % (self.CANNOT, exc)]
+        self.critical.setPlainText("\n".join(lines))
+        return self.critical.toPlainText()
 
     def accept(self):
         try:
@@ -88,36 +111,23 @@ class OffsetPanel(_Panel):
     """Panel of ``CAGD_Offset`` for the object named ``source_name``."""
 
     TITLE = "CAGD Offset"
+    CANNOT = "cannot offset this source"
 
     def __init__(self, source_name):
         self.source_name = source_name
         self._base()
         self.layout.addRow("Source:", QtGui.QLabel(source_name))
-        self.distance = QtGui.QLineEdit("1")
-        self.layout.addRow("Distance:", self.distance)
-        self.side = QtGui.QComboBox()
-        self.side.addItems(["both", "left", "right"])
-        self.layout.addRow("Side (closed curves: left = inside):", self.side)
+        self._distance_and_side("Distance:", "Side (closed curves: left = inside):", ["both", "left", "right"])
         self.join = QtGui.QComboBox()
         self.join.addItems(["sharp", "round"])
         self.layout.addRow("Joins at corners:", self.join)
-        self.tol = QtGui.QLineEdit("auto")
-        self.layout.addRow("Tolerance:", self.tol)
-        self._critical_box()
-        self.side.currentIndexChanged.connect(self.update_critical)
-        self.update_critical()
+        self._tolerance_and_critical()
 
-    def update_critical(self, *_):
-        """Show the source's critical distances for the chosen side; returns the text."""
+    def critical_lines(self):
+        """The source's critical distances for the chosen side."""
         from freecad_cagd.app.offset_feature import preview_critical_distances
-        from freecad_cagd.core.errors import InputError
-        try:
-            lines = preview_critical_distances(FreeCAD.ActiveDocument.getObject(self.source_name),
-                                               self.side.currentText(), _tolerance(self.tol.text()))
-        except (InputError, ValueError) as exc:
-            lines = ["cannot offset this source: %s" % exc]
-        self.critical.setPlainText("\n".join(lines))
-        return self.critical.toPlainText()
+        return preview_critical_distances(FreeCAD.ActiveDocument.getObject(self.source_name),
+                                          self.side.currentText(), _tolerance(self.tol.text()))
 
     def lines(self):
         return offset_lines(self.source_name, _number(self.distance.text(), "distance"),
@@ -128,6 +138,7 @@ class SurfaceSectionPanel(_Panel):
     """Panel of ``CAGD_OffsetSurfaceSection`` for ``links`` = [(object name, [faces])]."""
 
     TITLE = "CAGD Offset-surface section"
+    CANNOT = "cannot offset these faces"
 
     def __init__(self, links):
         self.links = links
@@ -140,28 +151,14 @@ class SurfaceSectionPanel(_Panel):
         self.layout.addRow("Plane normal:", row)
         self.offset = QtGui.QLineEdit("0")
         self.layout.addRow("Plane offset:", self.offset)
-        self.distance = QtGui.QLineEdit("1")
-        self.layout.addRow("Ball radius:", self.distance)
-        self.side = QtGui.QComboBox()
-        self.side.addItems(["front", "back"])
-        self.layout.addRow("Side of the faces:", self.side)
-        self.tol = QtGui.QLineEdit("auto")
-        self.layout.addRow("Tolerance:", self.tol)
-        self._critical_box()
-        self.side.currentIndexChanged.connect(self.update_critical)
-        self.update_critical()
+        self._distance_and_side("Ball radius:", "Side of the faces:", ["front", "back"])
+        self._tolerance_and_critical()
 
-    def update_critical(self, *_):
+    def critical_lines(self):
+        """Each face's smallest radius of curvature on the chosen side."""
         from freecad_cagd.app.offset_feature import preview_focal_distances
-        from freecad_cagd.core.errors import InputError
         doc = FreeCAD.ActiveDocument
-        try:
-            lines = preview_focal_distances([(doc.getObject(n), f) for n, f in self.links],
-                                            self.side.currentText())
-        except InputError as exc:
-            lines = ["cannot offset these faces: %s" % exc]
-        self.critical.setPlainText("\n".join(lines))
-        return self.critical.toPlainText()
+        return preview_focal_distances([(doc.getObject(n), f) for n, f in self.links], self.side.currentText())
 
     def lines(self):
         normal = [_number(w.text(), "normal component") for w in self.normal]
