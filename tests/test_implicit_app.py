@@ -101,6 +101,9 @@ def test_cli_curve_surface_face_and_errors():
     assert code == 0, err
     res = json.loads(out)
     assert res["degree"] == 9 and res["method"].startswith("Newton")
+    code, out2, err = _cli("--surface", "u^2 + v^2", "u^3 + v^2", "v^3 + u^2", "--params", "u", "v", "--json")
+    assert code == 0, err
+    assert json.loads(out2)["equation"] == res["equation"]  # DESIGN's space-separated NAMES
     code, out, err = _cli("sample:die", "--face", "1", "--json")
     assert code == 0, err
     res = json.loads(out)

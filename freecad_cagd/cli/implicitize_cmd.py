@@ -15,7 +15,8 @@ def add_arguments(parser):
     group.add_argument("--curve", nargs="+", metavar="EXPR", help="x(t) y(t) [z(t)]")
     group.add_argument("--surface", nargs=3, metavar="EXPR", help="x(s,t) y(s,t) z(s,t)")
     parser.add_argument("--face", type=int, help="1-based face index of SOURCE")
-    parser.add_argument("--params", help="parameter names, comma or space separated (default t / s,t)")
+    parser.add_argument("--params", nargs="+", metavar="NAME",
+                        help="parameter names, space or comma separated (default t / s t)")
     parser.add_argument("--method", default="auto",
                         help="surfaces: auto, newton, dixon, linear, groebner; faces: auto or approximate:D")
 
@@ -23,9 +24,9 @@ def add_arguments(parser):
 def _params(args, default):
     if not args.params:
         return default
-    names = [p for p in args.params.replace(",", " ").split() if p]
+    names = [p for p in " ".join(args.params).replace(",", " ").split() if p]
     if len(names) != len(default):
-        raise InputError("--params needs %d name(s), got %r" % (len(default), args.params))
+        raise InputError("--params needs %d name(s), got %s" % (len(default), " ".join(args.params)))
     if set(names) & {"x", "y", "z"}:
         raise InputError("parameters cannot be named x, y or z (those are the coordinates)")
     return names
