@@ -28,3 +28,42 @@ def test_section_feature_claims_its_sketches_and_deletes_them(tmp_path):
     assert result["children_reopened"] == result["sketches"]
     assert result["icon"].endswith("CAGD_Section.svg")
     assert result["left"] == ["Sample_die"]
+
+
+def test_offset_and_topology_features_show_icons_and_own_their_sketches(tmp_path):
+    path = str(tmp_path / "owned_offsets.FCStd")
+    result = run_gui('''
+        import freecad_cagd.app as cagd
+        doc = FreeCAD.newDocument("OwnedOffsets")
+        die = cagd.make_sample("die", doc)
+        sec = cagd.make_section(die, normal=(1, 0, 0), offsets=[-200], doc=doc)
+        sketch = doc.getObject(sec.SketchNames[0])
+        feats = {
+            "offset": cagd.make_offset(sketch, 5.0, side="both", doc=doc),
+            "surface": cagd.make_offset_surface_section((die, "Face1"), (1, 0, 0), -200, 5.0, doc=doc),
+        }
+        topo_sketch = cagd.make_topology_sketch("x^2 + y^2 - 1", tol=1e-3, doc=doc)
+        feats["topology"] = topo_sketch.TopologyFeature
+        for key, f in feats.items():
+            proxy = f.ViewObject.Proxy
+            result[key] = {"name": f.Name, "icon": proxy.getIcon(),
+                           "children": [o.Name for o in proxy.claimChildren()],
+                           "sketch": f.SketchName}
+        doc.saveAs(%r)
+        FreeCAD.closeDocument(doc.Name)
+        doc = FreeCAD.openDocument(%r)
+        for key in feats:
+            f = doc.getObject(result[key]["name"])
+            result[key]["reopened"] = [o.Name for o in f.ViewObject.Proxy.claimChildren()]
+            f.ViewObject.Proxy.onDelete(f.ViewObject, [])
+            doc.removeObject(f.Name)
+            result[key]["sketch_left"] = doc.getObject(result[key]["sketch"]) is not None
+    ''' % (path, path))
+    assert "error" not in result, result.get("error")
+    for key, icon_name in (("offset", "CAGD_Offset"), ("surface", "CAGD_OffsetSurfaceSection"),
+                           ("topology", "CAGD_CurveTopology")):
+        r = result[key]
+        assert r["icon"].endswith(icon_name + ".svg"), r
+        assert r["children"] == [r["sketch"]], r
+        assert r["reopened"] == [r["sketch"]], r
+        assert not r["sketch_left"], r

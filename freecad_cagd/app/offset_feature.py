@@ -40,6 +40,7 @@ from freecad_cagd.core.offset_trim import JOINS, SIDES, check_distance, offset_c
 from . import sketch_writer
 from .convert import curve_from_part
 from .feature_proxy import FeatureProxy, add_property as _add, remove_feature
+from .view_hooks import attach_view
 
 
 # ---------------------------------------------------------------- planar sources
@@ -282,6 +283,7 @@ def make_offset(source, distance, side="both", join="sharp", tol=None, doc=None)
     obj = doc.addObject("Part::FeaturePython", "CAGDOffset")
     try:
         OffsetFeature(obj)
+        attach_view(obj, "CAGD_Offset")  # GUI: icon, the sketch as its tree child
         obj.Label = "CAGD Offset"
         obj.Source = source
         obj.Distance = d
@@ -460,6 +462,7 @@ def make_offset_surface_section(source_faces_or_shape, normal, offset, distance,
     obj = doc.addObject("Part::FeaturePython", "CAGDOffsetSurfaceSection")
     try:
         OffsetSurfaceSectionFeature(obj)
+        attach_view(obj, "CAGD_OffsetSurfaceSection")
         obj.Label = "CAGD Offset-surface section"
         obj.Source = [(o, list(subs)) if subs else o for o, subs in links]
         obj.Normal = FreeCAD.Vector(*n)
