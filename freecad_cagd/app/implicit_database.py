@@ -18,6 +18,8 @@ import Part
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core import implicit_database as db
 
+from .view_hooks import attach_view
+
 TYPE_NAME = "CAGD Implicit database"
 
 
@@ -182,6 +184,7 @@ def make_implicit_database(faces_or_shape, doc=None, name="ImplicitDatabase", ca
     obj = doc.addObject("App::FeaturePython", name)
     try:
         ImplicitDatabase(obj)
+        attach_view(obj, "CAGD_Implicitize")
         obj.Label = name
         if cache_dir:
             obj.CacheDir = cache_dir
