@@ -98,7 +98,8 @@ def test_curve_topology_panel():
         # without the Qt dialog (a macro run in the GUI): FreeCAD's progress indicator, Esc
         # pressed and FreeCAD's "abort?" question answered Yes cancels; nothing is created
         import freecad_cagd.app.topology_sketch as ts
-        qt_factory, ts.PROGRESS_FACTORY = ts.PROGRESS_FACTORY, None
+        import freecad_cagd.app.progress as app_progress
+        qt_factory, app_progress.PROGRESS_FACTORY = app_progress.PROGRESS_FACTORY, None
         asked = []
 
         def press_escape():
@@ -121,7 +122,7 @@ def test_curve_topology_panel():
         except ts.TopologyCancelled as exc:
             result["escape"] = str(exc)
         escaper.stop()
-        ts.PROGRESS_FACTORY = qt_factory
+        app_progress.PROGRESS_FACTORY = qt_factory
         result["asked"] = asked
         result["after_escape"] = [o.Name for o in doc.Objects]
         # the "whole plane" (no box) case: the hyperbola's four ends at infinity

@@ -8,7 +8,7 @@ import pytest
 
 import FreeCAD
 
-from freecad_cagd.app import topology_sketch
+from freecad_cagd.app import progress, topology_sketch
 from freecad_cagd.app.topology_sketch import TopologyCancelled, make_topology_sketch
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.topology import UncertifiedTopology
@@ -117,12 +117,12 @@ def test_cancel_and_uncertified_leave_nothing(doc):
             return len(calls) < 3      # the user presses Cancel at the third report
         return step, lambda: calls.append("stopped")
 
-    topology_sketch.PROGRESS_FACTORY = factory
+    progress.PROGRESS_FACTORY = factory
     try:
         with pytest.raises(TopologyCancelled):
             make_topology_sketch("(x^2+y^2-1)*(x^2+y^2-4)*(x-y)", doc=doc)
     finally:
-        topology_sketch.PROGRESS_FACTORY = None
+        progress.PROGRESS_FACTORY = None
     assert len(doc.Objects) == before and calls[-1] == "stopped" and len(calls) == 4
     with pytest.raises(UncertifiedTopology, match="could not certify"):
         make_topology_sketch(TINY_OVAL, box=(0, 1, 0, 1), doc=doc)

@@ -18,10 +18,9 @@ then for every plane ``n.x = d``:
 
 Progress: ``progress(done, total)`` is called per face prepared and per plane
 (``total`` = faces + planes); returning ``False``
-cancels (``SectionCancelled``). Without it, ``PROGRESS_FACTORY(title, total) ->
-(step, stop)`` is used when the GUI has installed one (a Qt dialog with Cancel),
-else FreeCAD's ``Base.ProgressIndicator`` when present (its cancel raises and
-also cancels).
+cancels (``SectionCancelled``). Without it, ``app.progress.progress_driver``
+shows the GUI's Qt dialog with Cancel (``progress.PROGRESS_FACTORY``) or FreeCAD's
+``Base.ProgressIndicator`` (its cancel also raises ``SectionCancelled``).
 """
 import math
 import time
@@ -38,9 +37,9 @@ from freecad_cagd.core.patch_section import (PatchGeometry, densify, exact_secti
 from freecad_cagd.core.section_join import clip_to_region, join_pieces
 
 from .convert import face_data
+from .progress import progress_driver
 
 
-PROGRESS_FACTORY = None  # set by the GUI: (title, total) -> (step(done, total) -> bool, stop())
 
 
 class SectionCancelled(Exception):
@@ -155,34 +154,6 @@ class _Face:
         self.edges = list(self.data.nurbs_face.Edges)
 
 
-def _progress_driver(progress, total):
-    """A ``step(done)`` function that reports progress and raises SectionCancelled on cancel."""
-    if progress is not None:
-        def step(done):
-            if progress(done, total) is False:
-                raise SectionCancelled("section computation cancelled")
-        return step, lambda: None
-    if PROGRESS_FACTORY is not None and total >= 2:
-        qt_step, qt_stop = PROGRESS_FACTORY("CAGD sections", total)
-
-        def step(done):
-            if qt_step(done, total) is False:
-                raise SectionCancelled("section computation cancelled")
-        return step, qt_stop
-    base = getattr(FreeCAD, "Base", None)
-    if base is None or not hasattr(base, "ProgressIndicator") or total < 2:
-        return (lambda done: None), (lambda: None)
-    bar = base.ProgressIndicator()
-    bar.start("CAGD sections", int(total))
-
-    def step(done):
-        try:
-            bar.next(True)
-        except RuntimeError:
-            raise SectionCancelled("section computation cancelled")
-    return step, bar.stop
-
-
 # ----------------------------------------------------------------- per-plane work
 def _exact_pieces(patch, d, method):
     if method == "implicit":
@@ -276,7 +247,8 @@ def compute_sections(shape, normal, offsets, tol=None, progress=None, method="pa
         if not math.isfinite(tol) or tol <= 0.0:
             raise InputError("the tolerance must be > 0, got %r" % (tol,))
     started = time.perf_counter()
-    step, stop = _progress_driver(progress, len(faces) + len(ds))
+    step, stop = progress_driver("CAGD sections", len(faces) + len(ds), SectionCancelled, progress,
+                                 "section computation cancelled")
     try:
         prepared = []
         for i, f in enumerate(faces):

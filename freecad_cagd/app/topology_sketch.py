@@ -23,16 +23,12 @@ is Block-constrained. Bad input (or a curve whose topology cannot be certified)
 raises in ``execute``: FreeCAD marks the feature with the message, and the sketch
 keeps its previous geometry.
 
-Progress and cancel: the analysis reports to 0-50 %, the tracing to 50-100 %.
-``PROGRESS_FACTORY(title, total) -> (step(done, total) -> bool, stop())`` is used
-when the GUI has installed one (a Qt dialog with Cancel: ``step`` returns False);
-otherwise, in the GUI, FreeCAD's ``Base.ProgressIndicator``. Measured on FreeCAD
-0.20.2: after Esc (and "Yes" in FreeCAD's "abort?" question) ``next(True)`` raises
-``RuntimeError("abort progress indicator")`` (FreeCAD 1.x may raise
-``Base.FreeCADAbort``, a ``BaseException``: both are caught), but only for the
-outermost indicator: inside ``doc.recompute()`` (which runs its own) ours is
-ignored. So ``make_topology_sketch`` computes *before* creating anything (where
-Esc works) and hands the result to the first ``execute``. Either way
+Progress and cancel: the analysis reports to 0-50 %, the tracing to 50-100 %,
+through ``app.progress.progress_driver`` (the GUI's Qt dialog with Cancel, else
+FreeCAD's ``Base.ProgressIndicator``, whose Esc cancel works only for the outermost
+indicator: inside ``doc.recompute()``, which runs its own, ours is ignored). So
+``make_topology_sketch`` computes *before* creating anything (where Esc works) and
+hands the result to the first ``execute``. Either way
 ``TopologyCancelled`` is raised and nothing is left in the document.
 """
 import json
@@ -48,10 +44,10 @@ from freecad_cagd.core.topology.analysis import normalize_box
 from freecad_cagd.core.topology.polynomial import as_coefficients
 
 from .feature_proxy import FeatureProxy, add_property, remove_feature
+from .progress import progress_driver
 from .sketch_writer import fill_sketch
 from .view_hooks import attach_view
 
-PROGRESS_FACTORY = None  # set by the GUI: (title, total) -> (step(done, total) -> bool, stop())
 STEPS = 100
 
 
@@ -60,43 +56,23 @@ class TopologyCancelled(Exception):
 
 
 class _Progress:
-    """Maps the analysis to steps 0-50 and the tracing to 50-100 of one progress display;
-    raises ``TopologyCancelled`` when the user cancels."""
+    """Maps the analysis to steps 0-50 and the tracing to 50-100 of one progress display
+    (``app.progress.progress_driver``); raises ``TopologyCancelled`` when the user cancels."""
 
     def __init__(self, title):
         self.done = 0
-        self.step = self.bar = None
-        if PROGRESS_FACTORY is not None:
-            self.step, self.stop_display = PROGRESS_FACTORY(title, STEPS)
-        elif FreeCAD.GuiUp and hasattr(FreeCAD.Base, "ProgressIndicator"):
-            self.bar = FreeCAD.Base.ProgressIndicator()
-            self.bar.start(title, STEPS)
+        self.step, self.stop = progress_driver(
+            title, STEPS, TopologyCancelled, message="curve topology cancelled by the user: nothing was changed")
 
     def _advance(self, target):
-        target = min(STEPS, max(self.done, int(target)))
-        if self.step is not None:
-            self.done = target
-            if self.step(target, STEPS) is False:
-                raise TopologyCancelled("curve topology cancelled by the user: nothing was changed")
-        elif self.bar is not None:
-            try:
-                while self.done < target:
-                    self.bar.next(True)
-                    self.done += 1
-            except (RuntimeError, getattr(FreeCAD.Base, "FreeCADAbort", RuntimeError)):
-                raise TopologyCancelled("curve topology cancelled by the user: nothing was changed")
+        self.done = min(STEPS, max(self.done, int(target)))
+        self.step(self.done)
 
     def analysis(self, done, total):
         self._advance(50 * done / max(total, 1))
 
     def tracing(self, done, total):
         self._advance(50 + 50 * done / max(total, 1))
-
-    def stop(self):
-        if self.step is not None:
-            self.stop_display()
-        elif self.bar is not None:
-            self.bar.stop()
 
 
 def topology_report(topo, seconds):

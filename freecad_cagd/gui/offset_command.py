@@ -15,8 +15,8 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtGui
 
-from .implicitize_command import selection_links
 from .resources import icon
+from .selection import selection_links
 from .transaction import run_commands, show_error
 
 ACTIVE = []  # the open panel (tests and macros reach it here)

@@ -4,14 +4,15 @@ The command opens :class:`freecad_cagd.gui.section_panel.SectionPanel` for the
 selected faces (or whole objects); a selected datum plane or planar face of
 another object becomes the panel's plane. OK records one ``make_section`` call.
 While the feature computes (on OK and on every recompute) a Qt progress dialog
-with Cancel is shown: it is installed as ``section_compute.PROGRESS_FACTORY``.
+with Cancel is shown (``gui.progress``, installed into ``app.progress``).
 """
 import FreeCAD
 import FreeCADGui
 
-from .implicitize_command import qt_progress, selection_links
+from . import progress  # noqa: F401  (installs the Qt progress dialog, as InitGui does)
 from .resources import icon
 from .section_panel import SectionPanel
+from .selection import selection_links
 from .transaction import show_error
 
 ACTIVE = []  # the open panel (tests and macros reach it here)
@@ -58,10 +59,4 @@ class SectionCommand:
         open_panel()
 
 
-def _install_progress():
-    from freecad_cagd.app import section_compute
-    section_compute.PROGRESS_FACTORY = qt_progress
-
-
-_install_progress()
 FreeCADGui.addCommand("CAGD_Section", SectionCommand())

@@ -138,7 +138,7 @@ class SectionPanel:
         from freecad_cagd.app.section_feature import (plane_of, range_offsets, report_line,
                                                       resolve_source, source_faces)
         from freecad_cagd.core.errors import InputError
-        from .implicitize_command import qt_progress
+        from .progress import qt_progress
         try:
             mode, normal, offsets, start, step, count, plane, tol = self.values()
             doc = FreeCAD.ActiveDocument

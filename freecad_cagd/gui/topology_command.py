@@ -4,7 +4,7 @@ box and a tolerance); OK records and runs ``freecad_cagd.app.make_topology_sketc
 feature and its sketch) and shows the report in the panel and the report view.
 
 While it computes (on OK and on every later recompute of the feature) a Qt progress
-dialog with Cancel is shown (installed as ``topology_sketch.PROGRESS_FACTORY``);
+dialog with Cancel is shown (``gui.progress``, installed into ``app.progress``);
 Cancel aborts the transaction: nothing is created, the report view and the panel
 say so. Bad input or an uncertifiable curve: a dialog, nothing created, the panel
 stays open."""
@@ -14,7 +14,7 @@ import math
 import FreeCAD
 import FreeCADGui
 
-from .implicitize_command import qt_progress
+from . import progress
 from .resources import icon
 from .transaction import run_commands, show_error
 
@@ -81,9 +81,9 @@ class TopologyTaskPanel:
             return False
         doc = FreeCAD.ActiveDocument
         before = set(o.Name for o in doc.Objects) if doc else set()
-        _CANCELLED.clear()
+        progress.CANCELLED.clear()
         if not run_commands(TITLE, lines):
-            if _CANCELLED:
+            if progress.CANCELLED:
                 self.report.setText("cancelled: nothing was created")
                 FreeCAD.Console.PrintMessage("%s: cancelled, nothing was created\n" % TITLE)
             return False
@@ -122,26 +122,4 @@ class CurveTopologyCommand:
         FreeCADGui.Control.showDialog(TopologyTaskPanel())
 
 
-_CANCELLED = []  # non-empty after the user pressed Cancel in the progress dialog
-
-
-def _cancellable_progress(title, total):
-    """``qt_progress`` that also records a Cancel (so the panel can say why OK failed)."""
-    step, stop = qt_progress(title, total)
-
-    def recording_step(done, total):
-        going_on = step(done, total)
-        if not going_on:
-            _CANCELLED.append(True)
-        return going_on
-
-    return recording_step, stop
-
-
-def _install_progress():
-    from freecad_cagd.app import topology_sketch
-    topology_sketch.PROGRESS_FACTORY = _cancellable_progress
-
-
-_install_progress()
 FreeCADGui.addCommand("CAGD_CurveTopology", CurveTopologyCommand())
