@@ -145,3 +145,48 @@ def test_bad_input_leaves_the_document_unchanged(doc):
     with pytest.raises(InputError):
         make_offset(src, 1.0, side="up")
     assert [o.Name for o in doc.Objects] == before
+
+
+def test_cancel_through_the_progress_hook_leaves_nothing(doc):
+    """The GUI's progress hook (here a factory whose step answers Cancel at the second report)
+    cancels the offset of two chains and the offset-surface section of two faces: the
+    ``make_*`` call raises ``OffsetCancelled`` and the document is as before."""
+    from freecad_cagd.app import progress
+    from freecad_cagd.app.offset_feature import OffsetCancelled, make_offset_surface_section, offset_pieces, \
+        object_source
+    torus = Part.makeTorus(10.0, 2.0)
+    src = _feature(doc, Part.Compound(torus.slice(FreeCAD.Vector(0, 1, 0), 0.0)))
+    faces = doc.addObject("Part::Feature", "Box")
+    faces.Shape = Part.makeBox(10, 10, 10)
+    doc.recompute()
+    before = [o.Name for o in doc.Objects]
+    calls = []
+
+    def factory(title, total):
+        def step(done, _total):
+            calls.append((title, done, total))
+            return len(calls) < 2
+        return step, lambda: calls.append("stopped")
+
+    progress.PROGRESS_FACTORY = factory
+    try:
+        with pytest.raises(OffsetCancelled):
+            make_offset(src, 1.0, side="right", join="round", tol=1e-6)
+        assert calls == [("CAGD offset", 1, 4), ("CAGD offset", 2, 4), "stopped"]
+        assert [o.Name for o in doc.Objects] == before
+        del calls[:]
+        with pytest.raises(OffsetCancelled):
+            make_offset_surface_section([(faces, "Face1"), (faces, "Face2")], (1, 0, 0), 5.0, 1.0)
+        assert calls == [("CAGD offset-surface section", 1, 2), ("CAGD offset-surface section", 2, 2),
+                         "stopped"]
+        assert [o.Name for o in doc.Objects] == before
+    finally:
+        progress.PROGRESS_FACTORY = None
+    # a caller's own callback takes precedence and cancels the same way
+    placement, pieces, tol = object_source(src, 1e-6)
+    seen = []
+    with pytest.raises(OffsetCancelled):
+        offset_pieces(pieces, 1.0, "right", "round", tol, progress=lambda done, total: seen.append(done) or False)
+    assert seen == [1]
+    result, critical = offset_pieces(pieces, 1.0, "right", "round", tol, progress=lambda done, total: seen.append(done))
+    assert seen == [1, 1, 2, 3, 4] and len(result.chains) == 2

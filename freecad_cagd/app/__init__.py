@@ -32,6 +32,7 @@ _EXPORTS = {
     "compute_sections": "freecad_cagd.app.section_compute",
     "make_offset": "freecad_cagd.app.offset_feature",
     "make_offset_surface_section": "freecad_cagd.app.offset_feature",
+    "OffsetCancelled": "freecad_cagd.app.offset_feature",
     "make_implicit_database": "freecad_cagd.app.implicit_database",
 }
 

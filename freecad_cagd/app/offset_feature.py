@@ -23,6 +23,12 @@ offsets a sketch (e.g. a "CAGD Section" sketch) or any object with planar curves
 ``make_offset_surface_section(source, normal, offset, distance, tol=None, doc=None)``
 does the same for ``core.offset_surface``: the section by the plane ``n.x = D`` of
 the offset of the source's faces at distance ``d`` (the path of a ball tool's centre).
+
+Progress and cancel (``app.progress``): one unit per chain offset (plus trimming and
+critical distances), one per face traced for the offset surface; in the GUI the Qt
+dialog with Cancel shows it. Cancel raises ``OffsetCancelled`` in ``execute``;
+``make_*`` then removes the feature and its sketch and re-raises it (in the GUI the
+recorded transaction aborts), so nothing is left half-made.
 """
 import math
 
@@ -40,6 +46,7 @@ from freecad_cagd.core.offset_trim import JOINS, SIDES, check_distance, offset_c
 from . import sketch_writer
 from .convert import curve_from_part
 from .feature_proxy import FeatureProxy, add_property as _add, remove_feature
+from .progress import progress_driver
 from .view_hooks import attach_view
 
 
@@ -139,11 +146,27 @@ def section_pieces(section, tol):
 
 # ---------------------------------------------------------------- the offset computation
 
-def offset_pieces(pieces, distance, side, join, tol):
-    """(OffsetResult, critical distances) of planar pieces."""
+class OffsetCancelled(Exception):
+    """The user cancelled an offset computation (nothing is left in the document)."""
+
+
+def offset_pieces(pieces, distance, side, join, tol, progress=None):
+    """(OffsetResult, critical distances) of planar pieces.
+
+    Progress (``app.progress.progress_driver``: ``progress(done, total)`` returning
+    False, the GUI's Qt dialog or ``Base.ProgressIndicator``): one unit per chain
+    offset, one for the trimming, one for the critical distances; cancel raises
+    ``OffsetCancelled``."""
     chains = chains_of(pieces, tol)
-    result = offset_chains(chains, distance, side, join, tol)
-    return result, critical_distances(chains, side, tol)
+    step, stop = progress_driver("CAGD offset", len(chains) + 2, OffsetCancelled, progress,
+                                 "offset cancelled by the user: nothing was changed")
+    try:
+        result = offset_chains(chains, distance, side, join, tol, progress=lambda done, _total: step(done))
+        critical = critical_distances(chains, side, tol)
+        step(len(chains) + 2)
+    finally:
+        stop()
+    return result, critical
 
 
 def critical_lines(critical):
@@ -202,6 +225,16 @@ def _shape_of(sketch, indices, placement):
 class _OwnsSketch(FeatureProxy):
     """Shared by both proxies: the owned sketch (created on demand, linked back)."""
 
+    def computing(self, compute, *args):
+        """``compute(*args)``, remembering a cancel (``make_*`` re-raises it after removing
+        the feature; a recompute marks the feature with it)."""
+        self.cancelled = None
+        try:
+            return compute(*args)
+        except OffsetCancelled as exc:
+            self.cancelled = exc
+            raise
+
     @staticmethod
     def sketch(obj):
         doc = obj.Document
@@ -247,7 +280,7 @@ class OffsetFeature(_OwnsSketch):
     def execute(self, obj):
         d, tol = _check_options(obj.Distance, obj.Side, obj.Join, obj.Tolerance or None)
         placement, pieces, tol = object_source(obj.Source, tol)
-        result, critical = offset_pieces(pieces, d, obj.Side, obj.Join, tol)
+        result, critical = self.computing(offset_pieces, pieces, d, obj.Side, obj.Join, tol)
         obj.CriticalDistances = critical_lines(critical)
         obj.FirstCritical = [c["first"] if c["first"] is not None else -1.0 for c in critical]
         report = ["d = %.9g, side %s, join %s: %d curves (%d closed), %d corners"
@@ -259,9 +292,13 @@ class OffsetFeature(_OwnsSketch):
 
 
 def _finish(doc, obj, what):
-    """Recompute; on any failure remove what was made and raise ``InputError``."""
+    """Recompute; on any failure remove what was made and raise ``InputError`` (or
+    ``OffsetCancelled`` when the user cancelled)."""
     try:
         doc.recompute()
+        cancelled = getattr(obj.Proxy, "cancelled", None)
+        if cancelled is not None:
+            raise cancelled
         if not obj.isValid():
             raise InputError("%s failed: %s" % (what, " ".join(obj.getStatusString().split())))
     except Exception:
@@ -332,8 +369,11 @@ def _unit(normal):
     return n / np.linalg.norm(n)
 
 
-def offset_surface_section(faces, normal, offset, distance, tol=None, side="front"):
-    """``SurfaceSection`` of the offset of Part ``faces`` (the ball-centre path), see core.offset_surface."""
+def offset_surface_section(faces, normal, offset, distance, tol=None, side="front", progress=None):
+    """``SurfaceSection`` of the offset of Part ``faces`` (the ball-centre path), see core.offset_surface.
+
+    Progress: one unit per face traced (``app.progress.progress_driver``); cancel raises
+    ``OffsetCancelled``."""
     from freecad_cagd.core.offset_surface import (focal_distance, offset_sheets, trace_sheets,
                                                   trimmed_section_of_offset)
     from .convert import face_data
@@ -353,23 +393,19 @@ def offset_surface_section(faces, normal, offset, distance, tol=None, side="fron
     shell = Part.makeCompound(faces)
     tol = tol or default_tolerance(shell)
     lines, focal = [], []
-    bar = None
-    if len(faces) > 1 and hasattr(FreeCAD.Base, "ProgressIndicator"):
-        bar = FreeCAD.Base.ProgressIndicator()  # its Cancel raises out of next(True)
-        bar.start("CAGD offset-surface section", len(faces))
+    step, stop = progress_driver("CAGD offset-surface section", len(faces), OffsetCancelled, progress,
+                                 "offset-surface section cancelled by the user: nothing was changed")
     try:
-        for face in faces:
+        for k, face in enumerate(faces):
             s = 1 if side == "front" else -1
             if face.Orientation == "Reversed":
                 s = -s
             surf = face_data(face).surface
             lines.extend(trace_sheets(offset_sheets(surf, d, s), n, offset, tol))
             focal.append(focal_distance(surf, s))
-            if bar is not None:
-                bar.next(True)
+            step(k + 1)
     finally:
-        if bar is not None:
-            bar.stop()
+        stop()
     placement = sketch_writer.plane_placement(n, offset)
     origin = np.array(placement.Base)
     e1 = np.array(placement.Rotation.multVec(FreeCAD.Vector(1, 0, 0)))
@@ -422,8 +458,8 @@ class OffsetSurfaceSectionFeature(_OwnsSketch):
         from .section_feature import source_faces
         faces = source_faces([(o, [s for s in subs if s]) for o, subs in obj.Source])
         n = obj.Normal
-        sec = offset_surface_section(faces, (n.x, n.y, n.z), obj.Offset, obj.Distance,
-                                     obj.Tolerance or None, obj.Side)
+        sec = self.computing(offset_surface_section, faces, (n.x, n.y, n.z), obj.Offset, obj.Distance,
+                             obj.Tolerance or None, obj.Side)
         tol = obj.Tolerance or default_tolerance(Part.makeCompound(faces))
         placement = sketch_writer.plane_placement(sec.normal, sec.offset)
         polylines = []

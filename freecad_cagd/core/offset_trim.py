@@ -552,8 +552,11 @@ def check_distance(distance):
     return d
 
 
-def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7):
-    """The trimmed d-offset of the source chains on ``side`` ("left", "right", "both")."""
+def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progress=None):
+    """The trimmed d-offset of the source chains on ``side`` ("left", "right", "both").
+
+    ``progress(done, total)``, if given, is called after each chain's raw offset and
+    after the trimming (``total`` = chains + 1); it may raise to cancel."""
     d = check_distance(distance)
     if side not in SIDES:
         raise InputError("side must be one of %s, got %r" % (", ".join(SIDES), side))
@@ -564,12 +567,15 @@ def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7):
     if not chains:
         raise InputError("nothing to offset: the source has no curves")
     paths, owner = [], []
+    report = progress or (lambda done, total: None)
     for c, chain in enumerate(chains):
         for p in raw_offset_paths(chain, SIDES[side], d, join, tol):
             paths.append(p)
             owner.append(c)
+        report(c + 1, len(chains) + 1)
     dist = SourceDistance(chains, tol)
     result = trim(paths, dist, d, tol)
+    report(len(chains) + 1, len(chains) + 1)
     messages = _vanished_messages(chains, paths, owner, result, d)
     return OffsetResult(result, messages, d, side, join)
 
