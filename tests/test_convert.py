@@ -65,9 +65,10 @@ def test_periodic_curve_and_other_curves():
     circle = Part.Circle(V(1, 2, 3), V(0, 0, 1), 2.0)
     edge = Part.makeCircle(1.5, V(), V(1, 1, 0), 30, 200)
     # OCC's NURBS of a circle or arc is the exact rational conic, parametrised differently
-    # from the angle: compare with OCC's own conversion, and check the points lie on the circle
-    for part, ref in [(periodic, periodic), (circle, circle.toNurbs()),
-                      (edge, edge.Curve.toNurbs(edge.FirstParameter, edge.LastParameter))]:
+    # from the angle: compare with OCC's own (shape-level) conversion, and check the points lie
+    # on the circle
+    for part, ref in [(periodic, periodic), (circle, Part.Edge(circle).toNurbs().Edges[0].Curve),
+                      (edge, edge.toNurbs().Edges[0].Curve)]:
         curve = curve_from_part(part)
         a, b = ref.FirstParameter, ref.LastParameter
         assert curve.domain == pytest.approx((a, b), abs=1e-12)
@@ -79,6 +80,40 @@ def test_periodic_curve_and_other_curves():
     assert curve_from_part(circle).is_rational
     with pytest.raises(InputError):
         curve_from_part(Part.Line(V(), V(1, 0, 0)))   # unbounded
+
+
+def test_conics_in_tilted_planes_stay_in_their_plane():
+    """FreeCAD 0.20.2's ``Part.Circle.toNurbs()`` puts every circle in the XY plane; ours
+    keeps circles and ellipses in their own (tilted) plane: checked against OCC's values
+    (the conic itself: the points lie on it; its end points) and the closed forms."""
+    rng = np.random.default_rng(5)
+    rot = FreeCAD.Rotation(V(1, 2, 0.5), 37)
+    circle = Part.Circle(V(1, -2, 3), rot.multVec(V(0, 0, 1)), 2.5)
+    ellipse = Part.Ellipse(V(0, 0, 0), 4.0, 1.5)
+    ellipse.rotate(FreeCAD.Placement(V(), rot))
+    ellipse.translate(V(-1, 0.5, 2))
+    for conic, (a, b) in [(circle, (0.3, 4.0)), (ellipse, (-1.0, 2.2)), (circle, (0.0, 2 * np.pi))]:
+        edge = Part.Edge(conic, a, b)
+        curve = curve_from_part(edge)
+        whole = curve_from_part(conic) if (a, b) == (0.0, 2 * np.pi) else curve
+        ts = np.sort(rng.uniform(*curve.domain, 25))
+        pts = curve.evaluate(ts)
+        for p in pts:
+            assert edge.distToShape(Part.Vertex(V(*p)))[0] < 1e-12
+        axis = np.array(conic.Axis)
+        centre = np.array(conic.Center)
+        np.testing.assert_allclose((pts - centre) @ axis, 0.0, atol=1e-12)     # in the conic's plane
+        if conic is circle:
+            np.testing.assert_allclose(np.linalg.norm(pts - centre, axis=1), 2.5, rtol=1e-13)
+        else:  # |P - F1| + |P - F2| = 2 a
+            f1, f2 = np.array(conic.Focus1), np.array(conic.Focus2)
+            np.testing.assert_allclose(np.linalg.norm(pts - f1, axis=1) + np.linalg.norm(pts - f2, axis=1),
+                                       8.0, rtol=1e-13)
+        ends = curve.evaluate(np.array(curve.domain))
+        np.testing.assert_allclose(ends[0], tuple(conic.value(a)), atol=1e-12)
+        np.testing.assert_allclose(ends[1], tuple(conic.value(b)), atol=1e-12)
+        np.testing.assert_allclose(whole.evaluate(np.array(whole.domain)), ends, atol=1e-12)
+    assert abs(circle.toNurbs().value(1.0).z - 3.0) < 1e-12   # the FreeCAD behaviour worked around
 
 
 def test_periodic_and_multiple_knot_surfaces():

@@ -4,7 +4,7 @@
   ``Part.BSplineCurve`` (rational or not, any knots, periodic ones through a
   non-periodic copy: ``setNotPeriodic`` keeps the parametrisation, the kernel
   clamps the resulting knot vector), Bezier ones, and any other bounded
-  geometry exactly through ``toNurbs()`` (curves; conics then carry OCC's rational
+  geometry exactly through ``Edge.toNurbs()`` (curves; conics then carry OCC's rational
   parametrisation, not the angle) or ``Part.Face(surface).toNurbs()``; 2D
   (``Geom2d``) conics only have ``toBSpline()``, an approximation (~1e-8).
 * ``surface_to_part`` / ``curve_to_part``: back with ``buildFromPolesMultsKnots``.
@@ -83,8 +83,11 @@ def surface_to_part(surface):
 def _as_part_bspline_curve(curve):
     """A non-periodic B-spline copy (``Part.BSplineCurve`` or ``Geom2d``) of ``curve`` or an edge.
 
-    Other curves go through ``toNurbs()`` (exact rational conics; ``toBSpline()`` would
-    approximate them) or, lacking it, ``toBSpline()``.
+    Other 3D curves go through the edge's ``toNurbs()`` (exact rational conics;
+    ``toBSpline()`` would approximate them): the curve's own ``Part.Circle.toNurbs()``
+    of FreeCAD 0.20.2 puts every circle in the XY plane, the shape-level conversion
+    ``Part.Edge(curve, first, last).toNurbs()`` keeps it where it is. 2D (``Geom2d``)
+    curves only have ``toBSpline()``.
     """
     first = last = None
     if isinstance(curve, Part.Edge):
@@ -96,9 +99,13 @@ def _as_part_bspline_curve(curve):
     elif hasattr(curve, "toNurbs") or hasattr(curve, "toBSpline"):
         if first is None and max(abs(curve.FirstParameter), abs(curve.LastParameter)) >= 1e99:
             raise InputError("cannot convert the unbounded curve %s to a B-spline curve" % curve.TypeId)
-        convert = curve.toNurbs if hasattr(curve, "toNurbs") else curve.toBSpline
+        if first is None:
+            first, last = curve.FirstParameter, curve.LastParameter
         try:
-            bsp = convert() if first is None else convert(first, last)
+            if hasattr(curve, "toNurbs"):
+                bsp = Part.Edge(curve, first, last).toNurbs().Edges[0].Curve
+            else:
+                bsp = curve.toBSpline(first, last)
         except Exception as exc:  # unbounded lines etc.
             raise InputError("cannot convert %s to a B-spline curve: %s"
                              % (getattr(curve, "TypeId", curve), exc))

@@ -7,7 +7,7 @@ offsets a sketch (e.g. a "CAGD Section" sketch) or any object with planar curves
   sketch's own, or ``sketch_writer.plane_placement`` of the wire's plane found by
   ``Shape.findPlane``) and the smooth pieces of ``core.offset_curve`` in that
   plane's 2D coordinates. Each edge is converted exactly to a core B-spline
-  (``convert.curve_from_part``; lines, arcs and conics through ``toBSpline``), its
+  (``convert.curve_from_part``; lines, arcs and conics through ``Edge.toNurbs``), its
   poles moved into plane coordinates (a rigid motion of the poles moves a rational
   curve exactly) and cut at its C0 knots (``split_at_corners``), so corners of the
   input are corners of the pieces;
@@ -74,10 +74,7 @@ def pieces_of_edges(edges, placement, tol):
     for k, edge in enumerate(edges):
         if edge.Length <= 0:
             continue
-        # the shape-level NURBS conversion: Part.Circle.toNurbs() of FreeCAD 0.20.2
-        # puts every circle in the XY plane, edge.toNurbs() keeps it where it is
-        nurbs = edge.toNurbs().Edges[0]
-        pieces.extend(_pieces_of_curve(curve_from_part(nurbs), placement, tol, k))
+        pieces.extend(_pieces_of_curve(curve_from_part(edge), placement, tol, k))
     return pieces
 
 
