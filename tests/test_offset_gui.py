@@ -1,5 +1,6 @@
 """The offset commands in the real FreeCAD GUI under Xvfb: task panels with critical distances,
-OK in one undo transaction, undo, and replay of the recorded macro lines."""
+OK in one undo transaction, undo, replay of the recorded macro lines, and Cancel in the
+progress dialog (the transaction aborts)."""
 from gui_runner import run_gui
 
 
@@ -72,6 +73,30 @@ def test_offset_panels_undo_and_macro_replay():
         result["surf_report"] = [o.Report for o in new if o.TypeId == "Part::FeaturePython"][0]
         doc.undo()
         result["surf_undone"] = set(o.Name for o in doc.Objects) == names
+        # Cancel pressed in the offset's progress dialog: the transaction aborts, nothing is made
+        old_dialogs = set(id(w) for w in FreeCADGui.getMainWindow().findChildren(QtGui.QProgressDialog))
+        pressed = []
+
+        def press_cancel():
+            for w in FreeCADGui.getMainWindow().findChildren(QtGui.QProgressDialog):
+                if id(w) not in old_dialogs and not w.wasCanceled():
+                    w.findChildren(QtGui.QPushButton)[0].click()
+                    pressed.append(w.labelText())
+
+        canceller = QtCore.QTimer()
+        canceller.timeout.connect(press_cancel)
+        canceller.start(0)
+        seen = []  # close_dialog now collects the cancel message here
+        QtCore.QTimer.singleShot(200, close_dialog)
+        names = set(o.Name for o in doc.Objects)
+        cancel = offset_command.open_offset_panel(sketch.Name)
+        cancel.distance.setText("5")
+        result["cancel_accepted"] = cancel.accept()
+        canceller.stop()
+        FreeCADGui.Control.closeDialog()
+        result["cancel_pressed"] = pressed
+        result["cancel_message"] = seen
+        result["cancel_nothing_made"] = set(o.Name for o in doc.Objects) == names
     ''')
     assert "error" not in result, result.get("error")
     assert result["registered"] == ["CAGD_Offset", "CAGD_OffsetSurfaceSection"]
@@ -90,3 +115,6 @@ def test_offset_panels_undo_and_macro_replay():
     assert result["surf_made"] == ["Part::FeaturePython", "Sketcher::SketchObject"]
     assert "1 curves" in result["surf_report"][0]
     assert result["surf_undone"]
+    assert result["cancel_pressed"] == ["CAGD offset"]
+    assert result["cancel_accepted"] is False and result["cancel_nothing_made"]
+    assert any("offset cancelled by the user" in m for m in result["cancel_message"]), result["cancel_message"]
