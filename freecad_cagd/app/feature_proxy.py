@@ -5,7 +5,8 @@
   is None FAILS to restore, so :class:`FeatureProxy` returns a small non-None dict
   ``{"type": KIND, "version": 1}``. The proxies keep their own class names and
   module paths (documents store ``module.Class``).
-* ``add_property`` adds a property only if missing (so restoring or re-running the
+* ``FeatureProxy(obj)`` adds the subclass's ``PROPERTIES`` (via ``add_property``);
+  ``add_property`` adds a property only if missing (so restoring or re-running the
   set-up is harmless).
 * ``remove_feature`` removes a feature together with the sketches it owns
   (``SketchNames``/``SketchName``, see ``view_hooks.owned_objects``) and any extra
@@ -15,9 +16,22 @@ from .view_hooks import owned_objects
 
 
 class FeatureProxy:
-    """Base of the feature proxies: a non-None saved state for FreeCAD 0.20 and 1.x."""
+    """Base of the feature proxies: a non-None saved state for FreeCAD 0.20 and 1.x, and
+    the properties declared by the subclass, added when the proxy is made."""
 
     KIND = "CAGD"
+    PROPERTIES = ()  # (type, name, group, tooltip)
+    READ_ONLY = ()   # names shown read-only in the property editor
+    HIDDEN = ()      # names hidden from the property editor
+
+    def __init__(self, obj):
+        obj.Proxy = self
+        for spec in self.PROPERTIES:
+            add_property(obj, *spec)
+        for name in self.READ_ONLY:
+            obj.setEditorMode(name, 1)
+        for name in self.HIDDEN:
+            obj.setEditorMode(name, 2)
 
     def __getstate__(self):
         return {"type": self.KIND, "version": 1}

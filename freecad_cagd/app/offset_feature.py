@@ -45,7 +45,7 @@ from freecad_cagd.core.offset_trim import JOINS, SIDES, check_distance, offset_c
 
 from . import sketch_writer
 from .convert import curve_from_part
-from .feature_proxy import FeatureProxy, add_property as _add, remove_feature
+from .feature_proxy import FeatureProxy, remove_feature
 from .progress import progress_driver
 from .view_hooks import attach_view
 
@@ -256,23 +256,24 @@ class OffsetFeature(_OwnsSketch):
     """Proxy of the "CAGD Offset" ``Part::FeaturePython`` (see the module docstring)."""
 
     KIND = "CAGDOffset"
+    PROPERTIES = (
+        ("App::PropertyLink", "Source", "Offset", "Sketch or planar wire to offset"),
+        ("App::PropertyFloat", "Distance", "Offset", "Offset distance d > 0"),
+        ("App::PropertyEnumeration", "Side", "Offset", "left, right or both (closed curves: left = inside)"),
+        ("App::PropertyEnumeration", "Join", "Offset", "Joins at corners of the input: sharp or round"),
+        ("App::PropertyFloat", "Tolerance", "Offset", "Tolerance (0: 1e-7 of the source size)"),
+        ("App::PropertyString", "SketchName", "Output", "The sketch owned by this offset"),
+        ("App::PropertyStringList", "CriticalDistances", "Output", "Per side: where cusps and collisions begin"),
+        ("App::PropertyFloatList", "FirstCritical", "Output",
+         "Per side (as listed): smallest critical distance, -1 = none"),
+        ("App::PropertyStringList", "Report", "Output", "Curves, corners and messages"),
+    )
+    READ_ONLY = ("SketchName", "CriticalDistances", "FirstCritical", "Report")
 
     def __init__(self, obj):
-        obj.Proxy = self
-        _add(obj, "App::PropertyLink", "Source", "Offset", "Sketch or planar wire to offset")
-        _add(obj, "App::PropertyFloat", "Distance", "Offset", "Offset distance d > 0")
-        _add(obj, "App::PropertyEnumeration", "Side", "Offset", "left, right or both (closed curves: left = inside)")
-        _add(obj, "App::PropertyEnumeration", "Join", "Offset", "Joins at corners of the input: sharp or round")
-        _add(obj, "App::PropertyFloat", "Tolerance", "Offset", "Tolerance (0: 1e-7 of the source size)")
-        _add(obj, "App::PropertyString", "SketchName", "Output", "The sketch owned by this offset")
-        _add(obj, "App::PropertyStringList", "CriticalDistances", "Output", "Per side: where cusps and collisions begin")
-        _add(obj, "App::PropertyFloatList", "FirstCritical", "Output",
-             "Per side (as listed): smallest critical distance, -1 = none")
-        _add(obj, "App::PropertyStringList", "Report", "Output", "Curves, corners and messages")
+        super().__init__(obj)
         obj.Side = list(SIDES)
         obj.Join = list(JOINS)
-        for name in ("SketchName", "CriticalDistances", "FirstCritical", "Report"):
-            obj.setEditorMode(name, 1)
 
     def execute(self, obj):
         d, tol = _check_options(obj.Distance, obj.Side, obj.Join, obj.Tolerance or None)
@@ -434,22 +435,23 @@ class OffsetSurfaceSectionFeature(_OwnsSketch):
     """Proxy of the "CAGD Offset-surface section" ``Part::FeaturePython``."""
 
     KIND = "CAGDOffsetSurfaceSection"
+    PROPERTIES = (
+        ("App::PropertyLinkSubList", "Source", "Offset", "Faces (or whole shapes) of the surface"),
+        ("App::PropertyVector", "Normal", "Offset", "Plane normal n (plane n.x = Offset)"),
+        ("App::PropertyFloat", "Offset", "Offset", "Plane offset"),
+        ("App::PropertyFloat", "Distance", "Offset", "Ball radius d > 0"),
+        ("App::PropertyEnumeration", "Side", "Offset", "front (along the face normals) or back"),
+        ("App::PropertyFloat", "Tolerance", "Offset", "Tolerance (0: 1e-7 of the source size)"),
+        ("App::PropertyString", "SketchName", "Output", "The sketch owned by this feature"),
+        ("App::PropertyStringList", "CriticalDistances", "Output",
+         "Per face: smallest radius of curvature on that side (the offset surface gets cusps)"),
+        ("App::PropertyStringList", "Report", "Output", "Curves and messages"),
+    )
+    READ_ONLY = ("SketchName", "CriticalDistances", "Report")
 
     def __init__(self, obj):
-        obj.Proxy = self
-        _add(obj, "App::PropertyLinkSubList", "Source", "Offset", "Faces (or whole shapes) of the surface")
-        _add(obj, "App::PropertyVector", "Normal", "Offset", "Plane normal n (plane n.x = Offset)")
-        _add(obj, "App::PropertyFloat", "Offset", "Offset", "Plane offset")
-        _add(obj, "App::PropertyFloat", "Distance", "Offset", "Ball radius d > 0")
-        _add(obj, "App::PropertyEnumeration", "Side", "Offset", "front (along the face normals) or back")
-        _add(obj, "App::PropertyFloat", "Tolerance", "Offset", "Tolerance (0: 1e-7 of the source size)")
-        _add(obj, "App::PropertyString", "SketchName", "Output", "The sketch owned by this feature")
-        _add(obj, "App::PropertyStringList", "CriticalDistances", "Output",
-             "Per face: smallest radius of curvature on that side (the offset surface gets cusps)")
-        _add(obj, "App::PropertyStringList", "Report", "Output", "Curves and messages")
+        super().__init__(obj)
         obj.Side = list(SURFACE_SIDES)
-        for name in ("SketchName", "CriticalDistances", "Report"):
-            obj.setEditorMode(name, 1)
 
     def execute(self, obj):
         from .section_feature import source_faces

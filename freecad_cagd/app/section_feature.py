@@ -32,7 +32,7 @@ import Part
 from freecad_cagd.core.errors import InputError
 
 from . import sketch_writer
-from .feature_proxy import FeatureProxy, add_property, remove_feature
+from .feature_proxy import FeatureProxy, remove_feature
 from .section_compute import compute_sections
 from .view_hooks import attach_view
 
@@ -158,32 +158,29 @@ class SectionFeature(FeatureProxy):
 
     KIND = "CAGDSection"
 
-    def __init__(self, obj):
-        obj.Proxy = self
-        self._add_properties(obj)
+    PROPERTIES = (
+        ("App::PropertyLinkSubList", "Source", "Section", "Faces (or whole shapes) to section"),
+        ("App::PropertyVector", "Normal", "Section", "Plane normal n (planes n.x = d)"),
+        ("App::PropertyEnumeration", "OffsetMode", "Section", "List of offsets or Start/Step/Count"),
+        ("App::PropertyFloatList", "Offsets", "Section", "Plane offsets d (List mode)"),
+        ("App::PropertyFloat", "Start", "Section", "First offset (Range mode)"),
+        ("App::PropertyFloat", "Step", "Section", "Offset step (Range mode)"),
+        ("App::PropertyInteger", "Count", "Section", "Number of planes (Range mode)"),
+        ("App::PropertyLinkSub", "PlaneReference", "Section",
+         "Datum plane or planar face: gives the normal; offsets are distances from it"),
+        ("App::PropertyFloat", "Tolerance", "Section", "Tolerance (0: 1e-7 of the model size)"),
+        ("App::PropertyEnumeration", "Method", "Section", "Per-patch section method"),
+        ("App::PropertyStringList", "SketchNames", "Output", "The sketches owned by this section"),
+        ("App::PropertyStringList", "Report", "Output",
+         "Per plane: curves, closed loops, isolated points, singular points"),
+    )
+    READ_ONLY = ("Report",)
+    HIDDEN = ("SketchNames",)
 
-    @staticmethod
-    def _add_properties(obj):
-        def add(kind, name, group, doc):
-            add_property(obj, kind, name, group, doc)
-        add("App::PropertyLinkSubList", "Source", "Section", "Faces (or whole shapes) to section")
-        add("App::PropertyVector", "Normal", "Section", "Plane normal n (planes n.x = d)")
-        add("App::PropertyEnumeration", "OffsetMode", "Section", "List of offsets or Start/Step/Count")
-        add("App::PropertyFloatList", "Offsets", "Section", "Plane offsets d (List mode)")
-        add("App::PropertyFloat", "Start", "Section", "First offset (Range mode)")
-        add("App::PropertyFloat", "Step", "Section", "Offset step (Range mode)")
-        add("App::PropertyInteger", "Count", "Section", "Number of planes (Range mode)")
-        add("App::PropertyLinkSub", "PlaneReference", "Section",
-            "Datum plane or planar face: gives the normal; offsets are distances from it")
-        add("App::PropertyFloat", "Tolerance", "Section", "Tolerance (0: 1e-7 of the model size)")
-        add("App::PropertyEnumeration", "Method", "Section", "Per-patch section method")
-        add("App::PropertyStringList", "SketchNames", "Output", "The sketches owned by this section")
-        add("App::PropertyStringList", "Report", "Output",
-            "Per plane: curves, closed loops, isolated points, singular points")
+    def __init__(self, obj):
+        super().__init__(obj)
         obj.OffsetMode = MODES
         obj.Method = METHODS
-        obj.setEditorMode("SketchNames", 2)
-        obj.setEditorMode("Report", 1)
 
     def planes(self, obj):
         """(normal, offsets) of the feature's current properties."""

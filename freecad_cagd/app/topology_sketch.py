@@ -43,7 +43,7 @@ from freecad_cagd.core.topology import analyze
 from freecad_cagd.core.topology.analysis import normalize_box
 from freecad_cagd.core.topology.polynomial import as_coefficients
 
-from .feature_proxy import FeatureProxy, add_property, remove_feature
+from .feature_proxy import FeatureProxy, remove_feature
 from .progress import progress_driver
 from .sketch_writer import fill_sketch
 from .view_hooks import attach_view
@@ -146,22 +146,15 @@ class CurveTopologyFeature(FeatureProxy):
 
     KIND = "CAGDCurveTopology"
 
-    def __init__(self, obj):
-        obj.Proxy = self
-        self._add_properties(obj)
-
-    @staticmethod
-    def _add_properties(obj):
-        def add(kind, name, group, doc):
-            add_property(obj, kind, name, group, doc)
-        add("App::PropertyString", "Polynomial", "Curve", "f(x, y): the curve is f = 0 (^ or ** for powers)")
-        add("App::PropertyFloatList", "Box", "Curve",
-            "xmin, xmax, ymin, ymax (inf allowed); empty: the whole plane")
-        add("App::PropertyFloat", "Tolerance", "Curve", "max distance of the sketch curves to the curve")
-        add("App::PropertyString", "SketchName", "Output", "The sketch owned by this feature")
-        add("App::PropertyString", "TopologyReport", "Output", "JSON report of the topology")
-        obj.setEditorMode("SketchName", 2)
-        obj.setEditorMode("TopologyReport", 1)
+    PROPERTIES = (
+        ("App::PropertyString", "Polynomial", "Curve", "f(x, y): the curve is f = 0 (^ or ** for powers)"),
+        ("App::PropertyFloatList", "Box", "Curve", "xmin, xmax, ymin, ymax (inf allowed); empty: the whole plane"),
+        ("App::PropertyFloat", "Tolerance", "Curve", "max distance of the sketch curves to the curve"),
+        ("App::PropertyString", "SketchName", "Output", "The sketch owned by this feature"),
+        ("App::PropertyString", "TopologyReport", "Output", "JSON report of the topology"),
+    )
+    READ_ONLY = ("TopologyReport",)
+    HIDDEN = ("SketchName",)
 
     @staticmethod
     def inputs(obj):
