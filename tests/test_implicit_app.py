@@ -145,12 +145,13 @@ def test_gui_command_on_a_die_face_with_undo():
         doc.undo()
         result["after_undo"] = [o.Name for o in doc.Objects]
         # Cancel in the real progress dialog: transaction aborted, nothing added
-        from freecad_cagd.app import implicit_database as adb
+        from freecad_cagd.app import progress as adb
+        from freecad_cagd.gui import progress as gui_progress
         installed = adb.PROGRESS_FACTORY
-        result["factory_installed"] = installed is ic.qt_progress
+        result["factory_installed"] = installed is gui_progress.qt_progress
 
         def cancelling(title, total):
-            step, stop = ic.qt_progress(title, total)
+            step, stop = gui_progress.qt_progress(title, total)
             dialogs = FreeCADGui.getMainWindow().findChildren(QtGui.QProgressDialog)
             dialogs[-1].cancel()
             return step, stop

@@ -18,6 +18,8 @@ import Part
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core import implicit_database as db
 
+from .feature_proxy import FeatureProxy, add_property
+from .progress import progress_driver
 from .view_hooks import attach_view
 
 TYPE_NAME = "CAGD Implicit database"
@@ -46,30 +48,6 @@ def _faces_of_source(obj):
     return faces
 
 
-# The GUI installs a factory ``(title, total) -> (step, stop)`` showing a Qt progress dialog
-# with Cancel (``step(done, total)`` returns False on cancel); headless runs use FreeCAD's
-# ``Base.ProgressIndicator`` when it exists.
-PROGRESS_FACTORY = None
-
-
-def _progress(total):
-    if PROGRESS_FACTORY is not None and total >= 2:
-        return PROGRESS_FACTORY("CAGD implicit database", total)
-    base = getattr(FreeCAD, "Base", None)
-    if base is None or not hasattr(base, "ProgressIndicator") or total < 2:
-        return None, lambda: None
-    bar = base.ProgressIndicator()
-    bar.start("CAGD implicit database", int(total))
-
-    def step(done, _total):
-        try:
-            bar.next(True)
-        except RuntimeError:
-            return False
-        return True
-    return step, bar.stop
-
-
 def report_lines(entries):
     """One line per patch: patch, type, implicit degree, method, path (why), time, error (mean / max)."""
     lines = []
@@ -80,29 +58,20 @@ def report_lines(entries):
     return lines
 
 
-class ImplicitDatabase:
+class ImplicitDatabase(FeatureProxy):
     """Proxy of the "CAGD Implicit database" object."""
 
-    def __init__(self, obj):
-        obj.Proxy = self
-        self._add_properties(obj)
-
-    @staticmethod
-    def _add_properties(obj):
-        props = obj.PropertiesList
-        add = [("App::PropertyLinkSubList", "Source", "Faces implicitized (their patches)"),
-               ("Part::PropertyPartShape", "SourceShape", "Shape used when no Source link is given"),
-               ("App::PropertyString", "Entries", "The database as JSON (per patch: H, inversion, error)"),
-               ("App::PropertyStringList", "Report", "patch | type | degree | method | path | time | error"),
-               ("App::PropertyInteger", "PatchCount", "Number of patches"),
-               ("App::PropertyFloat", "MeanError", "Mean of the per-patch mean normalised |H|"),
-               ("App::PropertyFloat", "MaxError", "Max normalised |H| over all sample points"),
-               ("App::PropertyString", "CacheDir", "Folder of the cached generic equations")]
-        for kind, name, doc in add:
-            if name not in props:
-                obj.addProperty(kind, name, "Implicit database", doc)
-        for name in ("Entries", "Report", "PatchCount", "MeanError", "MaxError"):
-            obj.setEditorMode(name, 1)
+    KIND = "ImplicitDatabase"
+    PROPERTIES = tuple((kind, name, "Implicit database", tip) for kind, name, tip in (
+        ("App::PropertyLinkSubList", "Source", "Faces implicitized (their patches)"),
+        ("Part::PropertyPartShape", "SourceShape", "Shape used when no Source link is given"),
+        ("App::PropertyString", "Entries", "The database as JSON (per patch: H, inversion, error)"),
+        ("App::PropertyStringList", "Report", "patch | type | degree | method | path | time | error"),
+        ("App::PropertyInteger", "PatchCount", "Number of patches"),
+        ("App::PropertyFloat", "MeanError", "Mean of the per-patch mean normalised |H|"),
+        ("App::PropertyFloat", "MaxError", "Max normalised |H| over all sample points"),
+        ("App::PropertyString", "CacheDir", "Folder of the cached generic equations")))
+    READ_ONLY = ("Entries", "Report", "PatchCount", "MeanError", "MaxError")
 
     def execute(self, obj):
         faces = _faces_of_source(obj)
@@ -113,9 +82,11 @@ class ImplicitDatabase:
         items = []
         for label, face in faces:
             items.extend((label, p) for p in patches_of_face(face))
-        step, stop = _progress(len(items))
+        step, stop = progress_driver("CAGD implicit database", len(items), InterruptedError,
+                                     message="implicit database cancelled")
         try:
-            entries = db.build_database(items, cache_dir=obj.CacheDir or None, progress=step)
+            entries = db.build_database(items, cache_dir=obj.CacheDir or None,
+                                        progress=lambda done, _total: step(done))
         finally:
             stop()
         self.store(obj, entries)
@@ -129,19 +100,8 @@ class ImplicitDatabase:
         obj.MaxError = max((e.error_max for e in entries), default=0.0)
 
     def onDocumentRestored(self, obj):
-        self._add_properties(obj)
-
-    def __getstate__(self):
-        return {"type": "ImplicitDatabase", "version": db.VERSION}
-
-    def __setstate__(self, state):
-        return None
-
-    def dumps(self):
-        return self.__getstate__()
-
-    def loads(self, state):
-        return None
+        for spec in self.PROPERTIES:  # documents saved by older versions
+            add_property(obj, *spec)
 
 
 def entries_of(obj):

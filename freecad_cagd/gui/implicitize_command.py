@@ -1,8 +1,8 @@
 """``CAGD_Implicitize``: implicit database of the selected faces, and its report table.
 
 The command records one ``make_implicit_database`` call (``doCommand``, one undo
-transaction); while it runs, a Qt progress dialog with Cancel (installed as the
-app module's ``PROGRESS_FACTORY``) shows the patches done; Cancel aborts the
+transaction); while it runs, a Qt progress dialog with Cancel (from
+``freecad_cagd.gui.progress``) shows the patches done; Cancel aborts the
 transaction and leaves nothing in the document. The report (patch, type, implicit degree, method, path, time, error) is shown in a
 non-modal table.
 """
@@ -11,23 +11,13 @@ import json
 import FreeCAD
 import FreeCADGui
 
+from . import progress  # noqa: F401  (installs the Qt progress dialog with Cancel)
 from .resources import icon
+from .selection import selection_links
 from .transaction import run_commands, show_error
 
 COLUMNS = ("Patch", "Type", "Implicit degree", "Method", "Path", "Time (ms)", "Error mean", "Error max")
 _DIALOGS = []
-
-
-def selection_links():
-    """``[(object name, [face names])]`` of the current selection (faces only, or whole objects)."""
-    links = []
-    for sel in FreeCADGui.Selection.getSelectionEx():
-        obj = sel.Object
-        if not hasattr(obj, "Shape"):
-            continue
-        faces = [n for n in sel.SubElementNames if n.startswith("Face")]
-        links.append((obj.Name, faces))
-    return links
 
 
 def implicitize(links, doc=None):
@@ -76,21 +66,6 @@ def show_report(obj):
     return dialog
 
 
-def qt_progress(title, total):
-    """``(step, stop)`` around a ``QProgressDialog`` with Cancel (for ``PROGRESS_FACTORY``)."""
-    from PySide import QtCore, QtGui
-    dialog = QtGui.QProgressDialog(title, "Cancel", 0, int(total), FreeCADGui.getMainWindow())
-    dialog.setWindowModality(QtCore.Qt.WindowModal)
-    dialog.setMinimumDuration(300)
-
-    def step(done, _total):
-        dialog.setValue(int(done))
-        QtGui.QApplication.processEvents()
-        return not dialog.wasCanceled()
-
-    return step, dialog.close
-
-
 class ImplicitizeCommand:
     def GetResources(self):
         return {"Pixmap": icon("CAGD_Implicitize"), "MenuText": "Implicitize",
@@ -110,10 +85,4 @@ class ImplicitizeCommand:
             show_report(obj)
 
 
-def _install_progress():
-    from freecad_cagd.app import implicit_database
-    implicit_database.PROGRESS_FACTORY = qt_progress
-
-
-_install_progress()
 FreeCADGui.addCommand("CAGD_Implicitize", ImplicitizeCommand())
