@@ -16,7 +16,7 @@ import numpy as np
 
 from .bernstein import bernstein, de_casteljau, elevate
 from .errors import InputError
-from .homogeneous import from_homogeneous
+from .homogeneous import HomogeneousNet, from_homogeneous
 from .polybasis import bernstein_to_power, bernstein_to_power_2d, exact
 
 
@@ -27,7 +27,7 @@ def _exact_nested(array):
     return [_exact_nested(a) for a in array]
 
 
-class BezierCurve:
+class BezierCurve(HomogeneousNet):
     """A rational Bezier curve: ``Pw`` ``(p+1, d+1)``, ``degree``, ``domain`` in the parent's parameter."""
 
     def __init__(self, Pw, domain=(0.0, 1.0), index=0):
@@ -40,14 +40,6 @@ class BezierCurve:
     @property
     def degree(self):
         return self.Pw.shape[0] - 1
-
-    @property
-    def poles(self):
-        return from_homogeneous(self.Pw)
-
-    @property
-    def weights(self):
-        return self.Pw[:, -1].copy()
 
     def __repr__(self):
         return "BezierCurve(degree=%d, domain=%s)" % (self.degree, self.domain)
@@ -76,7 +68,7 @@ class BezierCurve:
         return [bernstein_to_power(row) for row in self.bernstein_form()]
 
 
-class BezierPatch:
+class BezierPatch(HomogeneousNet):
     """A rational tensor-product Bezier patch (see the module docstring).
 
     ``Pw`` ``(p+1, q+1, 4)``, ``degree`` ``(p, q)``, ``domain`` ``((u0, u1), (v0, v1))``,
@@ -94,18 +86,6 @@ class BezierPatch:
     @property
     def degree(self):
         return self.Pw.shape[0] - 1, self.Pw.shape[1] - 1
-
-    @property
-    def poles(self):
-        return from_homogeneous(self.Pw)
-
-    @property
-    def weights(self):
-        return self.Pw[..., -1].copy()
-
-    @property
-    def is_rational(self):
-        return bool(np.ptp(self.Pw[..., -1]) > 0)
 
     def __repr__(self):
         return "BezierPatch(degree=%s, domain=%s, index=%s)" % (self.degree, self.domain, self.index)

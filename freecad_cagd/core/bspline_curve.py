@@ -25,7 +25,8 @@ from math import comb
 import numpy as np
 
 from .errors import InputError
-from .homogeneous import as_homogeneous, from_homogeneous, rational_curve_derivatives, to_homogeneous
+from .homogeneous import (HomogeneousNet, as_homogeneous, from_homogeneous, rational_curve_derivatives,
+                          to_homogeneous)
 from .knots import as_knot_vector, basis_derivatives, distinct_knots, find_span
 
 
@@ -262,7 +263,7 @@ def elevate(U, p, Pw, t):
 
 # ---------------------------------------------------------------- the curve class
 
-class BSplineCurve:
+class BSplineCurve(HomogeneousNet):
     """A B-spline curve of degree ``p`` in the plane or in space, possibly rational.
 
     An unclamped knot vector is clamped on construction (same curve on its domain).
@@ -292,19 +293,6 @@ class BSplineCurve:
     def _set(self, degree, knots, Pw):
         self.degree = degree
         self.knots, self.Pw = clamp(knots, degree, Pw)
-
-    @property
-    def poles(self):
-        return from_homogeneous(self.Pw)
-
-    @property
-    def weights(self):
-        return self.Pw[:, -1].copy()
-
-    @property
-    def is_rational(self):
-        w = self.Pw[:, -1]
-        return bool(np.ptp(w) > 0)
 
     @property
     def dimension(self):

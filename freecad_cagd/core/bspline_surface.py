@@ -13,7 +13,8 @@ import numpy as np
 
 from . import bspline_curve as nets
 from .errors import InputError
-from .homogeneous import as_homogeneous, from_homogeneous, rational_surface_derivatives, to_homogeneous
+from .homogeneous import (HomogeneousNet, as_homogeneous, from_homogeneous, rational_surface_derivatives,
+                          to_homogeneous)
 from .knots import as_knot_vector, basis_derivatives, find_span
 
 
@@ -43,7 +44,7 @@ def tensor_values(U, p, V, q, Pw, u, v, n=0):
     return out.reshape((n + 1, n + 1) + shape + Pw.shape[2:])
 
 
-class BSplineSurface:
+class BSplineSurface(HomogeneousNet):
     """A tensor-product B-spline surface, possibly rational (unclamped knots are clamped).
 
     Attributes: ``degree_u``, ``degree_v``, ``knots_u``, ``knots_v`` (flat), ``Pw``
@@ -78,18 +79,6 @@ class BSplineSurface:
     @property
     def degree(self):
         return self.degree_u, self.degree_v
-
-    @property
-    def poles(self):
-        return from_homogeneous(self.Pw)
-
-    @property
-    def weights(self):
-        return self.Pw[..., -1].copy()
-
-    @property
-    def is_rational(self):
-        return bool(np.ptp(self.Pw[..., -1]) > 0)
 
     @property
     def domain(self):

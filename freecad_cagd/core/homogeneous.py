@@ -90,3 +90,20 @@ def rational_surface_derivatives(Aders):
                     v -= comb(k, i) * comb(l, j) * w[i, j] * S[k - i, l - j]
             S[k, l] = v / w[0, 0]
     return S
+
+
+class HomogeneousNet:
+    """Read access shared by every curve and surface held as a homogeneous net ``self.Pw``
+    (last axis ``(w P, w)``): the Cartesian poles, the weights and whether they vary."""
+
+    @property
+    def poles(self):
+        return from_homogeneous(self.Pw)
+
+    @property
+    def weights(self):
+        return self.Pw[..., -1].copy()
+
+    @property
+    def is_rational(self):
+        return bool(np.ptp(self.Pw[..., -1]) > 0)
