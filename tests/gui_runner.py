@@ -16,6 +16,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 _WRAPPER = '''
 import json, os, sys, traceback
 sys.path.insert(0, {root!r})
+sys.path.insert(0, {tests!r})
 result = {{}}
 try:
     import FreeCAD, FreeCADGui
@@ -34,7 +35,7 @@ def run_gui(body, timeout=240):
         out = os.path.join(tmp, "result.json")
         script = os.path.join(tmp, "gui_script.py")
         with open(script, "w") as fh:
-            fh.write(_WRAPPER.format(root=ROOT, body=textwrap.dedent(body), out=out))
+            fh.write(_WRAPPER.format(root=ROOT, tests=os.path.join(ROOT, "tests"), body=textwrap.dedent(body), out=out))
         env = dict(os.environ, QTWEBENGINE_DISABLE_SANDBOX="1")
         proc = subprocess.run(["xvfb-run", "-a", "freecad", script], env=env, timeout=timeout,
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT)

@@ -74,18 +74,8 @@ def test_offset_panels_undo_and_macro_replay():
         doc.undo()
         result["surf_undone"] = set(o.Name for o in doc.Objects) == names
         # Cancel pressed in the offset's progress dialog: the transaction aborts, nothing is made
-        old_dialogs = set(id(w) for w in FreeCADGui.getMainWindow().findChildren(QtGui.QProgressDialog))
-        pressed = []
-
-        def press_cancel():
-            for w in FreeCADGui.getMainWindow().findChildren(QtGui.QProgressDialog):
-                if id(w) not in old_dialogs and not w.wasCanceled():
-                    w.findChildren(QtGui.QPushButton)[0].click()
-                    pressed.append(w.labelText())
-
-        canceller = QtCore.QTimer()
-        canceller.timeout.connect(press_cancel)
-        canceller.start(0)
+        from gui_helpers import cancel_new_progress_dialogs
+        canceller, pressed = cancel_new_progress_dialogs()
         seen = []  # close_dialog now collects the cancel message here
         QtCore.QTimer.singleShot(200, close_dialog)
         names = set(o.Name for o in doc.Objects)

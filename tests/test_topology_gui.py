@@ -69,18 +69,8 @@ def test_curve_topology_panel():
         result["bad"] = outcomes
         result["after_bad"] = [o.Name for o in doc.Objects]
         # Cancel pressed in the progress dialog as soon as it exists
-        old_dialogs = set(id(w) for w in FreeCADGui.getMainWindow().findChildren(QtGui.QProgressDialog))
-        pressed = []
-
-        def press_cancel():
-            for w in FreeCADGui.getMainWindow().findChildren(QtGui.QProgressDialog):
-                if id(w) not in old_dialogs and not w.wasCanceled():
-                    w.findChildren(QtGui.QPushButton)[0].click()
-                    pressed.append(w.labelText())
-
-        canceller = QtCore.QTimer()
-        canceller.timeout.connect(press_cancel)
-        canceller.start(0)
+        from gui_helpers import cancel_new_progress_dialogs
+        canceller, pressed = cancel_new_progress_dialogs()
         messages = []
         FreeCAD.Console.PrintMessage = lambda text, _keep=FreeCAD.Console.PrintMessage: (
             messages.append(text), _keep(text))
