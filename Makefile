@@ -13,7 +13,7 @@ deps:
 	@command -v freecadcmd >/dev/null && command -v xvfb-run >/dev/null \
 	  && $(PY) -c "import pytest, numpy, sympy" 2>/dev/null \
 	  || (apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y \
-	       freecad python3-pytest python3-pip xvfb)
+	       freecad python3-pytest python3-pip python3-numpy python3-sympy xvfb)
 	@$(PY) -m pip --version >/dev/null 2>&1 || (apt-get update && \
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y python3-pip)
 	@PYTHONPATH=$(PKGDIR) $(PY) -c "import flint" 2>/dev/null || (mkdir -p $(PKGDIR) && \
