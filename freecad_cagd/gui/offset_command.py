@@ -67,6 +67,7 @@ class _Panel:
         self.layout.addRow(distance_label, self.distance)
         self.side = QtGui.QComboBox()
         self.side.addItems(sides)
+        self.side.setToolTip("For closed curves left is the inside")
         self.layout.addRow(side_label, self.side)
 
     def _tolerance_and_critical(self):
@@ -75,7 +76,9 @@ class _Panel:
         self.layout.addRow("Tolerance:", self.tol)
         self.critical = QtGui.QPlainTextEdit()
         self.critical.setReadOnly(True)
-        self.layout.addRow(QtGui.QLabel("Critical distances (the offset stops being a faithful copy):"))
+        note = QtGui.QLabel("Critical distances (beyond them the offset stops being a faithful copy):")
+        note.setWordWrap(True)
+        self.layout.addRow(note)
         self.layout.addRow(self.critical)
         self.side.currentIndexChanged.connect(self.update_critical)
         self.update_critical()
@@ -117,10 +120,10 @@ class OffsetPanel(_Panel):
         self.source_name = source_name
         self._base()
         self.layout.addRow("Source:", QtGui.QLabel(source_name))
-        self._distance_and_side("Distance:", "Side (closed curves: left = inside):", ["both", "left", "right"])
+        self._distance_and_side("Distance:", "Side:", ["both", "left", "right"])
         self.join = QtGui.QComboBox()
         self.join.addItems(["sharp", "round"])
-        self.layout.addRow("Joins at corners:", self.join)
+        self.layout.addRow("Joins:", self.join)
         self._tolerance_and_critical()
 
     def critical_lines(self):
