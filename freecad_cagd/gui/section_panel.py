@@ -61,13 +61,19 @@ class SectionPanel:
         self.form.setWindowTitle("CAGD plane sections")
         layout = QtGui.QFormLayout(self.form)
         names = ", ".join("%s%s" % (n, (" " + " ".join(f)) if f else "") for n, f in links)
-        layout.addRow("Source:", QtGui.QLabel(names or "(nothing selected)"))
+        source = QtGui.QLabel(names or "(nothing selected)")
+        source.setWordWrap(True)
+        layout.addRow("Source:", source)
         self.mode = QtGui.QComboBox()
         self.mode.addItems(list(MODES))
+        self.mode.setSizeAdjustPolicy(QtGui.QComboBox.AdjustToMinimumContentsLengthWithIcon)
+        self.mode.setMinimumContentsLength(12)  # long mode names must not widen the task pane
         layout.addRow("Planes:", self.mode)
         self.normal = [QtGui.QLineEdit(v) for v in ("0", "0", "1")]
         row = QtGui.QHBoxLayout()
-        for w in self.normal:
+        for w in self.normal:  # three fields sharing the narrow task pane
+            w.setMinimumWidth(40)
+            w.setSizePolicy(QtGui.QSizePolicy.Ignored, QtGui.QSizePolicy.Fixed)
             row.addWidget(w)
         layout.addRow("Normal:", row)
         self.offsets = QtGui.QLineEdit("0")
@@ -80,7 +86,8 @@ class SectionPanel:
         layout.addRow("Step:", self.step)
         layout.addRow("Count:", self.count)
         self.plane_label = QtGui.QLabel(self._plane_text())
-        self.pick = QtGui.QPushButton("Use selected plane / face")
+        self.pick = QtGui.QPushButton("Use selection")
+        self.pick.setToolTip("Take the plane from the selected datum plane or planar face")
         self.pick.clicked.connect(self.pick_plane)
         layout.addRow(self.plane_label, self.pick)
         self.tol = QtGui.QLineEdit("auto")
@@ -126,7 +133,7 @@ class SectionPanel:
             start = _numbers(self.start.text(), "start")[0]
             step = _numbers(self.step.text(), "step")[0]
         if mode == 2 and not self.plane:
-            raise ValueError("select a datum plane or a planar face and press 'Use selected plane / face'")
+            raise ValueError("select a datum plane or a planar face and press 'Use selection'")
         text = self.tol.text().strip().lower()
         tol = None if text in ("", "auto") else _numbers(text, "tolerance")[0]
         return mode, normal, offsets, start, step, self.count.value(), self.plane, tol
