@@ -90,8 +90,11 @@ def _grid(chains, tol):
     loop = np.array([chain_length[c] if chains[c].closed else 0.0 for c in chain_ids])
     P = np.empty((len(rows), 2))
     T = np.empty((len(rows), 2))
+    bounds = np.searchsorted(ids, np.arange(len(pieces) + 1))  # rows come piece by piece
     for k, p in enumerate(pieces):
-        sel = ids == k
+        sel = slice(bounds[k], bounds[k + 1])
+        if bounds[k] == bounds[k + 1]:
+            continue
         Pk, D1, _ = p.frames(ts[sel])
         P[sel] = Pk
         T[sel] = D1 / np.hypot(*D1.T)[:, None]

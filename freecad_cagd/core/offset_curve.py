@@ -50,6 +50,7 @@ class Piece:
         self.batch = batch
         self.cache = {}
         self.min_samples = 16  # equal steps between breaks the sampler starts from
+        self.straight = False  # a straight segment: its two end samples are exact
 
     def derivs(self, t):
         return np.asarray(self._derivs(float(t)), dtype=float)[:3, :2]
@@ -80,7 +81,7 @@ class Piece:
                 return sign * np.asarray(self.batch(a + b - np.asarray(ts)), dtype=float).reshape(-1, 3, 2)
         rev = Piece(lambda t: sign * self.derivs(a + b - t), (a, b),
                     [a + b - t for t in self.breaks], self.label, batch)
-        rev.min_samples = self.min_samples
+        rev.min_samples, rev.straight = self.min_samples, self.straight
         return rev
 
     def start(self):
@@ -119,7 +120,7 @@ def piece_from_segment(a, b, domain=(0.0, 1.0), label=None):
         out[:, 1] = velocity
         return out
     piece = Piece(lambda t: batch([t])[0], (t0, t1), (), label, batch)
-    piece.min_samples = 1
+    piece.min_samples, piece.straight = 1, True
     return piece
 
 
@@ -219,13 +220,19 @@ def sample_frames(piece, tol, distance):
     ``e_N = |N_m - (N_0 + N_1)/2|``; intervals where ``e_P + d e_N > tol/4`` are halved
     (the first pass also probes the quarter points, which catch symmetric S-shapes).
     Starts from ``piece.min_samples`` equal steps between breaks; cached on the piece
-    per tolerance (a larger distance refines the cached samples further)."""
+    per tolerance (a larger distance refines the cached samples further). A straight
+    piece needs only its two ends (``e_P = e_N = 0`` on every interval)."""
     if not tol > 0:
         raise InputError("tolerance must be > 0")
     cached = piece.cache.get(tol)
     if cached is not None and cached[0] >= distance:
         return cached[1]
     a, b = piece.domain
+    if piece.straight:
+        t = np.array([a, b])
+        data = (t,) + _frames(piece, t)
+        piece.cache[tol] = (math.inf, data)
+        return data
     if cached is None:
         nodes = [a] + list(piece.breaks) + [b]
         n = piece.min_samples
