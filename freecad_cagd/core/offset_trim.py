@@ -184,11 +184,15 @@ def _chunks(paths, size):
     rows = []
     for k, p in enumerate(paths):
         m = len(p.V) - 1
-        for i in range(0, m, size):
-            j = min(i + size, m)
-            seg = p.V[i:j + 1]
-            rows.append((k, i, j, seg[:, 0].min(), seg[:, 0].max(), seg[:, 1].min(), seg[:, 1].max()))
-    return np.array(rows, dtype=float).reshape(-1, 7)
+        if m < 1:
+            continue
+        first = np.arange(0, m, size)
+        last = np.minimum(first + size, m)
+        # a chunk's vertices are first..last: reduce over [first, last + 1)
+        box = [f.reduceat(p.V[:, c], first)[:len(first)] for c in (0, 1) for f in (np.minimum, np.maximum)]
+        ends = [f(b, p.V[last, c]) for b, c, f in zip(box, (0, 0, 1, 1), (np.minimum, np.maximum) * 2)]
+        rows.append(np.column_stack([np.full(len(first), k), first, last] + ends))
+    return np.vstack(rows).astype(float) if rows else np.zeros((0, 7))
 
 
 def _overlapping_chunks(ch):
@@ -208,7 +212,7 @@ def _overlapping_chunks(ch):
     return np.minimum(I, J), np.maximum(I, J)
 
 
-def segment_intersections(paths, size=16):
+def segment_intersections(paths, size=4):
     """All crossings ``(k1, i1, a1, k2, i2, a2)`` of segments of the paths (``a``: fraction along
     the segment, in [0, 1)); neighbouring segments of one path are not compared."""
     ch = _chunks(paths, size)
