@@ -32,6 +32,7 @@ from .offset_trim import CORNER_ANGLE, SIDES, _turn
 GRID_POINTS = 700
 MAX_NEWTON = 500
 MAX_STALE = 40
+NEWTON_BLOCK = 32  # cells whose Newton iterations run together
 
 
 def cusp_distance(chains, side, tol):
@@ -101,29 +102,59 @@ def _grid(chains, tol):
     return pieces, ids, ts, chain_ids, arc, loop, P, T
 
 
-def _newton_double_normal(pa, a, pb, b):
+def _frames_at(pieces, pid, t):
+    """``P, P', P''`` (each (k, 2)) of the pieces ``pid`` at the parameters ``t`` (one batch per piece)."""
+    out = np.empty((len(t), 3, 2))
+    for k in np.unique(pid):
+        m = pid == k
+        out[m] = np.stack(pieces[k].frames(t[m]), axis=1)
+    return out[:, 0], out[:, 1], out[:, 2]
+
+
+def _dot(u, v):
+    return u[:, 0] * v[:, 0] + u[:, 1] * v[:, 1]
+
+
+def _newton_double_normals(pieces, pid_a, a, pid_b, b):
+    """Newton on ``F = ((Q - P) . P', (Q - P) . Q') = 0`` (``P = P(a)``, ``Q = Q(b)``) for many
+    starting pairs at once (each stops on its own: converged, singular or left its domain).
+    Returns ``ok`` and, at the solutions, ``a, b, P, P', Q, Q'``."""
+    a, b = np.array(a, dtype=float), np.array(b, dtype=float)
+    dom_a = np.array([pieces[k].domain for k in pid_a]).reshape(-1, 2)
+    dom_b = np.array([pieces[k].domain for k in pid_b]).reshape(-1, 2)
+    ok = np.ones(len(a), dtype=bool)
+    active = ok.copy()
     for _ in range(12):
-        P, P1, P2 = pa.derivs(a)
-        Q, Q1, Q2 = pb.derivs(b)
-        D = Q - P
-        F = np.array([D @ P1, D @ Q1])
-        J = np.array([[-P1 @ P1 + D @ P2, Q1 @ P1], [-P1 @ Q1, Q1 @ Q1 + D @ Q2]])
-        try:
-            step = np.linalg.solve(J, -F)
-        except np.linalg.LinAlgError:
-            return None
-        a, b = a + step[0], b + step[1]
-        if not (pa.domain[0] <= a <= pa.domain[1] and pb.domain[0] <= b <= pb.domain[1]):
-            return None
-        if np.abs(step).max() <= 1e-14 * (1 + abs(a) + abs(b)):
+        idx = np.nonzero(active)[0]
+        if len(idx) == 0:
             break
-    P, P1, _ = pa.derivs(a)
-    Q, Q1, _ = pb.derivs(b)
-    D = Q - P
-    scale = np.linalg.norm(D) * max(np.linalg.norm(P1), np.linalg.norm(Q1))
-    if abs(D @ P1) > 1e-8 * scale or abs(D @ Q1) > 1e-8 * scale:
-        return None  # not converged: no double normal in this cell
-    return a, b
+        P, P1, P2 = _frames_at(pieces, pid_a[idx], a[idx])
+        Q, Q1, Q2 = _frames_at(pieces, pid_b[idx], b[idx])
+        D = Q - P
+        F0, F1 = _dot(D, P1), _dot(D, Q1)
+        J00, J01 = -_dot(P1, P1) + _dot(D, P2), _dot(Q1, P1)
+        J10, J11 = -_dot(P1, Q1), _dot(Q1, Q1) + _dot(D, Q2)
+        det = J00 * J11 - J01 * J10
+        singular = det == 0
+        det = np.where(singular, 1.0, det)
+        s0 = (J01 * F1 - J11 * F0) / det  # J (s0, s1) = -F by Cramer's rule
+        s1 = (J10 * F0 - J00 * F1) / det
+        a[idx] += s0
+        b[idx] += s1
+        outside = ((a[idx] < dom_a[idx, 0]) | (a[idx] > dom_a[idx, 1])
+                   | (b[idx] < dom_b[idx, 0]) | (b[idx] > dom_b[idx, 1]))
+        failed = singular | outside
+        ok[idx[failed]] = False
+        done = np.maximum(np.abs(s0), np.abs(s1)) <= 1e-14 * (1 + np.abs(a[idx]) + np.abs(b[idx]))
+        active[idx[failed | done]] = False
+    P, P1, Q, Q1 = (np.full((len(a), 2), np.nan) for _ in range(4))
+    idx = np.nonzero(ok)[0]  # still inside the domains
+    P[idx], P1[idx], _ = _frames_at(pieces, pid_a[idx], a[idx])
+    Q[idx], Q1[idx], _ = _frames_at(pieces, pid_b[idx], b[idx])
+    D = Q[idx] - P[idx]
+    scale = np.hypot(*D.T) * np.maximum(np.hypot(*P1[idx].T), np.hypot(*Q1[idx].T))
+    ok[idx] = (np.abs(_dot(D, P1[idx])) <= 1e-8 * scale) & (np.abs(_dot(D, Q1[idx])) <= 1e-8 * scale)
+    return ok, a, b, P, P1, Q, Q1  # not converged: no double normal in that cell
 
 
 def collision_distance(chains, side, tol):
@@ -153,14 +184,26 @@ def collision_distance(chains, side, tol):
     # narrowest first; stop when no cell can beat the best, after MAX_STALE cells without
     # improvement or MAX_NEWTON cells (a circle has a whole family of double normals)
     stale = 0  # valid candidates since the last real improvement (a family of double normals)
-    for n in np.argsort(approx)[:MAX_NEWTON]:
+    order = np.argsort(approx)[:MAX_NEWTON]
+    inside = (ids[I[order]] == ids[I[order] + 1]) & (ids[J[order]] == ids[J[order] + 1])
+    solved = {}  # Newton from the cell centres, NEWTON_BLOCK cells of ``order`` at a time
+
+    def newton(pos):
+        if pos not in solved:
+            block = np.arange(pos, min(pos + NEWTON_BLOCK, len(order)))
+            block = block[inside[block]]
+            i_, j_ = I[order[block]], J[order[block]]
+            res = _newton_double_normals(pieces, ids[i_], 0.5 * (ts[i_] + ts[i_ + 1]),
+                                         ids[j_], 0.5 * (ts[j_] + ts[j_ + 1]))
+            for m, q in enumerate(block):
+                solved[q] = (res[1][m], res[2][m], res[3][m], res[4][m], res[5][m], res[6][m]) \
+                    if res[0][m] else None
+        return solved[pos]
+    for pos, n in enumerate(order):
         i, j = I[n], J[n]
         if approx[n] / 2 > best + 2 * spacing or stale > MAX_STALE:
             break
-        pa, pb = pieces[ids[i]], pieces[ids[j]]
-        sol = None
-        if ids[i] == ids[i + 1] and ids[j] == ids[j + 1]:
-            sol = _newton_double_normal(pa, 0.5 * (ts[i] + ts[i + 1]), pb, 0.5 * (ts[j] + ts[j + 1]))
+        sol = newton(pos) if inside[pos] else None
         if sol is None:  # across pieces (polylines) or a family (parallel lines): the best
             a, b = min(((a, b) for a in (i, i + 1) for b in (j, j + 1)),   # sample pair
                        key=lambda ab: abs(g1[ab]) + abs(g2[ab]))
@@ -168,8 +211,7 @@ def collision_distance(chains, side, tol):
                 continue
             Pa, Pb, Ta, Tb = P[a], P[b], T[a], T[b]
         else:
-            Pa, Ta, _ = pa.derivs(sol[0])
-            Pb, Tb, _ = pb.derivs(sol[1])
+            Pa, Ta, Pb, Tb = sol[2:]
         width = float(np.linalg.norm(Pb - Pa))
         along = abs(arc[j] - arc[i])
         if chain_ids[i] == chain_ids[j] and loop[i] > 0:
