@@ -157,9 +157,12 @@ def _newton_double_normals(pieces, pid_a, a, pid_b, b):
     return ok, a, b, P, P1, Q, Q1  # not converged: no double normal in that cell
 
 
-def collision_distance(chains, side, tol):
-    """(half the narrowest facing double-normal width on ``side``, (P, Q)) or (None, None)."""
-    pieces, ids, ts, chain_ids, arc, loop, P, T = _grid(chains, tol)
+def _double_normal_cells(chains, tol):
+    """The side-independent part of the collision search: the grid (``_grid``), the dense
+    source samples, ``g1[i, j] = (P_j - P_i) . T_i``, ``g2[i, j] = (P_j - P_i) . T_j`` and the
+    cells ``(I, J)`` of the grid where both change sign."""
+    grid = _grid(chains, tol)
+    pieces, chain_ids, P, T = grid[0], grid[3], grid[6], grid[7]
     dense = np.vstack([sample_offset(p, 1, 0.0, tol).P for p in pieces])
     D = P[None, :, :] - P[:, None, :]                     # D[i, j] = P_j - P_i
     g1 = np.einsum("ijk,ik->ij", D, T)
@@ -171,9 +174,16 @@ def collision_distance(chains, side, tol):
         return (c.min(axis=0) <= 0) & (c.max(axis=0) >= 0)
     cells = changes(g1) & changes(g2) & step_ok[:, None] & step_ok[None, :]
     cells &= np.triu(np.ones_like(cells, dtype=bool), k=2)
+    return grid, dense, g1, g2, np.nonzero(cells)
+
+
+def collision_distance(chains, side, tol, cells=None):
+    """(half the narrowest facing double-normal width on ``side``, (P, Q)) or (None, None).
+    ``cells``: ``_double_normal_cells(chains, tol)`` if already computed (for the other side)."""
+    grid, dense, g1, g2, (I, J) = cells or _double_normal_cells(chains, tol)
+    pieces, ids, ts, chain_ids, arc, loop, P, T = grid
     size = float(np.ptp(P, axis=0).max()) or 1.0
     best, pair = math.inf, None
-    I, J = np.nonzero(cells)
     # facing each other on this side (sampled normals N = (-T_y, T_x)) before any Newton
     Dij = P[J] - P[I]
     face_i = side * (Dij[:, 1] * T[I, 0] - Dij[:, 0] * T[I, 1]) > 0
@@ -253,9 +263,10 @@ def critical_distances(chains, side="both", tol=1e-7):
     """Per side, a dict: ``side``, ``cusp`` (+ ``cusp_at``), ``collision`` (+ ``collision_between``),
     ``concave_corners`` (points) and ``first`` = min(cusp, collision) (None = never)."""
     out = []
+    cells = _double_normal_cells(chains, tol)
     for s in SIDES[side]:
         cusp, at = cusp_distance(chains, s, tol)
-        coll, pair = collision_distance(chains, s, tol)
+        coll, pair = collision_distance(chains, s, tol, cells)
         corners = concave_corners(chains, s, tol)
         finite = [v for v in (cusp, coll) if v is not None]
         out.append({
