@@ -337,7 +337,7 @@ def sample_offset(piece, side, distance, tol):
     cusps of the offset (``cusp_parameters``) and, between two cusps, four more samples
     inserted, so that even a swallowtail narrower than the sampling has crossing segments."""
     t, P, N, speed, kappa = sample_frames(piece, tol, distance)
-    if distance > 0:
+    if distance > 0 and not piece.straight:  # a segment has k = 0: no cusps
         cusps = cusp_parameters(piece, t, kappa, side, distance)
         if cusps:
             extra = list(cusps)
