@@ -244,8 +244,8 @@ def collision_distance(chains, side, tol, cells=None):
     return best, pair
 
 
-def concave_corners(chains, side, tol):
-    """Corner points of the chains that turn towards ``side`` (trimmed at every d > 0)."""
+def corner_turns(chains):
+    """``(point, turning angle)`` of the corners of the chains (turn beyond ``CORNER_ANGLE``)."""
     out = []
     for chain in chains:
         n = len(chain.pieces)
@@ -254,20 +254,26 @@ def concave_corners(chains, side, tol):
             _, Da, _ = a.derivs(a.domain[1])
             _, Db, _ = b.derivs(b.domain[0])
             phi = _turn(Da / np.linalg.norm(Da), Db / np.linalg.norm(Db))
-            if abs(phi) > CORNER_ANGLE and side * phi > 0:
-                out.append(a.end())
+            if abs(phi) > CORNER_ANGLE:
+                out.append((a.end(), phi))
     return out
+
+
+def concave_corners(chains, side, tol, turns=None):
+    """Corner points of the chains that turn towards ``side`` (trimmed at every d > 0);
+    ``turns``: ``corner_turns(chains)`` if already computed."""
+    return [point for point, phi in (corner_turns(chains) if turns is None else turns) if side * phi > 0]
 
 
 def critical_distances(chains, side="both", tol=1e-7):
     """Per side, a dict: ``side``, ``cusp`` (+ ``cusp_at``), ``collision`` (+ ``collision_between``),
     ``concave_corners`` (points) and ``first`` = min(cusp, collision) (None = never)."""
     out = []
-    cells = _double_normal_cells(chains, tol)
+    cells, turns = _double_normal_cells(chains, tol), corner_turns(chains)
     for s in SIDES[side]:
         cusp, at = cusp_distance(chains, s, tol)
         coll, pair = collision_distance(chains, s, tol, cells)
-        corners = concave_corners(chains, s, tol)
+        corners = concave_corners(chains, s, tol, turns)
         finite = [v for v in (cusp, coll) if v is not None]
         out.append({
             "side": "left" if s > 0 else "right",
