@@ -488,12 +488,14 @@ def _chain_of(paths, kept, seq, succ, closed):
     for n, idx in enumerate(seq):
         sub = kept[idx]
         runs = paths[sub.path_id].runs
-        sides.update(runs[r][2] for r in sub.runs if runs[r][2])
+        seg_runs = np.asarray(sub.runs, dtype=int)
+        sides.update(runs[q][2] for q in np.unique(seg_runs) if runs[q][2])
         corner = n > 0 and succ[seq[n - 1]][1]
+        # the segments from ``start`` to each end share one run
+        ends = list(np.nonzero(seg_runs[1:] != seg_runs[:-1])[0] + 1) + [len(seg_runs)]
+        ends = ends if len(seg_runs) else []
         start = 0
-        for i in range(1, len(sub.runs) + 1):
-            if i < len(sub.runs) and sub.runs[i] == sub.runs[start]:
-                continue
+        for i in ends:
             kind = runs[sub.runs[start]][0]
             pts = sub.pts[start:i + 1]
             if kind == "miter" and len(pts) == 3:
