@@ -29,6 +29,7 @@ import math
 import FreeCAD
 import Part
 
+from freecad_cagd.core.checks import finite
 from freecad_cagd.core.errors import InputError
 
 from . import sketch_writer
@@ -127,20 +128,10 @@ def plane_of(reference):
     return (n.x, n.y, n.z), n.x * p.x + n.y * p.y + n.z * p.z
 
 
-def _finite(x, what):
-    try:
-        v = float(x)
-    except (TypeError, ValueError):
-        raise InputError("%s must be a number, got %r" % (what, x))
-    if not math.isfinite(v):
-        raise InputError("%s must be finite, got %r" % (what, x))
-    return v
-
-
 def range_offsets(start, step, count):
     """``start + k * step`` for k < count (count >= 1)."""
-    start = _finite(start, "start")
-    step = _finite(step if step is not None else 0.0, "step")
+    start = finite(start, "start")
+    step = finite(step if step is not None else 0.0, "step")
     try:
         count = int(count)
     except (TypeError, ValueError):
@@ -187,7 +178,7 @@ class SectionFeature(FeatureProxy):
         if obj.OffsetMode == "Range":
             offsets = range_offsets(obj.Start, obj.Step, obj.Count)
         else:
-            offsets = [_finite(d, "offset") for d in obj.Offsets]
+            offsets = [finite(d, "offset") for d in obj.Offsets]
             if not offsets:
                 raise InputError("no plane offsets given")
         if obj.PlaneReference is not None and obj.PlaneReference[0] is not None:
@@ -299,7 +290,7 @@ def make_section(source, normal=(0, 0, 1), offsets=None, start=None, step=None, 
     if method not in METHODS:
         raise InputError("unknown method %r (parametric or implicit)" % (method,))
     if tol is not None:
-        tol = _finite(tol, "tolerance")
+        tol = finite(tol, "tolerance")
         if tol <= 0:
             raise InputError("the tolerance must be > 0, got %g" % tol)
     if start is not None or count is not None:
@@ -313,7 +304,7 @@ def make_section(source, normal=(0, 0, 1), offsets=None, start=None, step=None, 
                 raise InputError("no plane offsets given")
             offsets = [0.0]
         offsets = [offsets] if isinstance(offsets, (int, float)) else list(offsets)
-        offsets = [_finite(d, "offset") for d in offsets]
+        offsets = [finite(d, "offset") for d in offsets]
         if not offsets:
             raise InputError("no plane offsets given")
         mode = "List"
@@ -326,7 +317,7 @@ def make_section(source, normal=(0, 0, 1), offsets=None, start=None, step=None, 
         n, _ = plane_of((plane_ref[0], plane_ref[1][0] if plane_ref[1] else ""))
     else:
         try:
-            n = tuple(_finite(c, "normal component") for c in normal)
+            n = tuple(finite(c, "normal component") for c in normal)
         except TypeError:
             raise InputError("the normal must be three numbers, got %r" % (normal,))
         if len(n) != 3:

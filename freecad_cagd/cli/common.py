@@ -1,18 +1,8 @@
 """Argument helpers shared by the commands: finite floats, plane normals, tolerances."""
 import math
 
+from freecad_cagd.core.checks import finite
 from freecad_cagd.core.errors import InputError
-
-
-def finite(value, what):
-    """``value`` as a finite float, else ``InputError`` naming ``what``."""
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise InputError("%s must be a number, got %r" % (what, value))
-    if not math.isfinite(x):
-        raise InputError("%s must be finite, got %r" % (what, value))
-    return x
 
 
 def unit_normal(components):
