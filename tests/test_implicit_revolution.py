@@ -11,11 +11,11 @@ import FreeCAD
 import Part
 
 from gui_runner import ROOT
+from test_implicit_section import assert_implicit_sections_match_parametric
 
 from freecad_cagd.app.samples import sample_face
 from freecad_cagd.app.implicit_database import patches_of_face
 from freecad_cagd.app.convert import face_data
-from freecad_cagd.app.section_compute import compute_sections, default_tolerance
 from freecad_cagd.core import implicit_database as cdb
 from freecad_cagd.core.implicit_poly import parse_rational, normalised_residuals, context, to_dict
 from freecad_cagd.core.implicit_revolution import revolution_of_patch
@@ -119,20 +119,6 @@ def test_planar_net_is_its_plane():
     assert implicitize_patch(planar[0], method="dixon").degree == 2
 
 
-def test_die_implicit_sections_without_fallbacks():
-    die = sample_face("die")
-    bb = die.BoundBox
-    offsets = list(np.linspace(bb.ZMin, bb.ZMax, 14)[1:-1])
-    tol = default_tolerance([die])
-    implicit = compute_sections(die, (0, 0, 1), offsets, method="implicit")
-    parametric = compute_sections(die, (0, 0, 1), offsets)
-    for a, b in zip(implicit, parametric):
-        assert not [m for m in a.messages if "parametric path used" in m], a.messages
-        assert [c.kind for c in a.components] == [c.kind for c in b.components]
-        for ca, cb in zip(a.components, b.components):
-            assert abs(ca.length - cb.length) < 1e-5 * cb.length
-
-
 def test_cli_face_of_sample_revolution():
     proc = subprocess.run([sys.executable, "-m", "freecad_cagd", "implicitize", "sample:revolution", "--face",
                            "1", "--json"], cwd=ROOT, capture_output=True, text=True, timeout=300)
@@ -167,13 +153,9 @@ def test_revolution_implicit_sections_equal_parametric():
     face = sample_face("revolution")
     bb = face.BoundBox
     offsets = [bb.ZMin + 0.3 * (bb.ZMax - bb.ZMin), bb.ZMin + 0.55 * (bb.ZMax - bb.ZMin)]
-    implicit = compute_sections(face, (0, 0, 1), offsets, method="implicit")
-    parametric = compute_sections(face, (0, 0, 1), offsets)
-    for a, b in zip(implicit, parametric):
-        assert not [m for m in a.messages if "parametric path used" in m], a.messages
-        assert [c.kind for c in a.components] == [c.kind for c in b.components]
-        for ca, cb in zip(a.components, b.components):
-            assert abs(ca.length - cb.length) < 1e-5 * cb.length
+    implicit, _ = assert_implicit_sections_match_parametric(face, offsets)
+    for a in implicit:
+        for ca in a.components:
             # a horizontal section of a surface about z is a circle: constant radius
             rad = np.hypot(ca.points[:, 0], ca.points[:, 1])
             assert np.ptp(rad) < 1e-6 * rad.mean()

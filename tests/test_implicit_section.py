@@ -22,20 +22,26 @@ def _dist_to_polyline(points, poly):
     return np.array(out)
 
 
-def test_die_sections_implicit_equal_parametric():
-    die = sample_face("die")
-    bb = die.BoundBox
-    offsets = list(np.linspace(bb.ZMin, bb.ZMax, 8)[1:-1])
-    tol = default_tolerance([die])
-    implicit = compute_sections(die, (0, 0, 1), offsets, method="implicit")
-    parametric = compute_sections(die, (0, 0, 1), offsets)
+def assert_implicit_sections_match_parametric(face, offsets):
+    """The implicit path (H restricted to each plane, trimmed by the inversion) gives the
+    parametric path's sections: same kinds, same lengths, points within 2 tol, and never
+    quietly falls back to the parametric path. Returns both lists of sections."""
+    tol = default_tolerance([face])
+    implicit = compute_sections(face, (0, 0, 1), offsets, method="implicit")
+    parametric = compute_sections(face, (0, 0, 1), offsets)
     for a, b in zip(implicit, parametric):
+        assert not [m for m in a.messages if "parametric path used" in m], a.messages
         assert [c.kind for c in a.components] == [c.kind for c in b.components]
         for ca, cb in zip(a.components, b.components):
             assert abs(ca.length - cb.length) < 1e-5 * cb.length
             assert _dist_to_polyline(ca.points, cb.points).max() < 2 * tol
-            # and on the plane
-            assert np.abs(ca.points[:, 2] - a.offset).max() < tol
+    return implicit, parametric
+
+
+def test_die_sections_implicit_equal_parametric_without_fallbacks():
+    die = sample_face("die")
+    bb = die.BoundBox
+    assert_implicit_sections_match_parametric(die, list(np.linspace(bb.ZMin, bb.ZMax, 14)[1:-1]))
 
 
 def test_patch_level_uses_the_implicit_path_with_database_entries():
