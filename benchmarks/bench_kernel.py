@@ -13,7 +13,6 @@ import numpy as np  # noqa: E402
 
 import freecad_cagd  # noqa: E402,F401
 import FreeCAD  # noqa: E402,F401
-import Part  # noqa: E402
 
 from freecad_cagd.app import curve_to_part, surface_to_part  # noqa: E402
 from freecad_cagd.core import BSplineCurve, BSplineSurface  # noqa: E402

@@ -8,14 +8,13 @@ if ROOT not in sys.path:
 
 import freecad_cagd  # noqa: E402,F401  (puts FreeCAD's library folder on sys.path)
 
-import FreeCAD  # noqa: E402,F401  (before any Part/Sketcher import: Part first crashes)
+import FreeCAD  # noqa: E402  (before any Part/Sketcher import: Part first crashes)
 import pytest  # noqa: E402
 
 
 @pytest.fixture
 def doc():
     """A new FreeCAD document, closed after the test."""
-    import FreeCAD
     document = FreeCAD.newDocument("CAGDTest")
     yield document
     FreeCAD.closeDocument(document.Name)

@@ -7,7 +7,6 @@
 import os
 import pkgutil
 import subprocess
-import sys
 import xml.etree.ElementTree as ET
 
 import freecad_cagd

@@ -1,6 +1,5 @@
 """The "CAGD Section" feature and the ``section`` command line, in real FreeCAD documents."""
 import json
-import math
 import os
 import subprocess
 import sys

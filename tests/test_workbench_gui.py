@@ -1,7 +1,7 @@
 """The workbench in the real FreeCAD GUI under Xvfb: listed, activates, commands registered."""
 import os
 
-from gui_runner import ROOT, run_gui
+from gui_runner import run_gui
 
 
 def test_workbench_activates_and_registers_commands(tmp_path):

@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from .offset_curve import frame_quantities, maximise, sample_offset
+from .offset_curve import maximise, sample_offset
 from .offset_trim import CORNER_ANGLE, SIDES, _turn
 
 GRID_POINTS = 700

@@ -75,10 +75,8 @@ class Piece:
     def reversed(self):
         a, b = self.domain
         sign = np.array([[1.0], [-1.0], [1.0]])
-        batch = None
-        if self.batch is not None:
-            def batch(ts):
-                return sign * np.asarray(self.batch(a + b - np.asarray(ts)), dtype=float).reshape(-1, 3, 2)
+        batch = None if self.batch is None else (
+            lambda ts: sign * np.asarray(self.batch(a + b - np.asarray(ts)), dtype=float).reshape(-1, 3, 2))
         rev = Piece(lambda t: sign * self.derivs(a + b - t), (a, b),
                     [a + b - t for t in self.breaks], self.label, batch)
         rev.min_samples, rev.straight = self.min_samples, self.straight

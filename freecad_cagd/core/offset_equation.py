@@ -250,7 +250,7 @@ def offset_equation_implicit(poly_text, distance=None, sample_box=(-3.0, 3.0)):
     coeffs = f.as_dict()
 
     def points(d0):
-        pts, normals = [], []
+        pts = []
         for s in np.linspace(sample_box[0], sample_box[1], 37) + 1e-3 * math.pi:
             deg_y = f.degree(y)
             cy = [sum(float(c) * s ** i for (i, j), c in coeffs.items() if j == k) for k in range(deg_y + 1)]

@@ -122,7 +122,7 @@ def auto_box(factors):
     cx = Fraction(round(0.5 * (min(xs) + max(xs)))) if xs else Fraction(0)
     cy = Fraction(round(0.5 * (min(ys) + max(ys)))) if ys else Fraction(0)
     # the curve's points on x = cx, y = cy, y - cy = +-(x - cx)
-    X, Y = X_GEN, Y_GEN
+    X = X_GEN
     icx, icy = int(cx), int(cy)
     for line_sub, to_xy in (
             ((X * 0 + icx, X), lambda t: (icx, t)),
