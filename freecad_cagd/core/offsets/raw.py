@@ -89,8 +89,10 @@ class RawPath:
 
 
 def arc_points(centre, start_dir, sweep, radius, tol):
-    """Points of the arc ``centre + radius (cos, sin)`` from ``start_dir`` turning by ``sweep``."""
-    sag = min(max(tol, 1e-15), radius)
+    """Points of the arc ``centre + radius (cos, sin)`` from ``start_dir`` turning by ``sweep``,
+    its chords within ``tol / 4`` of the arc like the sampled offsets of the pieces: a chord
+    turning by ``step`` sags by ``radius (1 - cos(step / 2))``."""
+    sag = min(max(0.25 * tol, 1e-15), radius)
     step = 2.0 * math.acos(max(-1.0, 1.0 - sag / radius)) if radius > 0 else math.pi
     n = max(2, int(math.ceil(abs(sweep) / max(step, 1e-6))) + 1)
     a0 = math.atan2(start_dir[1], start_dir[0])

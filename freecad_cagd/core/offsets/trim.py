@@ -29,7 +29,10 @@ from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.offsets.assemble import assemble
 from freecad_cagd.core.offsets.distance import SourceDistance, keep_tolerance
 from freecad_cagd.core.offsets.intersect import crossing_cuts
+from freecad_cagd.core.offsets.level import arc_lengths, spacing, stretches_below
 from freecad_cagd.core.offsets.raw import JOINS, SIDES, end_circle, raw_offset_paths
+
+DEEP = 4  # pieces are cut where their distance goes below d - DEEP keep_tol
 
 
 def _slice(path, start, end):
@@ -95,11 +98,47 @@ def _split(paths, cuts):
 
 def _probe_points(pts):
     """Up to 7 points spread over the interior of a polyline (by arc length)."""
-    L = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
+    L = arc_lengths(pts)
     if L[-1] == 0:
         return pts[:1]
     s = L[-1] * np.linspace(0.1, 0.9, 7)
     return np.column_stack([np.interp(s, L, pts[:, 0]), np.interp(s, L, pts[:, 1])])
+
+
+def _stretch(sub, L, a, b, n0, n1):
+    """The part of ``sub`` between arc lengths ``a < b`` (``L``: its vertex arc lengths)."""
+    m = len(L) - 1
+    ends = []
+    for s, side in ((a, "right"), (b, "left")):
+        i = min(max(int(np.searchsorted(L, s, side=side)) - 1, 0), m - 1)
+        u = (s - L[i]) / (L[i + 1] - L[i]) if L[i + 1] > L[i] else 0.0
+        ends.append((i, sub.pts[i] + u * (sub.pts[i + 1] - sub.pts[i])))
+    inner = np.nonzero((L > a) & (L < b))[0]
+    pts = np.vstack([ends[0][1][None], sub.pts[inner], ends[1][1][None]])
+    runs = np.concatenate([[sub.runs[ends[0][0]]], sub.runs[inner]]).astype(int)
+    return _Sub(sub.path_id, pts, runs, n0, n1, sub.seq, sub.next_seq)
+
+
+def _split_where_near(sub, near):
+    """``sub`` cut at the ends of its ``near`` stretches (arc-length intervals): the
+    stretches and the parts between them, in order; only the first keeps the cut node it
+    starts at and the last the one it ends at. A loop cut this way starts and ends at a
+    cut of its own."""
+    if not near:
+        return [sub]
+    L = arc_lengths(sub.pts)
+    bounds = [0.0] + [s for ab in near for s in ab] + [float(L[-1])]
+    if sub.loop and near[0][0] > 0 and near[-1][1] < L[-1]:
+        # the parts before the first and after the last stretch meet at the loop's seam
+        first, last = bounds[:2], bounds[-2:]
+        head = _stretch(sub, L, first[0], first[1], None, None)
+        tail = _stretch(sub, L, last[0], last[1], None, None)
+        seam = _Sub(sub.path_id, np.vstack([tail.pts, head.pts[1:]]), np.concatenate([tail.runs, head.runs]),
+                    None, None, sub.seq, sub.next_seq)
+        return [seam] + [_stretch(sub, L, a, b, None, None) for a, b in zip(bounds[1:-2], bounds[2:-1]) if b > a]
+    parts = [(a, b) for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
+    return [_stretch(sub, L, a, b, sub.n0 if n == 0 else None, sub.n1 if n == len(parts) - 1 else None)
+            for n, (a, b) in enumerate(parts)]
 
 
 def trim(paths, dist, distance, tol, cutters=()):
@@ -107,20 +146,33 @@ def trim(paths, dist, distance, tol, cutters=()):
 
     ``cutters`` only cut and are never kept: the circles of radius d about the ends of
     open chains offset without end caps. A raw offset entering such a disc comes nearer
-    than d to the end point without crossing any other raw offset, so without them a piece
-    could be half inside and half outside and be kept by its median."""
+    than d to the end point without crossing any other raw offset.
+
+    Nor does every entry into ``{dist < d}`` cross a path: the near set is bounded by the
+    offsets of *both* sides and the circles about *every* corner, and a concave-corner
+    bridge lies inside such a circle. So a piece between two cuts is also cut where its
+    distance to the source goes below ``d - DEEP keep_tol`` (``offsets.level``: every dip
+    below ``d - 2 DEEP keep_tol`` is found), and each resulting part is kept when the
+    median distance of 7 probes over its interior is at least ``d - keep_tol``. The two
+    levels make the rule stable: along a kept part the distance stays within the
+    polylines' error (``keep_tol``) of ``d`` and never reaches the cutting level, and the
+    short rest of a dropped piece beyond a crossing, where the distance falls from ``d``
+    to the cutting level, has most of its probes below ``d - keep_tol``."""
     every = list(paths) + list(cutters)
     cuts = crossing_cuts(every, distance)
-    subs = [sub for sub in _split(every, cuts) if sub.path_id < len(paths)]
+    subs = [sub for sub in _split(every, cuts) if sub.path_id < len(paths) and len(sub.pts) >= 2]
     keep_tol = keep_tolerance(tol, distance)
+    level = distance - DEEP * keep_tol
+    near = stretches_below([sub.pts for sub in subs], dist, level, spacing(level, DEEP * keep_tol))
     kept = []
-    for sub in subs:
-        budget.check("trimming the offset")
-        if len(sub.pts) < 2:
-            continue
-        probes = _probe_points(sub.pts)
-        if np.median(dist(probes)) >= distance - keep_tol:
-            kept.append(sub)
+    for sub, stretches in zip(subs, near):
+        for part in _split_where_near(sub, stretches):
+            budget.check("trimming the offset")
+            if len(part.pts) < 2:
+                continue
+            probes = _probe_points(part.pts)
+            if np.median(dist(probes)) >= distance - keep_tol:
+                kept.append(part)
     return assemble(every, kept)
 
 
