@@ -134,14 +134,7 @@ def random_offset_case(rng):
     return [piece_from_bspline(curve)], d, side, join, (lambda q: bspline_distance(curve, q))
 
 
-MIXED_SUB = pytest.mark.xfail(strict=True, reason=(
-    "known trimming gap (also on main before issue 9): a sharp-join offset at d larger than the "
-    "polyline's segments keeps a piece between two cuts that mixes a concave-corner bridge "
-    "(nearer than d) with points at distance d, because trim() keeps a piece by the median "
-    "distance of 7 probes; the fix is to split pieces where their distance crosses d"))
-
-
-@pytest.mark.parametrize("case", [pytest.param(k, marks=MIXED_SUB) if k == 2 else k for k in range(12)])
+@pytest.mark.parametrize("case", range(12))
 def test_random_offsets_are_at_distance_d(case):
     rng = random.Random(SEED * 7 + case)
     pieces, d, side, join, distance_to_source = random_offset_case(rng)

@@ -6,6 +6,12 @@ trimmed offset (the boundary of ``{q : dist(q, C) >= d}``) exactly when no other
 of ``C`` is nearer. The distance is measured to the source's adaptive polylines (within
 ``tol / 4`` of the curves, like the raw offsets), as the minimum over their segments
 ``[A, B]`` of ``|q - A - u (B - A)|`` with ``u = clamp((q - A).(B - A) / |B - A|^2, 0, 1)``.
+
+With sharp joins the offset bounds the dilation *and* the miter wedges (the kites
+``C, a, m, b`` of ``offsets.raw``), so a point inside a wedge counts as nearer than ``d``:
+``SharpDistance`` is ``min(dist(q, C), d - depth(q))`` with ``depth`` the distance from
+``q`` to the nearer miter leg ``[a, m]``, ``[m, b]`` for ``q`` inside a kite (0 outside).
+It is continuous (``d`` on the legs) and 1-Lipschitz like the distance itself.
 """
 import numpy as np
 
@@ -33,6 +39,32 @@ class SourceDistance:
             u = np.clip(np.einsum("qij,ij->qi", Q - A, AB) / L2, 0.0, 1.0)
             D = Q - A - u[..., None] * AB
             out[k:k + block] = np.hypot(D[..., 0], D[..., 1]).min(axis=1)  # no overflow at 1e300
+        return out
+
+
+class SharpDistance:
+    """``SourceDistance`` with the miter wedges ``(C, a, m, b)`` counted as nearer than ``d``."""
+
+    def __init__(self, source, wedges, distance):
+        self.source, self.distance = source, distance
+        self.kites = np.array(wedges, dtype=float).reshape(-1, 4, 2)
+
+    def __call__(self, q):
+        out = self.source(q)
+        if not len(self.kites):
+            return out
+        q = np.asarray(q, float).reshape(-1, 2)
+        K = self.kites
+        edges = np.roll(K, -1, axis=1) - K  # C->a, a->m, m->b, b->C
+        turn = np.sign(np.cross(edges[:, 0], edges[:, 1]))  # the kite's orientation
+        block = max(1, int(2e6 // (4 * len(K))))
+        for k in range(0, len(q), block):
+            rel = q[k:k + block, None, None, :] - K[None]  # (points, kites, 4, 2)
+            side = np.cross(edges[None], rel) * turn[None, :, None]  # > 0: inner side of each edge
+            inside = np.all(side > 0, axis=2)
+            legs = side[:, :, 1:3] / np.linalg.norm(edges[:, 1:3], axis=2)[None]
+            depth = np.where(inside, legs.min(axis=2), 0.0).max(axis=1)
+            out[k:k + block] = np.minimum(out[k:k + block], self.distance - depth)
         return out
 
 

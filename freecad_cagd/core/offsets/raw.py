@@ -10,7 +10,8 @@ are then joined:
   ``phi`` (``join="round"``: the true boundary of the dilation) or by the two offset
   tangent lines meeting at the miter point ``C + s d (N0 + N1) / (1 + N0.N1)``
   (``join="sharp"``; when ``cos(phi / 2) <= 1/4`` the miter would reach farther than
-  ``4 d`` and the arc is used instead);
+  ``4 d`` and the arc is used instead). The kite ``C, a, miter, b`` (``a``, ``b`` the
+  two offset points) is the *wedge* the miter adds to the dilation;
 * on the concave side by a straight *bridge*: the chord of that circle, nearer than
   ``d`` to ``C`` everywhere but at its ends, removed by the trimming.
 
@@ -36,6 +37,7 @@ class RawPath:
     def __init__(self, closed):
         self.closed = closed
         self.runs = []
+        self.wedges = []  # (corner, a, miter, b) of each miter join: its kite
         self._V, self._run, self._t = [], [], []  # per run: vertices, run id, vertex parameters
 
     def _last(self):
@@ -114,6 +116,7 @@ def _add_join(path, corner, n0, n1, t0, t1, side, distance, join, tol):
     if join == "sharp" and half > 0.25:
         miter = corner + side * distance * (n0 + n1) / (1.0 + n0 @ n1)
         path.add_run("miter", [a, miter, b], side=side)
+        path.wedges.append((corner, a, miter, b))
     else:
         path.add_run("arc", arc_points(corner, side * n0, phi, distance, tol), side=side)
 

@@ -27,7 +27,7 @@ import numpy as np
 from freecad_cagd.core import budget
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.offsets.assemble import assemble
-from freecad_cagd.core.offsets.distance import SourceDistance, keep_tolerance
+from freecad_cagd.core.offsets.distance import SharpDistance, SourceDistance, keep_tolerance
 from freecad_cagd.core.offsets.intersect import crossing_cuts
 from freecad_cagd.core.offsets.level import arc_lengths, spacing, stretches_below
 from freecad_cagd.core.offsets.raw import JOINS, SIDES, end_circle, raw_offset_paths
@@ -245,6 +245,8 @@ def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progres
             owner.append(c)
         report(c + 1, len(chains) + 1)
     dist = SourceDistance(chains, tol)
+    wedges = [w for p in paths for w in p.wedges]
+    dist = SharpDistance(dist, wedges, d) if wedges else dist
     keep_tol = keep_tolerance(tol, d)
     points = []
     collapsed = _collapsed(paths, tol)
