@@ -16,30 +16,83 @@ It is continuous (``d`` on the legs) and 1-Lipschitz like the distance itself.
 import numpy as np
 
 
-class SourceDistance:
-    """Distance from points to the union of the source chains (their adaptive polylines)."""
+GRID_CELLS = 512  # the bucket grid has at most this many cells along each axis
+PAIR_BLOCK = 2_000_000  # point-segment pairs evaluated at once
+POINT_BLOCK = 256  # consecutive points searched with one candidate set
 
-    def __init__(self, chains, tol):
+
+class SourceDistance:
+    """Distance from points to the union of the source chains (their adaptive polylines),
+    exact where it is below ``reach`` and ``inf`` elsewhere.
+
+    The segments are bucketed in a grid of square cells of side ``c >= reach``, each segment
+    in every cell its bounding box meets. A segment within ``reach`` of a point meets the
+    ``3 x 3`` cells about the point's cell, so only those buckets are searched (their union
+    for a block of consecutive points): the minimum over them is the minimum over all
+    segments whenever it is below ``reach``."""
+
+    def __init__(self, chains, tol, reach):
         segs = []
         for ch in chains:
             for s in ch.samples(tol):
                 segs.append(np.column_stack([s.P[:-1], s.P[1:]]))
         self.seg = np.vstack(segs)
-        self.points = np.vstack([self.seg[:, :2], self.seg[-1:, 2:]])
+        A, B = self.seg[:, :2], self.seg[:, 2:]
+        self.lo = np.minimum(A, B).min(axis=0)
+        span = float((np.maximum(A, B).max(axis=0) - self.lo).max())
+        self.cell = max(float(reach), span / GRID_CELLS)
+        c0, c1 = (np.floor((f(A, B) - self.lo) / self.cell).astype(int) for f in (np.minimum, np.maximum))
+        self.cells = np.floor(span / self.cell).astype(int) + 1  # cells along each axis
+        nx, ny = (c1 - c0 + 1).T
+        count = nx * ny
+        seg = np.repeat(np.arange(len(count)), count)
+        local = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+        key = self._key(c0[seg, 0] + local // ny[seg], c0[seg, 1] + local % ny[seg])
+        order = np.argsort(key, kind="stable")
+        self.keys, self.bucket = key[order], seg[order]
+        self.size = float(self._candidates(np.unique(self.keys))[1].sum(axis=1).mean())  # per point, on average
+
+    def _candidates(self, keys):
+        """Start and count, in the sorted buckets, of the 3 x 3 cells about the cells ``keys``."""
+        around = keys[:, None] + np.array([dx * (self.cells + 2) + dy for dx in (-1, 0, 1) for dy in (-1, 0, 1)])
+        start = np.searchsorted(self.keys, around, side="left")
+        return start, np.searchsorted(self.keys, around, side="right") - start
+
+    def _key(self, ix, iy):
+        return (ix + 1) * (self.cells + 2) + (iy + 1)
 
     def __call__(self, q):
         q = np.asarray(q, float).reshape(-1, 2)
-        A, B = self.seg[:, :2], self.seg[:, 2:]
+        out = np.full(len(q), np.inf)
+        c = np.floor((q - self.lo) / self.cell)
+        near = np.all((c >= -1) & (c <= self.cells), axis=1)  # the others are beyond reach
+        idx = np.nonzero(near)[0]
+        if not len(idx):
+            return out
+        start, count = self._candidates(self._key(*c[idx].astype(int).T))
+        for k in range(0, len(idx), POINT_BLOCK):
+            # consecutive points are near each other: one candidate set for the block
+            n = count[k:k + POINT_BLOCK].ravel()
+            s0 = start[k:k + POINT_BLOCK].ravel()[n > 0]
+            n = n[n > 0]
+            pos = np.repeat(s0 - np.cumsum(n) + n, n) + np.arange(n.sum())
+            seg = np.unique(self.bucket[pos])
+            for j in range(0, len(seg), max(1, PAIR_BLOCK // POINT_BLOCK)):
+                part = seg[j:j + max(1, PAIR_BLOCK // POINT_BLOCK)]
+                rows = idx[k:k + POINT_BLOCK]
+                out[rows] = np.minimum(out[rows], self._distance(q[rows], part))
+        return out
+
+    def _distance(self, q, seg):
+        """Distances (points,) from ``q`` to the nearest of the segments ``seg``:
+        ``|q - A - u AB|`` with ``u`` the clamped foot parameter."""
+        A, B = self.seg[seg, :2], self.seg[seg, 2:]
         AB = B - A
         L2 = np.maximum(np.einsum("ij,ij->i", AB, AB), 1e-300)
-        out = np.empty(len(q))
-        block = max(1, int(2e6 // max(len(A), 1)))
-        for k in range(0, len(q), block):
-            Q = q[k:k + block, None, :]
-            u = np.clip(np.einsum("qij,ij->qi", Q - A, AB) / L2, 0.0, 1.0)
-            D = Q - A - u[..., None] * AB
-            out[k:k + block] = np.hypot(D[..., 0], D[..., 1]).min(axis=1)  # no overflow at 1e300
-        return out
+        Q = q[:, None, :]
+        u = np.clip(np.einsum("qij,ij->qi", Q - A, AB) / L2, 0.0, 1.0)
+        D = Q - A - u[..., None] * AB
+        return np.hypot(D[..., 0], D[..., 1]).min(axis=1)  # no overflow at 1e300
 
 
 class SharpDistance:
@@ -48,6 +101,7 @@ class SharpDistance:
     def __init__(self, source, wedges, distance):
         self.source, self.distance = source, distance
         self.kites = np.array(wedges, dtype=float).reshape(-1, 4, 2)
+        self.size = source.size + len(self.kites)
 
     def __call__(self, q):
         out = self.source(q)

@@ -34,6 +34,11 @@ def arc_lengths(pts):
     return np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
 
 
+def sample_count(polylines, h):
+    """How many distance samples ``stretches_below`` takes along these polylines."""
+    return int(sum(arc_lengths(pts)[-1] / h + len(pts) for pts in polylines))
+
+
 def _samples(pts, L, h):
     """Arc lengths and points of the vertices plus points spaced at most ``h`` on each segment."""
     steps = np.maximum(np.ceil(np.diff(L) / h), 1).astype(int)
@@ -52,9 +57,8 @@ def stretches_below(polylines, dist, level, h):
     An interval that reaches an end of its polyline starts (ends) there."""
     if level <= 0 or not polylines:
         return [[] for _ in polylines]
+    budget.require_at_most(sample_count(polylines, h), MAX_SAMPLES, "distance samples along the raw offset pieces")
     lengths = [arc_lengths(pts) for pts in polylines]
-    budget.require_at_most(int(sum(L[-1] / h + len(L) for L in lengths)), MAX_SAMPLES,
-                           "distance samples along the raw offset pieces")
     sampled = [_samples(pts, L, h) for pts, L in zip(polylines, lengths)]
     below = np.asarray(dist(np.vstack([Q for _, Q in sampled]))) < level
     cuts = np.cumsum([0] + [len(s) for s, _ in sampled])

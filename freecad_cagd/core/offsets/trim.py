@@ -29,10 +29,11 @@ from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.offsets.assemble import assemble
 from freecad_cagd.core.offsets.distance import SharpDistance, SourceDistance, keep_tolerance
 from freecad_cagd.core.offsets.intersect import crossing_cuts
-from freecad_cagd.core.offsets.level import arc_lengths, spacing, stretches_below
+from freecad_cagd.core.offsets.level import arc_lengths, sample_count, spacing, stretches_below
 from freecad_cagd.core.offsets.raw import JOINS, SIDES, end_circle, raw_offset_paths
 
 DEEP = 4  # pieces are cut where their distance goes below d - DEEP keep_tol
+MAX_DISTANCE_WORK = 100_000_000  # point-segment distances the cutting of mixed pieces may take
 
 
 def _slice(path, start, end):
@@ -141,7 +142,7 @@ def _split_where_near(sub, near):
             for n, (a, b) in enumerate(parts)]
 
 
-def trim(paths, dist, distance, tol, cutters=()):
+def trim(paths, dist, distance, tol, cutters=(), messages=None):
     """Cut the raw paths at their crossings and keep the pieces at distance >= d - tol.
 
     ``cutters`` only cut and are never kept: the circles of radius d about the ends of
@@ -157,13 +158,27 @@ def trim(paths, dist, distance, tol, cutters=()):
     levels make the rule stable: along a kept part the distance stays within the
     polylines' error (``keep_tol``) of ``d`` and never reaches the cutting level, and the
     short rest of a dropped piece beyond a crossing, where the distance falls from ``d``
-    to the cutting level, has most of its probes below ``d - keep_tol``."""
+    to the cutting level, has most of its probes below ``d - keep_tol``.
+
+    That search runs when ``messages`` is a list and ``dist.size`` (its cost per point)
+    times the samples stays within ``MAX_DISTANCE_WORK``; otherwise (a message says so)
+    and for the sections of offset surfaces (no ``messages``: their distance to the surface
+    is an iteration per point) pieces are kept or dropped whole by their probes."""
     every = list(paths) + list(cutters)
     cuts = crossing_cuts(every, distance)
     subs = [sub for sub in _split(every, cuts) if sub.path_id < len(paths) and len(sub.pts) >= 2]
     keep_tol = keep_tolerance(tol, distance)
     level = distance - DEEP * keep_tol
-    near = stretches_below([sub.pts for sub in subs], dist, level, spacing(level, DEEP * keep_tol))
+    h = spacing(max(level, 0.0), DEEP * keep_tol)
+    work = sample_count([sub.pts for sub in subs], h) * dist.size if messages is not None and h > 0 else None
+    if work is not None and work <= MAX_DISTANCE_WORK:
+        near = stretches_below([sub.pts for sub in subs], dist, level, h)
+    else:
+        near = [[] for _ in subs]
+        if work is not None:
+            messages.append("the pieces of the offset between crossings are kept or dropped whole by 7 "
+                            "probes: cutting them where they come nearer than d would take %d point-segment "
+                            "distances (more than %d)" % (work, MAX_DISTANCE_WORK))
     kept = []
     for sub, stretches in zip(subs, near):
         for part in _split_where_near(sub, stretches):
@@ -244,7 +259,7 @@ def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progres
             paths.append(p)
             owner.append(c)
         report(c + 1, len(chains) + 1)
-    dist = SourceDistance(chains, tol)
+    dist = SourceDistance(chains, tol, d)
     wedges = [w for p in paths for w in p.wedges]
     dist = SharpDistance(dist, wedges, d) if wedges else dist
     keep_tol = keep_tolerance(tol, d)
@@ -268,7 +283,7 @@ def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progres
     capped = side == "both" and join == "round"  # open chains are then closed tubes
     cutters = [] if capped else [end_circle(P, d, tol) for chain in chains if not chain.closed
                                  for P in (chain.pieces[0].start(), chain.pieces[-1].end())]
-    result = trim(paths, dist, d, tol, cutters)
+    result = trim(paths, dist, d, tol, cutters, messages)
     report(len(chains) + 1, len(chains) + 1)
     messages += _vanished_messages(chains, paths, owner, result, d)
     return OffsetResult(result, messages, d, side, join, points, tol)
