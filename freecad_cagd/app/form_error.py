@@ -38,10 +38,11 @@ from freecad_cagd.core.fit.form_error import FaceModel, form_error
 from freecad_cagd.core.fit.pointfile import read_points
 from freecad_cagd.core.fit.rigid import check_corresponding, check_point_set
 from freecad_cagd.core.fit.robust import KINDS
+from freecad_cagd.core.budget import accepts_timeout
 
 from .convert import face_data
 from . import labels
-from .feature_proxy import FeatureProxy, remove_feature
+from .feature_proxy import FeatureProxy, finish, remove_feature
 from .labels import relabel
 from .progress import progress_driver
 from .sources import resolve_source
@@ -226,6 +227,7 @@ class FormErrorFeature(FeatureProxy):
 
 
 # ---------------------------------------------------------------- public API
+@accepts_timeout
 def make_form_error(source_faces, points, correspondence=None, tol_band=None, method="auto", robust=None,
                     trim=0.1, constraint=None, max_iterations=100, doc=None, name="FormError"):
     """Create and compute a "CAGD Form error" of ``points`` against ``source_faces``; return it.
@@ -267,13 +269,7 @@ def make_form_error(source_faces, points, correspondence=None, tol_band=None, me
         obj.Band = float(tol_band or 0.0)
         obj.MaxIterations = int(max_iterations)
         obj.Label2 = "points: %s" % described
-        doc.recompute()
-        cancelled = getattr(obj.Proxy, "cancelled", None)
-        if cancelled is not None:
-            raise cancelled
-        if not obj.isValid():
-            raise InputError("form error failed: %s" % " ".join(obj.getStatusString().split()))
     except Exception:
         remove_feature(obj)
         raise
-    return obj
+    return finish(obj, "form error")

@@ -30,12 +30,14 @@ from freecad_cagd.core.offsets.critical import critical_distances
 from freecad_cagd.core.offsets.pieces import chain_pieces
 from freecad_cagd.core.offsets.raw import JOINS, SIDES
 from freecad_cagd.core.offsets.trim import check_distance, offset_chains
+from freecad_cagd.core.precision import join_tolerance
 from freecad_cagd.core.validate import finite
+from freecad_cagd.core.budget import accepts_timeout
 
-from . import offset_surface_section
+from . import offset_surface_section, sketch_writer
 from . import labels
-from .feature_proxy import remove_feature
-from .offset_base import OffsetCancelled, OneSketchFeature, check_tolerance, finish
+from .feature_proxy import finish, remove_feature
+from .offset_base import OffsetCancelled, OneSketchFeature, check_tolerance
 from .progress import progress_driver
 from .sources import live_object, object_source
 from .translate import tip
@@ -47,7 +49,7 @@ OffsetSurfaceSectionFeature = offset_surface_section.OffsetSurfaceSectionFeature
 
 def chains_of(pieces, tol):
     """Chains of pieces meeting within ``10 tol`` (closed ones counter-clockwise)."""
-    return chain_pieces(pieces, 10.0 * tol)
+    return chain_pieces(pieces, join_tolerance(tol))
 
 
 def offset_pieces(pieces, distance, side, join, tol, progress=None):
@@ -86,6 +88,17 @@ def preview_critical_distances(source, side="both", tol=None):
     """The critical-distance lines of ``source`` (what the task panel shows before OK)."""
     placement, pieces, tol = object_source(source, tol)
     return critical_lines(critical_distances(chains_of(pieces, tol), side, tol))
+
+
+def preview_offset(source, distance, side="both", join="sharp", tol=None):
+    """The trimmed offset of ``source`` as 3-D polylines and points (what the task panel
+    draws before OK); nothing is added to the document."""
+    d, tol = check_options(distance, side, join, tol)
+    placement, pieces, tol = object_source(source, tol)
+    result = offset_chains(chains_of(pieces, tol), d, side, join, tol)
+    polylines = [sketch_writer.from_sketch_coords(placement, chain.points()) for chain in result.chains]
+    points = [sketch_writer.from_sketch_coords(placement, [xy])[0] for _c, _s, xy in result.points]
+    return polylines, points
 
 
 def check_options(distance, side, join, tol):
@@ -131,6 +144,7 @@ class OffsetFeature(OneSketchFeature):
         FreeCAD.Console.PrintMessage("CAGD Offset %s:\n  %s\n" % (obj.Label, "\n  ".join(report)))
 
 
+@accepts_timeout
 def make_offset(source, distance, side="both", join="sharp", tol=None, doc=None):
     """Create a "CAGD Offset" of ``source`` (a sketch or an object with planar curves).
 
@@ -155,4 +169,4 @@ def make_offset(source, distance, side="both", join="sharp", tol=None, doc=None)
     except Exception:
         remove_feature(obj)
         raise
-    return finish(doc, obj, "offset")
+    return finish(obj, "offset")

@@ -78,7 +78,8 @@ def _speed(patch):
 
 def _boundary_crossings(patch, normal, offset):
     """Points ``(s, t)`` where the plane crosses the patch's four edges (``None`` if an edge lies in it)."""
-    from freecad_cagd.core.sections.height import HeightFunction, real_roots
+    from freecad_cagd.core.poly.dense import real_roots
+    from freecad_cagd.core.sections.height import HeightFunction
     hf = HeightFunction(patch.Pw, normal)
     F = hf.N - offset * hf.W
     found = []
@@ -219,6 +220,7 @@ def section_patch_implicit(patch, normal, offset, tol, database_entry=None):
 
 
 def _parametric(patch, normal, offset, tol, reason):
-    from freecad_cagd.core.sections.patch import exact_section, height_of
+    from freecad_cagd.core.sections.exact_path import exact_section
+    from freecad_cagd.core.sections.patch import height_of
     pls, iso, sing, msgs = exact_section(height_of(patch.Pw, normal), offset, tol)
     return pls, iso, sing, msgs + [reason + ": parametric path used"]
