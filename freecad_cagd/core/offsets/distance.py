@@ -50,6 +50,11 @@ class SourceDistance:
         key = self._key(c0[seg, 0] + local // ny[seg], c0[seg, 1] + local % ny[seg])
         order = np.argsort(key, kind="stable")
         self.keys, self.bucket = key[order], seg[order]
+        A, AB = self.seg[:, :2], self.seg[:, 2:] - self.seg[:, :2]
+        self._ax, self._ay, self._bx, self._by = A[:, 0], A[:, 1], AB[:, 0], AB[:, 1]
+        self._inv = 1.0 / np.maximum(np.einsum("ij,ij->i", AB, AB), 1e-300)
+        # squared distances overflow beyond about 1e154: hypot then (slower, same value)
+        self._huge = float(np.abs(self.seg).max()) + float(reach) > 1e150
         self.size = float(self._candidates(np.unique(self.keys))[1].sum(axis=1).mean())  # per point, on average
 
     def _candidates(self, keys):
@@ -75,8 +80,11 @@ class SourceDistance:
             n = count[k:k + POINT_BLOCK].ravel()
             s0 = start[k:k + POINT_BLOCK].ravel()[n > 0]
             n = n[n > 0]
-            pos = np.repeat(s0 - np.cumsum(n) + n, n) + np.arange(n.sum())
-            seg = np.unique(self.bucket[pos])
+            if n.sum() >= len(self.seg):  # as many candidates as segments: take them all, unsorted
+                seg = np.arange(len(self.seg))
+            else:
+                pos = np.repeat(s0 - np.cumsum(n) + n, n) + np.arange(n.sum())
+                seg = np.unique(self.bucket[pos])
             for j in range(0, len(seg), max(1, PAIR_BLOCK // POINT_BLOCK)):
                 part = seg[j:j + max(1, PAIR_BLOCK // POINT_BLOCK)]
                 rows = idx[k:k + POINT_BLOCK]
@@ -86,13 +94,18 @@ class SourceDistance:
     def _distance(self, q, seg):
         """Distances (points,) from ``q`` to the nearest of the segments ``seg``:
         ``|q - A - u AB|`` with ``u`` the clamped foot parameter."""
-        A, B = self.seg[seg, :2], self.seg[seg, 2:]
-        AB = B - A
-        L2 = np.maximum(np.einsum("ij,ij->i", AB, AB), 1e-300)
-        Q = q[:, None, :]
-        u = np.clip(np.einsum("qij,ij->qi", Q - A, AB) / L2, 0.0, 1.0)
-        D = Q - A - u[..., None] * AB
-        return np.hypot(D[..., 0], D[..., 1]).min(axis=1)  # no overflow at 1e300
+        bx, by = self._bx[seg], self._by[seg]
+        dx = q[:, 0:1] - self._ax[seg]
+        dy = q[:, 1:2] - self._ay[seg]
+        u = np.clip((dx * bx + dy * by) * self._inv[seg], 0.0, 1.0)
+        dx -= u * bx
+        dy -= u * by
+        if self._huge:
+            return np.hypot(dx, dy).min(axis=1)
+        dx *= dx
+        dy *= dy
+        dx += dy
+        return np.sqrt(dx.min(axis=1))
 
 
 class SharpDistance:
