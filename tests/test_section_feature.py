@@ -135,7 +135,8 @@ def test_cli_json_fcstd_and_svg(tmp_path):
     assert comp["kind"] == "open" and comp["length"] > 10
     assert all(abs(p[2] - 55.0) < 1e-9 for p in comp["points"])
     assert data["planes"][2]["components"] == [] and data["planes"][2]["messages"]
-    assert os.path.getsize(svg) > 500 and "<polyline" in open(svg).read()
+    drawn = open(svg).read()  # one polyline per curve component (a straight one needs only its end points)
+    assert drawn.count("<polyline") == sum(c["kind"] != "point" for p in data["planes"] for c in p["components"]) > 0
     reopened = FreeCAD.openDocument(out)
     try:
         feature = reopened.getObject(data["out"]["feature"])

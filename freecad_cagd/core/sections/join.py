@@ -23,14 +23,27 @@ import numpy as np
 
 
 class Component:
-    """A connected section wire: ``kind`` in {"closed", "open", "point"}, ``points`` (k, 3)."""
+    """A connected section wire: ``kind`` in {"closed", "open", "point"}, ``points`` (k, 3);
+    ``parts``: the (tag, forward) of the joined pieces. With a ``chain`` (set by
+    ``core.curves.section_chains.attach_chains``) ``points`` are made on demand: points on
+    the true curve at the chain's chord samples for ``dense_tol``."""
 
-    def __init__(self, kind, points):
+    def __init__(self, kind, points, parts=None):
         self.kind = kind
-        self.points = np.asarray(points, dtype=float).reshape(-1, 3)
+        self._points = np.asarray(points, dtype=float).reshape(-1, 3)
+        self.parts = parts
+        self.chain, self.branches, self.dense_tol = None, None, None
+
+    @property
+    def points(self):
+        if self.chain is not None and self.dense_tol is not None:
+            self._points, self.dense_tol = self.chain.true_points(self.dense_tol), None
+        return self._points
 
     @property
     def length(self):
+        if self.chain is not None:
+            return self.chain.length()
         if len(self.points) < 2:
             return 0.0
         return float(np.sum(np.linalg.norm(np.diff(self.points, axis=0), axis=1)))
@@ -76,13 +89,15 @@ def _point_to_polyline(p, pl):
 
 
 def join_pieces(pieces, isolated=(), singular=(), join_tol=1e-7):
-    """Wires from ``pieces`` [(xyz (k, 3), closed)], isolated points and singular points.
+    """Wires from ``pieces`` [(xyz (k, 3), closed[, tag])], isolated points and singular points.
 
+    An open component lists in ``parts`` the (tag, forward) of the pieces it runs through.
     Returns (components [Component], singular_points [(x, y, z)])."""
-    open_pieces = [np.asarray(p, float) for p, closed in pieces if not closed and len(p) >= 2]
+    tagged = [(np.asarray(e[0], float), e[2] if len(e) > 2 else None) for e in pieces if not e[1] and len(e[0]) >= 2]
     # a piece shorter than the tolerance (a trimming cut at a face corner) is no curve
-    open_pieces = [p for p in open_pieces if np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)) > join_tol]
-    closed_pieces = [np.asarray(p, float) for p, closed in pieces if closed and len(p) >= 3]
+    tagged = [e for e in tagged if np.sum(np.linalg.norm(np.diff(e[0], axis=0), axis=1)) > join_tol]
+    open_pieces, tags = [e[0] for e in tagged], [e[1] for e in tagged]
+    closed_pieces = [np.asarray(e[0], float) for e in pieces if e[1] and len(e[0]) >= 3]
     components = []
     for p in closed_pieces:
         q = p if np.linalg.norm(p[0] - p[-1]) <= join_tol else np.vstack([p, p[:1]])
@@ -104,6 +119,7 @@ def join_pieces(pieces, isolated=(), singular=(), join_tol=1e-7):
             p[-1] = nodes[labels[m + i]]
         keep = _unique_pieces(open_pieces, labels, m, join_tol)
         open_pieces = [open_pieces[i] for i in keep]
+        tags = [tags[i] for i in keep]
         labels = np.concatenate([labels[keep], labels[m + np.asarray(keep, int)]]) if keep else labels[:0]
         m = len(open_pieces)
         incident = [[] for _ in nodes]  # (piece, at_start)
@@ -121,10 +137,12 @@ def join_pieces(pieces, isolated=(), singular=(), join_tol=1e-7):
                 singular_out.append(tuple(nodes[k]))
         passthrough = [len(inc) == 2 and not is_sing[k] for k, inc in enumerate(incident)]
         used = np.zeros(m, bool)
+        parts = []
 
         def walk(i, forward):
             """Chain starting with piece i (oriented), following pass-through nodes."""
             chain = [open_pieces[i] if forward else open_pieces[i][::-1]]
+            parts.append([(tags[i], forward)])
             used[i] = True
             end_node = labels[m + i] if forward else labels[i]
             while passthrough[end_node]:
@@ -134,6 +152,7 @@ def join_pieces(pieces, isolated=(), singular=(), join_tol=1e-7):
                 j, at_start = nxt[0]
                 used[j] = True
                 chain.append(open_pieces[j] if at_start else open_pieces[j][::-1])
+                parts[-1].append((tags[j], at_start))
                 end_node = labels[m + j] if at_start else labels[j]
             return chain, end_node
 
@@ -145,7 +164,7 @@ def join_pieces(pieces, isolated=(), singular=(), join_tol=1e-7):
                 if used[i]:
                     continue
                 chain, _ = walk(i, at_start)
-                components.append(Component("open", _concat(chain)))
+                components.append(Component("open", _concat(chain), parts[-1]))
         for i in range(m):  # what remains forms loops through pass-through nodes
             if used[i]:
                 continue
@@ -153,7 +172,7 @@ def join_pieces(pieces, isolated=(), singular=(), join_tol=1e-7):
             chain, end_node = walk(i, True)
             pts = _concat(chain)
             kind = "closed" if end_node == start_node else "open"
-            components.append(Component(kind, pts))
+            components.append(Component(kind, pts, parts[-1]))
     curves = [c.points for c in components]
     iso = np.asarray(list(isolated), float).reshape(-1, 3)
     if len(iso):

@@ -29,6 +29,7 @@ The work is bounded by the ambient ``core.budget`` (deadline and cancel), and
 import numpy as np
 
 from freecad_cagd.core import budget
+from freecad_cagd.core.curves.section_chains import attach_chains, piece_chains
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.sections.height import HeightFunction
 from freecad_cagd.core.sections.join import clip_to_region, join_pieces
@@ -199,15 +200,30 @@ def _section_chunk(patches, n, chunk, tol, method):
         for st, _branches in sing:
             if p.inside(st)[0]:
                 per_plane[k]["singular"].append(p.geo.lift(np.array([st]))[0])
-    stacks = {id(p): p.stack for _, p in owners}
-    dense = densify(lines, [id(p) for _, p in owners], line_d, stacks, tol)
-    for (k, p), (uv, xyz) in zip(owners, dense):
-        per_plane[k]["pieces"].extend((pts, False) for pts in _trim(p, chunk[k], uv, xyz, n, tol))
+    entries, planes, ends = [], [], []  # untrimmed pieces from the tracer's nodes; trimmed ones densified and cut
+    cut = [i for i, (_, p) in enumerate(owners) if p.region is not None]
+    for i, (k, p) in enumerate(owners):
+        if p.region is None:
+            entries.append((chunk[k], p.stack, lines[i]))
+            planes.append(k)
+            ends.append(None)
+    dense = densify([lines[i] for i in cut], [id(owners[i][1]) for i in cut], [line_d[i] for i in cut],
+                    {id(owners[i][1]): owners[i][1].stack for i in cut}, tol)
+    for i, (uv, xyz) in zip(cut, dense):
+        k, p = owners[i]
+        for piece_uv, pts in _trim(p, chunk[k], uv, xyz, n, tol):
+            entries.append((chunk[k], p.stack, piece_uv))
+            planes.append(k)
+            ends.append((pts[0], pts[-1]))
+    chains, polylines = piece_chains(entries, n, tol, ends)
+    for k, chain, poly in zip(planes, chains, polylines):
+        per_plane[k]["pieces"].append((poly, False, chain))
     out = []
     for k, d in enumerate(chunk):
         info = per_plane[k]
         comps, sing = join_pieces(info["pieces"], info["isolated"], info["singular"],
                                   join_tol=max(10 * tol, 1e-12))
+        attach_chains(comps, tol)
         msgs = list(dict.fromkeys(info["messages"]))
         if not comps and not msgs:
             msgs.append("plane misses the shape")
@@ -217,9 +233,9 @@ def _section_chunk(patches, n, chunk, tol, method):
 
 
 def _trim(patch, d, uv, xyz, normal, tol):
-    """Parts of one densified piece inside the patch's trimming region: list of xyz arrays."""
+    """Parts of one densified piece inside the patch's trimming region: list of (uv, xyz) arrays."""
     if patch.region is None:
-        return [xyz]
+        return [(uv, xyz)]
 
     def refine(a, b):
         for _ in range(40):
@@ -239,5 +255,5 @@ def _trim(patch, d, uv, xyz, normal, tol):
             pts[0] = patch.region.snap(pts[0], normal, d, tol)
         if end_cut:
             pts[-1] = patch.region.snap(pts[-1], normal, d, tol)
-        out.append(pts)
+        out.append((piece, pts))
     return out

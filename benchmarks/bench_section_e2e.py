@@ -1,0 +1,275 @@
+"""End-to-end benchmark: section sketches in the document vs ``Shape.slices`` plus one feature.
+
+Same process, same planes. For each face, 100 parallel oblique planes across it:
+
+* ours: ``make_section`` on a ``Part::Feature`` holding the face, until the sketches
+  exist and the document is recomputed (``make_section`` recomputes);
+* FreeCAD: ``face.slices(n, levels)`` plus one ``Part::Feature`` holding a compound
+  of the wires, recomputed.
+
+Faces: ``sample:die``, a random bicubic face of 3x3 patches, one of 13x13 poles
+(10x10 patches), and face 17 of OCCT's sample ``hammer.brep`` (``tests/data/
+hammer_face17.brep``, a real freeform face, biquadratic, 7x9 poles). Printed: both
+times, the ratio FreeCAD / ours (> 1: we are faster), the section's own compute time
+(``compute_sections``), sketch geometries, and poles per B-spline geometry beside what
+OCC's ``BSplineCurve.approximate`` (degree 3..5, C2, the same tolerance) needs for the
+same curves of the middle plane (fed with our sketch curve discretised at tol/10).
+
+``real``: the whole ``hammer.brep`` (45 B-spline faces, from Debian's ``occt-misc``),
+6 levels: compute time, end-to-end ``make_section`` time, and what writing adds.
+``cli``: wall time of ``python3 -m freecad_cagd section`` for 1 and 100 planes of the
+3x3 face (written to a temporary .brep) against the computing time it reports.
+
+Each case runs in its own process with a time limit (``--limit`` seconds, default
+300), so a case that hangs is reported as such. Run:
+``/usr/bin/python3 benchmarks/bench_section_e2e.py [case ...]``.
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+HAMMER = "/usr/share/opencascade/data/occ/hammer.brep"
+NORMAL = (0.25, 0.15, 1.0)
+CASES = ("die", "bicubic3x3", "poles13x13", "hammer_face", "real", "cli")
+
+
+def _imports():
+    import numpy  # noqa: F401
+    import freecad_cagd  # noqa: F401
+    import FreeCAD  # noqa: F401
+    import Part  # noqa: F401
+
+
+def wavy_face(patches, degree=3, seed=7):
+    """A random bicubic height field of ``patches`` x ``patches`` Bezier patches."""
+    import numpy as np
+    import FreeCAD
+    import Part
+    rng = np.random.default_rng(seed)
+    n = patches + degree
+    poles = [[FreeCAD.Vector(10.0 * i / (n - 1), 10.0 * j / (n - 1),
+                             float(np.sin(0.9 * i) * np.cos(0.7 * j) + 0.3 * rng.uniform(-1, 1)))
+              for j in range(n)] for i in range(n)]
+    knots = [k / patches for k in range(patches + 1)]
+    mults = [degree + 1] + [1] * (patches - 1) + [degree + 1]
+    s = Part.BSplineSurface()
+    s.buildFromPolesMultsKnots(poles, mults, mults, knots, knots, False, False, degree, degree)
+    return Part.Face(s)
+
+
+def face_of(case):
+    import Part
+    if case == "die":
+        from freecad_cagd.app.samples import sample_face
+        return sample_face("die")
+    if case == "bicubic3x3":
+        return wavy_face(3)
+    if case == "poles13x13":
+        return wavy_face(10)
+    if case == "hammer_face":
+        shape = Part.Shape()
+        shape.read(os.path.join(ROOT, "tests", "data", "hammer_face17.brep"))
+        return shape.Faces[0]
+    raise ValueError(case)
+
+
+def levels_across(shape, normal, count):
+    import numpy as np
+    bb = shape.BoundBox
+    n = np.asarray(normal, float) / np.linalg.norm(normal)
+    corners = np.array([[x, y, z] for x in (bb.XMin, bb.XMax) for y in (bb.YMin, bb.YMax)
+                        for z in (bb.ZMin, bb.ZMax)]) @ n
+    return [float(v) for v in np.linspace(corners.min(), corners.max(), count + 2)[1:-1]]
+
+
+def _clock(fn):
+    t, c = time.perf_counter(), time.process_time()
+    out = fn()
+    return time.perf_counter() - t, time.process_time() - c, out
+
+
+def _occ_poles(edge, tol):
+    """Poles OCC's approximate (degree 3..5, C2) needs for ``edge`` at ``tol``."""
+    import Part
+    pts = edge.discretize(Deflection=0.1 * tol)
+    curve = Part.BSplineCurve()
+    try:
+        curve.approximate(Points=pts, DegMin=3, DegMax=5, Tolerance=tol, Continuity="C2",
+                          ParamType="ChordLength")
+    except Part.OCCError:
+        return None
+    return curve.NbPoles
+
+
+def sketch_stats(sketches, tol, middle):
+    """(geometries, kinds, our poles per B-spline of the middle sketch, OCC's poles for them)."""
+    import Part
+    geos, kinds = 0, {}
+    ours, occ = [], []
+    for k, sk in enumerate(sketches):
+        for g in sk.Geometry:
+            geos += 1
+            name = type(g).__name__
+            kinds[name] = kinds.get(name, 0) + 1
+            if k == middle and isinstance(g, Part.BSplineCurve):
+                ours.append(g.NbPoles)
+                occ.append(_occ_poles(g.toShape(), tol))
+    return geos, kinds, ours, occ
+
+
+def run_face(case):
+    _imports()
+    import FreeCAD
+    import Part
+    from freecad_cagd.app.section_compute import compute_sections, default_tolerance
+    from freecad_cagd.app.section_feature import make_section
+    face = face_of(case)
+    levels = levels_across(face, NORMAL, 100)
+    n = FreeCAD.Vector(*NORMAL)
+    n.normalize()
+    tol = default_tolerance([face])
+    doc = FreeCAD.newDocument("bench")
+    src = doc.addObject("Part::Feature", "Face")
+    src.Shape = face
+    doc.recompute()
+    t_comp, c_comp, _ = _clock(lambda: compute_sections(face, NORMAL, levels))
+
+    def ours():
+        feature = make_section(src, NORMAL, levels, doc=doc)
+        return [doc.getObject(nm) for nm in feature.SketchNames] if "SketchNames" in feature.PropertiesList \
+            else list(feature.OutList)
+
+    t_ours, c_ours, sketches = _clock(ours)
+    sketches = [s for s in sketches if s.TypeId == "Sketcher::SketchObject"]
+
+    def freecad():
+        compound = face.slices(n, levels)
+        obj = doc.addObject("Part::Feature", "Slices")
+        obj.Shape = compound
+        doc.recompute()
+        return compound.Wires
+
+    t_fc, c_fc, wires = _clock(freecad)
+    geos, kinds, ours_poles, occ_poles = sketch_stats(sketches, tol, len(sketches) // 2)
+    return {"case": case, "planes": len(levels), "ours": t_ours, "ours_cpu": c_ours, "compute": t_comp,
+            "compute_cpu": c_comp, "freecad": t_fc, "freecad_cpu": c_fc, "sketches": len(sketches),
+            "geometries": geos, "kinds": kinds, "poles_ours": ours_poles, "poles_occ": occ_poles,
+            "wires_freecad": len(wires), "tol": tol}
+
+
+def run_real(_case):
+    _imports()
+    import FreeCAD
+    import Part
+    from freecad_cagd.app.section_compute import compute_sections
+    from freecad_cagd.app.section_feature import make_section
+    shape = Part.Shape()
+    shape.read(HAMMER)
+    normal = (0.0, 0.0, 1.0)
+    levels = levels_across(shape, normal, 6)
+    doc = FreeCAD.newDocument("bench")
+    src = doc.addObject("Part::Feature", "Hammer")
+    src.Shape = shape
+    doc.recompute()
+    t_comp, _, _ = _clock(lambda: compute_sections(shape, normal, levels))
+    t_ours, _, _ = _clock(lambda: make_section(src, normal, levels, doc=doc))
+    t_fc, _, _ = _clock(lambda: shape.slices(FreeCAD.Vector(*normal), levels))
+    return {"case": "real", "faces": len(shape.Faces), "planes": len(levels), "compute": t_comp,
+            "ours": t_ours, "writing": t_ours - t_comp, "freecad_slices": t_fc}
+
+
+def run_cli(_case):
+    _imports()
+    face = wavy_face(3)
+    out = {"case": "cli"}
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "face.brep")
+        face.exportBrep(path)
+        for count in (1, 100):
+            levels = levels_across(face, NORMAL, count)
+            cmd = [sys.executable, "-m", "freecad_cagd", "section", path, "--normal"] + \
+                  [repr(c) for c in NORMAL] + ["--level"] + [repr(v) for v in levels] + ["--json"]
+            if "--level" not in _cli_help():
+                cmd[cmd.index("--level")] = "--offset"
+            t0 = time.perf_counter()
+            res = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+            wall = time.perf_counter() - t0
+            data = json.loads(res.stdout)
+            points = sum(len(c.get("points", [])) for p in data["planes"] for c in p["components"])
+            out[str(count)] = {"wall": wall, "compute": data["seconds"], "points": points,
+                               "bytes": len(res.stdout)}
+    one, many = out["1"], out["100"]
+    out["budget"] = many["compute"] + (one["wall"] - one["compute"]) + 0.5
+    return out
+
+
+def _cli_help():
+    res = subprocess.run([sys.executable, "-m", "freecad_cagd", "section", "--help"], cwd=ROOT,
+                         capture_output=True, text=True)
+    return res.stdout
+
+
+def run_case(case):
+    if case == "real":
+        return run_real(case)
+    if case == "cli":
+        return run_cli(case)
+    return run_face(case)
+
+
+def report(res):
+    case = res["case"]
+    if case == "real":
+        print("%-12s %d faces, %d levels: compute %.2f s, make_section %.2f s, writing adds %.2f s "
+              "(%.2f of compute; target <= 0.5); Shape.slices %.2f s"
+              % (case, res["faces"], res["planes"], res["compute"], res["ours"], res["writing"],
+                 res["writing"] / res["compute"], res["freecad_slices"]))
+        return
+    if case == "cli":
+        one, many = res["1"], res["100"]
+        print("cli          1 plane: wall %.2f s, compute %.2f s; 100 planes: wall %.2f s, compute %.2f s, "
+              "%d points, %.1f MB JSON; budget (compute + start-up + 0.5) %.2f s -> %s"
+              % (one["wall"], one["compute"], many["wall"], many["compute"], many["points"],
+                 many["bytes"] / 1e6, res["budget"], "met" if many["wall"] <= res["budget"] else "NOT met"))
+        return
+    po, pc = res["poles_ours"], [p for p in res["poles_occ"] if p]
+    print("%-12s %3d planes: ours %.3f s (compute %.3f s), FreeCAD %.3f s, ratio ours/FreeCAD %.2f "
+          "(CPU %.2f; target <= 0.33); %d sketches, %d geometries %s; middle plane poles per "
+          "B-spline ours %s, OCC approximate %s"
+          % (case, res["planes"], res["ours"], res["compute"], res["freecad"], res["ours"] / res["freecad"],
+             res["ours_cpu"] / res["freecad_cpu"], res["sketches"], res["geometries"], res["kinds"], po, pc))
+
+
+def main(argv):
+    limit = 300.0
+    if "--limit" in argv:
+        i = argv.index("--limit")
+        limit = float(argv[i + 1])
+        argv = argv[:i] + argv[i + 2:]
+    if argv and argv[0] == "--one":
+        print(json.dumps(run_case(argv[1])))
+        return
+    for case in argv or CASES:
+        try:
+            res = subprocess.run([sys.executable, os.path.abspath(__file__), "--one", case], cwd=ROOT,
+                                 capture_output=True, text=True, timeout=limit)
+        except subprocess.TimeoutExpired:
+            print("%-12s did not finish in %.0f s" % (case, limit))
+            continue
+        lines = [ln for ln in res.stdout.splitlines() if ln.startswith("{")]
+        if res.returncode != 0 or not lines:
+            print("%-12s failed: %s" % (case, (res.stderr.strip().splitlines() or ["?"])[-1]))
+            continue
+        report(json.loads(lines[-1]))
+        sys.stdout.flush()
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

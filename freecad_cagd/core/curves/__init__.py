@@ -1,0 +1,24 @@
+"""Curves as chains of polynomial spans, built on and checked against their true carrier.
+
+Module map:
+
+* ``bezier_spans``: many Bezier spans evaluated at once; Hermite spans from end points
+  and derivatives; Newton foot points; chord-tolerance step counts.
+* ``chain``: ``SpanChain`` (spans, breaks, carrier records, check report); lossless
+  ``to_bspline``; ``sample`` at a chord tolerance; arc length.
+* ``build``: ``build_chains`` - adaptive cubic Hermite chains from a carrier's exact
+  points and tangents, refined and coarsened against the true curve.
+* ``section_carrier``: ``SectionCarrier`` (plane sections ``N - d W = 0`` of Bezier
+  patches, exact tangents by the chain rule) and ``plane_frame``.
+* ``primitives``: exact lines and arcs recognised from the true points of a chain.
+"""
+from freecad_cagd.lazy_exports import lazy_exports
+
+_EXPORTS = {
+    "SpanChain": "freecad_cagd.core.curves.chain",
+    "build_chains": "freecad_cagd.core.curves.build",
+    "SectionCarrier": "freecad_cagd.core.curves.section_carrier",
+    "plane_frame": "freecad_cagd.core.curves.section_carrier",
+}
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())

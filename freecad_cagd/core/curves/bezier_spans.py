@@ -1,0 +1,100 @@
+"""Vectorised Bezier spans: many polynomial spans of one degree evaluated at once.
+
+A chain stores its spans as control points ``cp`` of shape (m, n+1, dim): span i is
+``B_i(w) = sum_k C(n,k) w^k (1-w)^(n-k) cp[i, k]`` for ``w`` in [0, 1]. Derivatives
+are Bezier spans of degree ``n - 1`` with control points ``n (cp[k+1] - cp[k])``.
+
+Hermite data fixes a span: with end points ``p0, p1``, first derivatives ``d0, d1``
+(with respect to ``w``) and, for quintics, second derivatives ``a0, a1``, the control
+points are (cubic) ``p0, p0 + d0/3, p1 - d1/3, p1`` and (quintic) ``p0, p0 + d0/5,
+p0 + 2 d0/5 + a0/20, p1 - 2 d1/5 + a1/20, p1 - d1/5, p1`` (The NURBS Book, eq. 1.8
+read backwards: ``B'(0) = n (b1 - b0)``, ``B''(0) = n (n-1) (b2 - 2 b1 + b0)``).
+"""
+from math import comb
+
+import numpy as np
+
+
+def bernstein_rows(n, w):
+    """Bernstein basis values (…, n+1) of degree ``n`` at parameters ``w`` (any shape)."""
+    w = np.asarray(w, float)[..., None]
+    k = np.arange(n + 1)
+    binom = np.array([comb(n, i) for i in k], float)
+    return binom * w ** k * (1.0 - w) ** (n - k)
+
+
+def evaluate(cp, w):
+    """Points of spans ``cp`` (m, n+1, dim) at parameters ``w`` (m, k): (m, k, dim)."""
+    basis = bernstein_rows(cp.shape[1] - 1, w)
+    return np.einsum("mkj,mjd->mkd", basis, cp)
+
+
+def derivative(cp):
+    """Control points (m, n, dim) of the derivative spans."""
+    n = cp.shape[1] - 1
+    return n * np.diff(cp, axis=1)
+
+
+def hermite_cubic(p0, d0, p1, d1):
+    """Cubic spans (m, 4, dim) from end points and end derivatives (rows)."""
+    return np.stack([p0, p0 + d0 / 3.0, p1 - d1 / 3.0, p1], axis=1)
+
+
+def hermite_quintic(p0, d0, a0, p1, d1, a1):
+    """Quintic spans (m, 6, dim) from end points, first and second derivatives (rows)."""
+    return np.stack([p0, p0 + d0 / 5.0, p0 + 0.4 * d0 + a0 / 20.0,
+                     p1 - 0.4 * d1 + a1 / 20.0, p1 - d1 / 5.0, p1], axis=1)
+
+
+def power_coefficients(cp):
+    """Power-basis coefficients (m, n+1, dim) of spans ``cp``: ``B(w) = sum_j a_j w^j``,
+    ``a_j = C(n, j) sum_i (-1)^(j-i) C(j, i) cp_i``."""
+    n = cp.shape[1] - 1
+    M = np.array([[comb(n, j) * comb(j, i) * (-1) ** (j - i) if i <= j else 0 for i in range(n + 1)]
+                  for j in range(n + 1)], float)
+    return np.einsum("ji,mid->mjd", M, cp)
+
+
+def _horner(a, w):
+    """B, B', B'' of power coefficients ``a`` (m, n+1, dim) at ``w`` (m, k): (m, k, dim) each."""
+    n = a.shape[1] - 1
+    w = w[..., None]
+    b = np.broadcast_to(a[:, None, n], w.shape[:2] + a.shape[2:]).copy()
+    d1 = np.zeros_like(b)
+    d2 = np.zeros_like(b)
+    for j in range(n - 1, -1, -1):
+        d2 = d2 * w + 2 * d1
+        d1 = d1 * w + b
+        b = b * w + a[:, None, j]
+    return b, d1, d2
+
+
+def foot_points(cp, c, w0, iterations=4):
+    """Nearest points of span ``i`` to the targets ``c[i]`` (m, k, dim), Newton on
+    ``g(w) = B'(w) . (B(w) - c)`` from ``w0`` (m, k), clamped to [0, 1].
+
+    Returns (w (m, k), distance (m, k)); the span ends are candidates too, so a target
+    beyond an end gets its distance to that end."""
+    a = power_coefficients(cp)
+    w = np.clip(np.asarray(w0, float), 0.0, 1.0)
+    for _ in range(iterations):
+        b, t, acc = _horner(a, w)
+        r = b - c
+        g = np.einsum("mkd,mkd->mk", t, r)
+        dg = np.einsum("mkd,mkd->mk", t, t) + np.einsum("mkd,mkd->mk", acc, r)
+        step = np.where(dg > 0, g / np.where(dg > 0, dg, 1.0), 0.0)
+        w = np.clip(w - step, 0.0, 1.0)
+    dist = np.linalg.norm(_horner(a, w)[0] - c, axis=-1)
+    ends = np.minimum(np.linalg.norm(cp[:, None, 0] - c, axis=-1), np.linalg.norm(cp[:, None, -1] - c, axis=-1))
+    return w, np.minimum(dist, ends)
+
+
+def chord_counts(cp, chord_tol):
+    """Per span, the number of equal parameter steps whose chords stay within ``chord_tol``
+    of the span: the chord of a step ``h`` deviates at most ``max|B''| h^2 / 8`` and
+    ``|B''| <= n (n-1) max_k |cp[k+2] - 2 cp[k+1] + cp[k]|`` (convex hull of B'')."""
+    n = cp.shape[1] - 1
+    if n < 2:
+        return np.ones(cp.shape[0], int)
+    second = np.linalg.norm(np.diff(cp, n=2, axis=1), axis=-1).max(axis=1) * n * (n - 1)
+    return np.maximum(1, np.ceil(np.sqrt(second / (8.0 * chord_tol)))).astype(int)

@@ -1,0 +1,213 @@
+"""Adaptive construction of cubic Hermite chains on a carrier, checked against the true curve.
+
+Input: a *carrier* (the true curve, known implicitly: e.g. ``F(s, t) = 0`` on a patch)
+and for each curve an ordered list of carrier parameters ``q`` of true points (the
+tracer's nodes). The carrier answers, for rows of parameters ``q`` with the curve id
+of each row (all curves are processed together, vectorised):
+
+* ``jet(q, ids) -> (points, unit_tangents, dq_du)``: sketch-plane points, unit
+  tangents (any sign) and the parameter velocity per unit arc length;
+* ``project(q, ids) -> q``: the foot of ``q`` on the true curve (Newton);
+* ``points(q, ids) -> points``.
+
+Each span between consecutive nodes ``p_i, p_{i+1}`` is the cubic Hermite span with
+end derivatives ``h_i T_i``, ``h_i T_{i+1}`` (``h_i = |p_{i+1} - p_i|``, ``T`` the
+oriented unit tangents), so the chain is C1 in the global parameter ``sum h``; its
+geometric error falls as ``h^4``. The error of a span is measured against the TRUE
+curve: at ``CHECKS`` interior parameters ``w_j = j / (CHECKS + 1)`` the parameter-space
+Hermite guess (same construction with ``dq/du``) is projected onto the true curve and
+the distance of that true point to the span is found by Newton foot points
+(``bezier_spans.foot_points``); points the span absorbed when it was merged count too.
+
+1. *Refine*: spans with error above ``tol`` are split at the projected middle point,
+   until every span is within ``tol`` (at most ``MAX_LEVELS`` rounds; what is still
+   above is reported in ``check["max_error"]``).
+2. *Coarsen*: in passes over alternating node parities, a node is removed when the
+   span that replaces its two spans is still within ``tol`` at its check points and
+   at every true point absorbed so far (greedy; stops when two passes remove nothing).
+
+The result is "checked at CHECKS points per span" (``check["certified"] = False``): no
+bound covers the whole span.
+"""
+import numpy as np
+
+from . import bezier_spans
+from .chain import SpanChain
+
+CHECKS = 7  # interior check points per span (odd: the middle one is the split point)
+MAX_LEVELS = 40
+MAX_PASSES = 24
+
+
+def _param_hermite(q0, g0, q1, g1, w):
+    """Cubic Hermite in parameter space at local ``w`` (k,): rows (m, k, 2)."""
+    w = w[None, :, None]
+    h00 = (1 + 2 * w) * (1 - w) ** 2
+    h10 = w * (1 - w) ** 2
+    h01 = w * w * (3 - 2 * w)
+    h11 = w * w * (w - 1)
+    return h00 * q0[:, None] + h10 * g0[:, None] + h01 * q1[:, None] + h11 * g1[:, None]
+
+
+class _Nodes:
+    """Flat node arrays of all curves (sorted by curve, then along the curve)."""
+
+    def __init__(self, carrier, q, ids):
+        self.carrier = carrier
+        self.q, self.ids = q, ids
+        self.P, self.T, self.D = carrier.jet(q, ids)
+        self.label = np.arange(len(ids))
+        self._orient(np.ones(len(ids), bool))
+
+    def _orient(self, which):
+        """Tangents of the nodes ``which`` point along the curve (central chord direction)."""
+        n = len(self.ids)
+        nxt = np.minimum(np.arange(n) + 1, n - 1)
+        prv = np.maximum(np.arange(n) - 1, 0)
+        nxt = np.where(self.ids[nxt] == self.ids, nxt, np.arange(n))
+        prv = np.where(self.ids[prv] == self.ids, prv, np.arange(n))
+        chord = self.P[nxt] - self.P[prv]
+        flip = which & (np.einsum("kd,kd->k", chord, self.T) < 0)
+        self.T[flip] *= -1
+        self.D[flip] *= -1
+
+    def span_starts(self):
+        return np.nonzero(self.ids[:-1] == self.ids[1:])[0]
+
+    def spans(self, a, b):
+        """Hermite spans from nodes ``a`` to nodes ``b``: (cp, h, param start/end derivatives)."""
+        h = np.linalg.norm(self.P[b] - self.P[a], axis=1)
+        cp = bezier_spans.hermite_cubic(self.P[a], h[:, None] * self.T[a], self.P[b], h[:, None] * self.T[b])
+        return cp, h, h[:, None] * self.D[a], h[:, None] * self.D[b]
+
+    def insert(self, after, q, ids):
+        """New nodes (parameters ``q``) after the nodes ``after`` (sorted)."""
+        P, T, D = self.carrier.jet(q, ids)
+        guide = self.T[after] + self.T[after + 1]
+        flip = np.einsum("kd,kd->k", guide, T) < 0
+        T[flip] *= -1
+        D[flip] *= -1
+        pos = after + 1
+        fresh = np.arange(len(ids)) + self.label.max() + 1
+        self.q = np.insert(self.q, pos, q, axis=0)
+        self.ids = np.insert(self.ids, pos, ids)
+        self.P = np.insert(self.P, pos, P, axis=0)
+        self.T = np.insert(self.T, pos, T, axis=0)
+        self.D = np.insert(self.D, pos, D, axis=0)
+        self.label = np.insert(self.label, pos, fresh)
+
+    def delete(self, idx):
+        keep = np.ones(len(self.ids), bool)
+        keep[idx] = False
+        for name in ("q", "ids", "P", "T", "D", "label"):
+            setattr(self, name, getattr(self, name)[keep])
+
+
+def _check(nodes, a, b, extra=None, extra_span=None):
+    """Errors (m,) of the spans a -> b against the true curve, the true check points
+    (m, CHECKS, dim) and the projected parameters (m, CHECKS, 2).
+
+    ``extra`` (e, dim) true points each belonging to span ``extra_span`` (e,)."""
+    cp, h, g0, g1 = nodes.spans(a, b)
+    w = np.arange(1, CHECKS + 1) / (CHECKS + 1.0)
+    guess = _param_hermite(nodes.q[a], g0, nodes.q[b], g1, w)
+    ids = np.repeat(nodes.ids[a], CHECKS)
+    qt = nodes.carrier.project(guess.reshape(-1, 2), ids).reshape(guess.shape)
+    moved = np.linalg.norm(qt - guess, axis=-1)
+    reach = np.linalg.norm(nodes.q[b] - nodes.q[a], axis=1)[:, None]
+    truth = nodes.carrier.points(qt.reshape(-1, 2), ids).reshape(len(a), CHECKS, -1)
+    _, dist = bezier_spans.foot_points(cp, truth, np.broadcast_to(w, truth.shape[:2]))
+    dist = np.where(np.isfinite(dist) & (moved <= 0.5 * reach + 1e-300), dist, np.inf)
+    err = dist.max(axis=1)
+    if extra is not None and len(extra):
+        cpe = cp[extra_span]
+        chord = cpe[:, -1] - cpe[:, 0]
+        w0 = np.einsum("kd,kd->k", extra - cpe[:, 0], chord) / np.maximum(np.einsum("kd,kd->k", chord, chord),
+                                                                          1e-300)
+        _, de = bezier_spans.foot_points(cpe, extra[:, None], w0[:, None])
+        np.maximum.at(err, extra_span, de[:, 0])
+    return err, truth, qt
+
+
+def _refine(nodes, tol):
+    for _ in range(MAX_LEVELS):
+        s = nodes.span_starts()
+        err, _, qt = _check(nodes, s, s + 1)
+        bad = err > tol
+        if not bad.any():
+            return
+        split = s[bad]
+        mid = qt[bad, CHECKS // 2]
+        nodes.insert(split, mid, nodes.ids[split])
+
+
+def _coarsen(nodes, tol):
+    absorbed = np.zeros((0, nodes.P.shape[1]))
+    owner = np.zeros(0, int)  # label of the start node of the span holding the point
+    quiet = 0
+    for p in range(MAX_PASSES):
+        n = len(nodes.ids)
+        inner = np.zeros(n, bool)
+        inner[1:-1] = (nodes.ids[:-2] == nodes.ids[1:-1]) & (nodes.ids[1:-1] == nodes.ids[2:])
+        first = np.searchsorted(nodes.ids, nodes.ids)
+        cand = np.nonzero(inner & ((np.arange(n) - first) % 2 == p % 2))[0]
+        accepted = np.zeros(0, int)
+        if cand.size:
+            slot = {int(lab): k for k, lab in enumerate(nodes.label[cand - 1])}
+            slot.update({int(lab): k for k, lab in enumerate(nodes.label[cand])})
+            mine = np.array([slot.get(int(o), -1) for o in owner], int)
+            sel = mine >= 0
+            extra = np.vstack([absorbed[sel], nodes.P[cand]])
+            extra_span = np.concatenate([mine[sel], np.arange(cand.size)])
+            err, _, _ = _check(nodes, cand - 1, cand + 1, extra, extra_span)
+            accepted = cand[err <= tol]
+        if accepted.size:
+            gone = set(nodes.label[accepted].tolist())
+            prev_label = dict(zip(nodes.label[accepted].tolist(), nodes.label[accepted - 1].tolist()))
+            absorbed = np.vstack([absorbed, nodes.P[accepted]])
+            owner = np.concatenate([owner, nodes.label[accepted - 1]])
+            owner = np.array([prev_label[o] if o in gone else o for o in owner.tolist()], int)
+            nodes.delete(accepted)
+            quiet = 0
+        else:
+            quiet += 1
+            if quiet >= 2:
+                break
+    return absorbed, owner
+
+
+def build_chains(carrier, polylines, tol):
+    """Cubic Hermite chains (one per parameter polyline of true points) within ``tol``.
+
+    ``polylines``: list of (k_i, 2) carrier parameters (the curve id of polyline ``i`` is
+    ``i``). Returns a list of :class:`SpanChain` (``carriers = [carrier]``, ``qcp`` the
+    spans' parameter images, ``truth`` the true points the check used)."""
+    if not polylines:
+        return []
+    q = np.vstack([np.asarray(pl, float).reshape(-1, 2) for pl in polylines])
+    ids = np.repeat(np.arange(len(polylines)), [len(pl) for pl in polylines])
+    nodes = _Nodes(carrier, q, ids)
+    _refine(nodes, tol)
+    absorbed, owner = _coarsen(nodes, tol)
+    s = nodes.span_starts()
+    slot = {int(lab): k for k, lab in enumerate(nodes.label[s])}
+    extra_span = np.array([slot[int(o)] for o in owner], int)
+    err, truth, _ = _check(nodes, s, s + 1, absorbed, extra_span)
+    cp, h, g0, g1 = nodes.spans(s, s + 1)
+    qa, qb = nodes.q[s], nodes.q[s + 1]
+    qcp = np.stack([qa, qa + g0 / 3.0, qb - g1 / 3.0, qb], axis=1)  # the parameter Hermite as Bezier
+    out = []
+    bounds = np.searchsorted(nodes.ids[s], np.arange(len(polylines) + 1))
+    for i in range(len(polylines)):
+        j0, j1 = bounds[i], bounds[i + 1]
+        if j1 == j0:
+            out.append(None)
+            continue
+        span = slice(j0, j1)
+        pts = np.vstack([nodes.P[s[span]], nodes.P[s[j1 - 1] + 1][None], truth[span].reshape(-1, truth.shape[2]),
+                         absorbed[(extra_span >= j0) & (extra_span < j1)]])
+        check = {"certified": False, "points_per_span": CHECKS, "max_error": float(err[span].max()), "tol": tol}
+        out.append(SpanChain(cp[span], np.concatenate([[0.0], np.cumsum(h[span])]), carriers=[carrier],
+                             span_carrier=np.zeros(j1 - j0, int), curve_ids=np.full(j1 - j0, i), qcp=qcp[span],
+                             check=check, truth=pts))
+    return out

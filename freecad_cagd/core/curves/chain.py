@@ -1,0 +1,176 @@
+"""``SpanChain``: a curve as a chain of polynomial Bezier spans, with its carrier.
+
+The chain is what the tracers produce and what sketches, JSON, SVG and offsets are
+made from. Span ``i`` runs over the global parameter interval ``[breaks[i],
+breaks[i+1]]`` (length ``h_i``, about the span's arc length); its control points
+``cp[i]`` are in sketch-plane coordinates. Inside one carrier the spans are built
+from unit tangents scaled by ``h_i`` (:mod:`.build`), so consecutive spans have the
+same derivative with respect to the global parameter: the chain is C1 there.
+
+Conversion to a B-spline is lossless (:meth:`SpanChain.to_bspline`): the knots are the
+breaks; an inner break where the chain is C1 gets multiplicity ``n - 1`` and the
+common end point is dropped from the poles (for a C1 junction it is the point
+dividing ``b_{n-1}`` and the next span's ``b_1`` in the ratio ``h_i : h_{i+1}``, so
+the B-spline with those poles has exactly these spans); any other break keeps
+multiplicity ``n`` and every control point.
+
+The carrier is kept per span (``carriers[span_carrier[i]]``, its curve ``curve_ids[i]``
+and the span's image in the carrier's parameter space, the cubic Bezier ``qcp[i]``), so
+any point, tangent or curvature can be evaluated on the true curve again
+(:meth:`SpanChain.true_points`: parameter guesses projected onto the true curve). ``check`` says how the chain was checked
+against the true curve (``certified``, ``points_per_span``, ``max_error``, ``tol``).
+"""
+import numpy as np
+
+from . import bezier_spans
+
+C1_RELATIVE = 1e-9  # relative mismatch of end derivatives still counted as C1
+
+
+class SpanChain:
+    """Bezier spans ``cp`` (m, n+1, dim) over ``breaks`` (m+1,), ``closed`` or not."""
+
+    def __init__(self, cp, breaks, closed=False, carriers=(), span_carrier=None, curve_ids=None, qcp=None,
+                 check=None, truth=None):
+        self.cp = np.asarray(cp, float)
+        self.breaks = np.asarray(breaks, float)
+        self.closed = bool(closed)
+        self.carriers = list(carriers)
+        m = self.cp.shape[0]
+        self.span_carrier = np.zeros(m, int) if span_carrier is None else np.asarray(span_carrier, int)
+        self.curve_ids = np.zeros(m, int) if curve_ids is None else np.asarray(curve_ids, int)
+        self.qcp = qcp
+        self.check = dict(check or {})
+        self.truth = np.zeros((0, self.cp.shape[2])) if truth is None else np.asarray(truth, float)
+        self.pins = {}  # {(span, 0 | 1): 3-D point}: span ends moved onto a face edge
+
+    @property
+    def degree(self):
+        return self.cp.shape[1] - 1
+
+    @property
+    def spans(self):
+        return self.cp.shape[0]
+
+    @property
+    def start(self):
+        return self.cp[0, 0]
+
+    @property
+    def end(self):
+        return self.cp[-1, -1]
+
+    def start_tangent(self):
+        d = self.cp[0, 1] - self.cp[0, 0]
+        return d / max(float(np.linalg.norm(d)), 1e-300)
+
+    def end_tangent(self):
+        d = self.cp[-1, -1] - self.cp[-1, -2]
+        return d / max(float(np.linalg.norm(d)), 1e-300)
+
+    def reversed(self):
+        """The same chain run backwards (carrier records swapped)."""
+        b = self.breaks[-1] + self.breaks[0] - self.breaks[::-1]
+        out = SpanChain(self.cp[::-1, ::-1], b, self.closed, self.carriers, self.span_carrier[::-1],
+                        self.curve_ids[::-1], None if self.qcp is None else self.qcp[::-1, ::-1],
+                        self.check, self.truth[::-1])
+        out.pins = {(self.spans - 1 - i, 1 - e): p for (i, e), p in self.pins.items()}
+        return out
+
+    def pin(self, end, point2d, point3d):
+        """Move the start (``end`` = 0) or end (1) of the chain to ``point2d`` (the end tangent
+        kept) and let :meth:`true_points` give ``point3d`` there; returns the move's length."""
+        i, k, inner = (0, 0, 1) if end == 0 else (self.spans - 1, -1, -2)
+        shift = np.asarray(point2d, float) - self.cp[i, k]
+        self.cp[i, k] += shift
+        self.cp[i, inner] += shift
+        self.pins[(i, end)] = np.asarray(point3d, float)
+        return float(np.linalg.norm(shift))
+
+    # -- evaluation -----------------------------------------------------------------
+    def locate(self, u):
+        """(span index, local parameter w) of global parameters ``u`` (k,)."""
+        u = np.asarray(u, float).reshape(-1)
+        i = np.clip(np.searchsorted(self.breaks, u, side="right") - 1, 0, self.spans - 1)
+        h = self.breaks[i + 1] - self.breaks[i]
+        return i, (u - self.breaks[i]) / h
+
+    def evaluate(self, u, derivative=0):
+        """Points (``derivative`` = 0) or derivatives (1, 2) with respect to the global parameter."""
+        i, w = self.locate(u)
+        cp = self.cp[i]
+        h = (self.breaks[i + 1] - self.breaks[i])[:, None]
+        for _ in range(derivative):
+            cp = bezier_spans.derivative(cp)
+        return bezier_spans.evaluate(cp, w[:, None])[:, 0] / h ** derivative
+
+    def length(self, per_span=16):
+        """Arc length by Gauss-Legendre quadrature, ``per_span`` nodes per span (exact for the
+        polynomial speed up to degree 2 per_span - 1; the speed is the root of a polynomial,
+        so this is a quadrature, good to rounding for smooth spans)."""
+        x, wts = np.polynomial.legendre.leggauss(per_span)
+        w = 0.5 * (x + 1.0)
+        d = bezier_spans.evaluate(bezier_spans.derivative(self.cp), np.broadcast_to(w, (self.spans, per_span)))
+        return float(0.5 * np.sum(np.linalg.norm(d, axis=-1) @ wts))
+
+    # -- conversions ----------------------------------------------------------------
+    def c1_breaks(self):
+        """Per inner break, whether the chain is C1 there (matching global derivatives)."""
+        if self.spans < 2:
+            return np.zeros(0, bool)
+        h = np.diff(self.breaks)
+        left = (self.cp[:-1, -1] - self.cp[:-1, -2]) / h[:-1, None]
+        right = (self.cp[1:, 1] - self.cp[1:, 0]) / h[1:, None]
+        scale = np.maximum(np.linalg.norm(left, axis=1), np.linalg.norm(right, axis=1))
+        return np.linalg.norm(left - right, axis=1) <= C1_RELATIVE * np.maximum(scale, 1e-300)
+
+    def to_bspline(self):
+        """The chain as one B-spline: {"degree", "knots", "mults", "poles", "weights"} (lossless)."""
+        n = self.degree
+        c1 = self.c1_breaks()
+        poles = [self.cp[0, 0]]
+        mults = [n + 1]
+        for i in range(self.spans):
+            poles.extend(self.cp[i, 1:n])
+            if i < self.spans - 1:
+                if c1[i] and n >= 2:
+                    mults.append(n - 1)
+                else:
+                    poles.append(self.cp[i, n])
+                    mults.append(n)
+        poles.append(self.cp[-1, n])
+        mults.append(n + 1)
+        poles = np.array(poles)
+        return {"degree": n, "knots": self.breaks.tolist(), "mults": mults, "poles": poles.tolist(),
+                "weights": [1.0] * len(poles)}
+
+    def _sample_params(self, chord_tol):
+        """(span index, w) of the chord samples after the start point."""
+        counts = bezier_spans.chord_counts(self.cp, chord_tol)
+        idx = np.repeat(np.arange(self.spans), counts)
+        w = (np.arange(idx.size) - np.repeat(np.cumsum(counts) - counts, counts) + 1) / np.repeat(counts, counts)
+        return idx, w
+
+    def sample(self, chord_tol):
+        """Points (k, dim) along the chain whose chords stay within ``chord_tol`` of it
+        (:func:`bezier_spans.chord_counts`); the end point closes a closed chain."""
+        idx, w = self._sample_params(chord_tol)
+        basis = bezier_spans.bernstein_rows(self.degree, w)
+        return np.vstack([self.cp[:1, 0], np.einsum("kj,kjd->kd", basis, self.cp[idx])])
+
+    def true_points(self, chord_tol):
+        """3-D points ON the true curve at the chain's chord samples for ``chord_tol``: each
+        sample's parameter image (``qcp``) projected onto the carrier's curve."""
+        idx, w = self._sample_params(chord_tol)
+        idx = np.concatenate([[0], idx])
+        w = np.concatenate([[0.0], w])
+        q = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(3, w), self.qcp[idx])
+        out = np.empty((len(idx), 3))
+        for c, carrier in enumerate(self.carriers):
+            rows = np.nonzero(self.span_carrier[idx] == c)[0]
+            if rows.size:
+                ids = self.curve_ids[idx[rows]]
+                out[rows] = carrier.space_points(carrier.project(q[rows], ids), ids)
+        for (i, e), p in self.pins.items():
+            out[(idx == i) & (w == float(e))] = p
+        return out
