@@ -32,7 +32,7 @@ import Part
 from freecad_cagd.core.validate import finite
 from freecad_cagd.core.errors import InputError
 
-from . import sketch_writer
+from . import chain_sketch, sketch_writer
 from .feature_proxy import FeatureProxy, remove_feature
 from .section_compute import compute_sections
 from .view_hooks import attach_view
@@ -200,8 +200,7 @@ class SectionFeature(FeatureProxy):
         sketches, created = self._sketches(obj, len(sections))
         report, shapes = [], []
         for sec, sketch in zip(sections, sketches):
-            _write_sketch(sketch, sec, tol_used)
-            shapes.extend(section_shapes(sec))
+            shapes.extend(section_shapes(sec, _write_sketch(sketch, sec, tol_used)))
             report.append(report_line(sec))
         for sk in created:  # created during this recompute: not in its schedule
             sk.recompute()
@@ -241,10 +240,19 @@ def report_line(section):
     return line
 
 
-def section_shapes(section):
-    """Part shapes of a plane section: polygon wires and vertices."""
+def section_shapes(section, geometries=None):
+    """Part shapes of a plane section: its curves (the sketch ``geometries`` placed on the
+    plane when given, else polygon wires) and vertices."""
     out = []
+    if geometries is not None:
+        placement = sketch_writer.plane_placement(section.normal, section.offset)
+        for g in geometries:
+            edge = g.toShape()
+            edge.Placement = placement
+            out.append(edge)
     for c in section.components:
+        if geometries is not None and c.kind != "point":
+            continue
         if c.kind == "point":
             out.append(Part.Vertex(FreeCAD.Vector(*c.points[0])))
         elif len(c.points) >= 2:
@@ -263,16 +271,18 @@ def _write_sketch(sketch, section, tol):
     sketch.MapMode = "Deactivated"
     sketch.Placement = placement
     polylines, points = [], []
+    geometries = chain_sketch.component_geometries(section.components, tol) \
+        if chain_sketch.chained(section.components) else None
     for c in section.components:
-        pts2d = sketch_writer.to_sketch_coords(placement, c.points)
         if c.kind == "point":
-            points.append(tuple(pts2d[0]))
-        else:
-            polylines.append((pts2d, c.kind == "closed"))
+            points.append(tuple(sketch_writer.to_sketch_coords(placement, c.points)[:1][0]))
+        elif geometries is None:
+            polylines.append((sketch_writer.to_sketch_coords(placement, c.points), c.kind == "closed"))
     for p in section.singular_points:
         points.append(tuple(sketch_writer.to_sketch_coords(placement, [p])[0]))
-    sketch_writer.fill_sketch(sketch, polylines, points=points, tol=tol)
+    sketch_writer.fill_sketch(sketch, polylines, points=points, tol=tol, geometries=geometries or ())
     sketch.Label = "Section d=%.6g" % section.offset
+    return geometries
 
 
 # ---------------------------------------------------------------- public API

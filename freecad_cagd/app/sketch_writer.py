@@ -196,12 +196,13 @@ def fit_curve_2d(points, tol, closed=False):
     return _as_bspline(pts, tol, closed)
 
 
-def fill_sketch(sketch, polylines, points=(), tol=1e-7, block=True):
-    """Replace ``sketch``'s geometry by fitted ``polylines`` [(array (k, 2), closed)] and
-    sketch ``points`` [(x, y)]; Block constraints on everything when ``block``.
+def fill_sketch(sketch, polylines, points=(), tol=1e-7, block=True, geometries=()):
+    """Replace ``sketch``'s geometry by ready Part ``geometries``, fitted ``polylines``
+    [(array (k, 2), closed)] and sketch ``points`` [(x, y)]; Block constraints on everything
+    when ``block``.
 
     Returns {"curves": [geometry indices], "points": [geometry indices]}."""
-    geometries = [fit_curve_2d(pl, tol, closed=bool(closed)) for pl, closed in polylines]
+    geometries = list(geometries) + [fit_curve_2d(pl, tol, closed=bool(closed)) for pl, closed in polylines]
     geometries_pts = [Part.Point(_vec(p)) for p in points]
     sketch.deleteAllGeometry()
     curves, pts_idx = [], []

@@ -1,0 +1,49 @@
+"""Sketch geometry straight from section chains (``core.curves``): no fitting, no projection.
+
+Each branch of a component (a chain between corners) becomes ONE Part geometry in
+the sketch's XY plane: a ``Part.LineSegment`` or ``Part.Circle``/``Part.ArcOfCircle``
+where ``core.curves.primitives.recognise`` finds the true points within ``tol / 2``
+of one (the chain itself is within ``tol / 2`` of the true curve), else the chain's
+own B-spline (``SpanChain.to_bspline``: its poles, knots and multiplicities, lossless).
+The chains are already in sketch coordinates (``core.curves.plane_frame``, the rule
+of ``sketch_writer.plane_placement``).
+"""
+import FreeCAD
+import Part
+
+from freecad_cagd.core.curves.primitives import recognise
+
+_Z = FreeCAD.Vector(0, 0, 1)
+
+
+def _vec(p):
+    return FreeCAD.Vector(float(p[0]), float(p[1]), 0.0)
+
+
+def bspline_geometry(spline):
+    """A ``Part.BSplineCurve`` from a {"degree", "knots", "mults", "poles", "weights"} dict."""
+    curve = Part.BSplineCurve()
+    curve.buildFromPolesMultsKnots([_vec(p) for p in spline["poles"]], spline["mults"], spline["knots"], False,
+                                   spline["degree"], spline["weights"])
+    return curve
+
+
+def branch_geometry(chain, tol):
+    """The Part geometry of one branch."""
+    shape = recognise(chain, 0.5 * tol)
+    if shape is None:
+        return bspline_geometry(chain.to_bspline())
+    if shape.kind == "line":
+        return Part.LineSegment(_vec(shape.start), _vec(shape.end))
+    circle = Part.Circle(_vec(shape.centre), _Z, shape.radius)
+    return circle if shape.full else Part.ArcOfCircle(circle, shape.a0, shape.a1)
+
+
+def component_geometries(components, tol):
+    """Part geometries of the chained components' branches (in order)."""
+    return [branch_geometry(b, tol) for c in components if c.kind != "point" for b in c.branches]
+
+
+def chained(components):
+    """Whether every curve component carries its chains."""
+    return all(c.kind == "point" or getattr(c, "branches", None) for c in components)
