@@ -43,7 +43,7 @@ from freecad_cagd.core.offsets.critical import critical_distances
 from freecad_cagd.core.offsets.pieces import chain_pieces, piece_from_bspline, split_at_corners
 from freecad_cagd.core.offsets.trim import JOINS, SIDES, check_distance, offset_chains
 
-from . import sketch_writer
+from . import chain_sketch, sketch_writer
 from .convert import curve_from_part
 from .feature_proxy import FeatureProxy, remove_feature
 from .progress import progress_driver
@@ -129,15 +129,22 @@ def chains_of(pieces, tol):
 
 
 def section_pieces(section, tol):
-    """(placement, pieces) of one ``PlaneSection``'s curve components, each fitted within ``tol``."""
+    """(placement, pieces) of one ``PlaneSection``'s curve components: the geometries of their
+    chains' branches (``chain_sketch``: lines, arcs, the chains' own B-splines), or for a
+    component without chains a curve fitted within ``tol``."""
     placement = sketch_writer.plane_placement(section.normal, section.offset)
     pieces = []
     for k, comp in enumerate(section.components):
-        if comp.kind == "point" or len(comp.points) < 2:
+        if comp.kind == "point":
             continue
-        pts = sketch_writer.to_sketch_coords(placement, comp.points)
-        geo = sketch_writer.fit_curve_2d(pts, tol, closed=comp.kind == "closed")
-        pieces.extend(pieces_of_edges([geo.toShape()], FreeCAD.Placement(), tol))
+        if getattr(comp, "branches", None):
+            geos = [chain_sketch.branch_geometry(b, tol) for b in comp.branches]
+        elif len(comp.points) >= 2:
+            pts = sketch_writer.to_sketch_coords(placement, comp.points)
+            geos = [sketch_writer.fit_curve_2d(pts, tol, closed=comp.kind == "closed")]
+        else:
+            continue
+        pieces.extend(pieces_of_edges([g.toShape() for g in geos], FreeCAD.Placement(), tol))
     return placement, pieces
 
 

@@ -15,14 +15,15 @@ def _colour(k, n):
     return "#%02x%02x%02x" % (int(40 + 200 * a), 60, int(230 - 200 * a))
 
 
-def write_svg(path, sections, width=800):
-    """Write the SVG of ``sections`` (list of PlaneSection) to ``path``."""
+def write_svg(path, sections, width=800, points_tol=None):
+    """Write the SVG of ``sections`` (list of PlaneSection) to ``path``; curves drawn through
+    their points sampled at ``points_tol`` (``Component.sample``)."""
     items = []
     all_pts = []
     for k, sec in enumerate(sections):
         placement = sketch_writer.plane_placement(sec.normal, sec.offset)
         for c in sec.components:
-            pts = sketch_writer.to_sketch_coords(placement, c.points)
+            pts = sketch_writer.to_sketch_coords(placement, c.sample(points_tol))
             items.append((k, c.kind, pts))
             all_pts.append(pts)
         for p in sec.singular_points:

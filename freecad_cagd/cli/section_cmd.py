@@ -14,6 +14,7 @@ from freecad_cagd.core.errors import InputError
 
 from .common import finite, positive, unit_normal
 
+POINTS_TOL = 1e-4  # default chord tolerance of the JSON points, relative to the model size
 HELP = "plane sections of the faces of a model (sketches, JSON, SVG)"
 
 
@@ -22,6 +23,8 @@ def add_arguments(parser):
     parser.add_argument("--normal", nargs=3, required=True, metavar=("NX", "NY", "NZ"), help="plane normal")
     parser.add_argument("--offset", nargs="+", required=True, metavar="D", help="plane offsets (n.x = D)")
     parser.add_argument("--tol", help="tolerance (default 1e-7 of the model size)")
+    parser.add_argument("--points-tol", help="chord tolerance of the JSON/SVG points (default 1e-4 of the model "
+                        "size; 0: points on the true curve within --tol)")
     parser.add_argument("--out", metavar="FILE.FCStd", help="write a FreeCAD document with the sketches")
     parser.add_argument("--svg", metavar="FILE.svg", help="write a picture of the sections")
 
@@ -47,15 +50,26 @@ def run(args):
     started = time.perf_counter()
     sections = compute_sections(shape, normal, offsets, tol=tol)
     seconds = time.perf_counter() - started
-    result = {"planes": [s.to_dict() for s in sections], "seconds": seconds,
+    points_tol = _points_tol(args, shape)
+    result = {"planes": [s.to_dict(points_tol) for s in sections], "seconds": seconds,
               "normal": list(normal), "tolerance": tol if tol is not None else default_tolerance(shape.Faces)}
     if svg:
         from freecad_cagd.app.section_svg import write_svg
-        write_svg(svg, sections)
+        write_svg(svg, sections, points_tol=points_tol)
         result["svg"] = svg
     if out:
         result["out"] = _write_document(out, args.source, shape, normal, offsets, tol)
     return result
+
+
+def _points_tol(args, shape):
+    """``--points-tol``, or 1e-4 of the model's bounding-box diagonal."""
+    if args.points_tol is None:
+        return POINTS_TOL * shape.BoundBox.DiagonalLength
+    value = finite(args.points_tol, "--points-tol")
+    if value < 0:
+        raise InputError("--points-tol must be >= 0, got %g" % value)
+    return value
 
 
 def _write_document(path, source, shape, normal, offsets, tol):

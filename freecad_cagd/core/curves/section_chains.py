@@ -70,8 +70,16 @@ def piece_chains(entries, normal, tol, pins=None):
     return chains, polylines
 
 
-def attach_chains(components, tol):
-    """Give components whose ``parts`` are all chains their ``branches`` and ``chain``."""
+def bspline_3d(chain, level, normal):
+    """The chain's B-spline (``to_bspline``) with its poles lifted to the plane (exact: affine)."""
+    spline = chain.to_bspline()
+    spline["poles"] = lift(np.array(spline["poles"]), level, normal).tolist()
+    return spline
+
+
+def attach_chains(components, tol, level, normal):
+    """Give components whose ``parts`` are all chains their ``branches``, ``chain`` and
+    ``plane`` (level, normal)."""
     for comp in components:
         parts = getattr(comp, "parts", None)
         if not parts or any(c is None for c, _ in parts):
@@ -81,4 +89,5 @@ def attach_chains(components, tol):
         comp.branches = branches(oriented, closed)
         comp.chain = concatenate(comp.branches, closed=closed)
         comp.dense_tol = DENSE_CHORD * tol
+        comp.plane = (level, normal)
     return components

@@ -48,8 +48,20 @@ class Component:
             return 0.0
         return float(np.sum(np.linalg.norm(np.diff(self.points, axis=0), axis=1)))
 
-    def to_dict(self):
-        return {"kind": self.kind, "points": self.points.tolist(), "length": self.length}
+    def sample(self, points_tol=None):
+        """Display points: the chain sampled at chords of ``points_tol`` (lifted to the plane),
+        or the dense ``points`` (``points_tol`` None or 0, or no chain)."""
+        if self.chain is None or not points_tol:
+            return self.points
+        from freecad_cagd.core.curves.section_chains import lift
+        return lift(self.chain.sample(points_tol), *self.plane)
+
+    def to_dict(self, points_tol=None):
+        out = {"kind": self.kind, "points": self.sample(points_tol).tolist(), "length": self.length}
+        if self.chain is not None:
+            from freecad_cagd.core.curves.section_chains import bspline_3d
+            out["bspline"] = bspline_3d(self.chain, *self.plane)
+        return out
 
 
 def cluster_points(points, tol):

@@ -66,9 +66,9 @@ class PlaneSection:
         return {"curves": self.count("open") + self.count("closed"), "closed": self.count("closed"),
                 "isolated_points": self.count("point"), "singular_points": len(self.singular_points)}
 
-    def to_dict(self):
+    def to_dict(self, points_tol=None):
         out = {"level": self.level, "offset": self.level, "normal": list(self.normal),
-               "components": [c.to_dict() for c in self.components],
+               "components": [c.to_dict(points_tol) for c in self.components],
                "singular_points": [list(p) for p in self.singular_points]}
         if self.messages:
             out["messages"] = list(self.messages)
@@ -223,7 +223,7 @@ def _section_chunk(patches, n, chunk, tol, method):
         info = per_plane[k]
         comps, sing = join_pieces(info["pieces"], info["isolated"], info["singular"],
                                   join_tol=max(10 * tol, 1e-12))
-        attach_chains(comps, tol)
+        attach_chains(comps, tol, d, n)
         msgs = list(dict.fromkeys(info["messages"]))
         if not comps and not msgs:
             msgs.append("plane misses the shape")
