@@ -30,13 +30,8 @@ def concatenate(chains, closed=False):
         worst = max(worst, c.check.get("max_error", 0.0))
         tol = max(tol, c.check.get("tol", 0.0))
     check = dict(chains[0].check, max_error=worst, tol=tol)
-    out = SpanChain(np.concatenate(cps), breaks, closed, carriers, np.concatenate(owner), np.concatenate(ids),
-                    np.concatenate(qcp), check, np.concatenate(truth))
-    offset = 0
-    for c in chains:
-        out.pins.update({(i + offset, e): p for (i, e), p in c.pins.items()})
-        offset += c.spans
-    return out
+    return SpanChain(np.concatenate(cps), breaks, closed, carriers, np.concatenate(owner), np.concatenate(ids),
+                     np.concatenate(qcp), check, np.concatenate(truth))
 
 
 def _turn(a, b):
@@ -78,7 +73,5 @@ def elevate_to(chain, degree):
         inner = k * cp[:, :-1] + (1 - k) * cp[:, 1:]
         cp = np.concatenate([cp[:, :1], inner, cp[:, -1:]], axis=1)
         n += 1
-    out = SpanChain(cp, chain.breaks, chain.closed, chain.carriers, chain.span_carrier, chain.curve_ids, chain.qcp,
-                    chain.check, chain.truth)
-    out.pins = dict(chain.pins)
-    return out
+    return SpanChain(cp, chain.breaks, chain.closed, chain.carriers, chain.span_carrier, chain.curve_ids, chain.qcp,
+                     chain.check, chain.truth)

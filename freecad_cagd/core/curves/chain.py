@@ -42,7 +42,6 @@ class SpanChain:
         self.qcp = qcp
         self.check = dict(check or {})
         self.truth = np.zeros((0, self.cp.shape[2])) if truth is None else np.asarray(truth, float)
-        self.pins = {}  # {(span, 0 | 1): 3-D point}: span ends moved onto a face edge
 
     @property
     def degree(self):
@@ -71,21 +70,9 @@ class SpanChain:
     def reversed(self):
         """The same chain run backwards (carrier records swapped)."""
         b = self.breaks[-1] + self.breaks[0] - self.breaks[::-1]
-        out = SpanChain(self.cp[::-1, ::-1], b, self.closed, self.carriers, self.span_carrier[::-1],
-                        self.curve_ids[::-1], None if self.qcp is None else self.qcp[::-1, ::-1],
-                        self.check, self.truth[::-1])
-        out.pins = {(self.spans - 1 - i, 1 - e): p for (i, e), p in self.pins.items()}
-        return out
-
-    def pin(self, end, point2d, point3d):
-        """Move the start (``end`` = 0) or end (1) of the chain to ``point2d`` (the end tangent
-        kept) and let :meth:`true_points` give ``point3d`` there; returns the move's length."""
-        i, k, inner = (0, 0, 1) if end == 0 else (self.spans - 1, -1, -2)
-        shift = np.asarray(point2d, float) - self.cp[i, k]
-        self.cp[i, k] += shift
-        self.cp[i, inner] += shift
-        self.pins[(i, end)] = np.asarray(point3d, float)
-        return float(np.linalg.norm(shift))
+        return SpanChain(self.cp[::-1, ::-1], b, self.closed, self.carriers, self.span_carrier[::-1],
+                         self.curve_ids[::-1], None if self.qcp is None else self.qcp[::-1, ::-1],
+                         self.check, self.truth[::-1])
 
     # -- evaluation -----------------------------------------------------------------
     def locate(self, u):
@@ -171,6 +158,4 @@ class SpanChain:
             if rows.size:
                 ids = self.curve_ids[idx[rows]]
                 out[rows] = carrier.space_points(carrier.project(q[rows], ids), ids)
-        for (i, e), p in self.pins.items():
-            out[(idx == i) & (w == float(e))] = p
         return out

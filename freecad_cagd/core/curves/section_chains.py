@@ -37,19 +37,24 @@ def lift(points2d, level, normal):
     return level * n + p[:, :1] * e1 + p[:, 1:2] * e2
 
 
-def to_plane(points3d, level, normal):
-    """Sketch-plane coordinates of 3-D points (projected onto the plane)."""
-    n, e1, e2 = plane_frame(normal)
-    p = np.asarray(points3d, float).reshape(-1, 3) - level * n
-    return np.stack([p @ e1, p @ e2], axis=1)
+def _slide(carrier, q, ids, targets, iterations=8):
+    """Move parameters ``q`` along their true curves to the points nearest ``targets`` (3-D):
+    ``q += dq/du (T . (target - P))``, projected back onto the curve."""
+    for _ in range(iterations):
+        _, T, D = carrier.jet(q, ids)
+        gap = targets - carrier.space_points(q, ids)
+        along = np.einsum("kd,kd->k", T @ carrier.axes.T, gap)
+        q = carrier.project(q + D * along[:, None], ids)
+    return q, np.linalg.norm(targets - carrier.space_points(q, ids), axis=1)
 
 
-def piece_chains(entries, normal, tol, pins=None):
+def piece_chains(entries, normal, tol, ends=None):
     """(chains, polylines3d) of the pieces ``entries`` [(level, stack, uv (k, 2))].
 
-    ``pins``: per entry None or the 3-D (start, end) points the piece's ends are moved to
-    (cut points snapped onto a face edge, :meth:`SpanChain.pin`); the moves are recorded
-    in ``check["pinned"]`` (largest move)."""
+    ``ends``: per entry None or the 3-D (start, end) points of a piece cut by a trimming
+    boundary (snapped onto the face edge): the piece's end parameters are first slid along
+    the true curve to the points nearest them, the remaining gap (edge to surface) is
+    recorded in ``check["edge_gap"]``, and the joining polyline ends at the snapped points."""
     if not entries:
         return [], []
     keys, stacks, patch_of = {}, [], []
@@ -61,12 +66,22 @@ def piece_chains(entries, normal, tol, pins=None):
         patch_of.append(keys[key])
     levels = [e[0] for e in entries]
     carrier = SectionCarrier(_padded(stacks), patch_of, levels, normal)
-    chains = build_chains(carrier, [np.asarray(e[2], float) for e in entries], 0.5 * tol)
-    for chain, d, ends in zip(chains, levels, pins or [None] * len(chains)):
-        if ends is not None:
-            moves = [chain.pin(e, to_plane(p, d, normal)[0], p) for e, p in enumerate(ends)]
-            chain.check["pinned"] = max(moves)
+    uvs = [np.array(e[2], float) for e in entries]
+    ends = ends or [None] * len(entries)
+    cut = [i for i, e in enumerate(ends) if e is not None]
+    gaps = {}
+    if cut:
+        ids = np.repeat(cut, 2)
+        q = np.array([uvs[i][j] for i in cut for j in (0, -1)])
+        q, gap = _slide(carrier, q, ids, np.array([p for i in cut for p in ends[i]]))
+        for k, i in enumerate(cut):
+            uvs[i][0], uvs[i][-1] = q[2 * k], q[2 * k + 1]
+            gaps[i] = float(max(gap[2 * k], gap[2 * k + 1]))
+    chains = build_chains(carrier, uvs, 0.5 * tol)
     polylines = [lift(c.sample(0.5 * tol), d, normal) for c, d in zip(chains, levels)]
+    for i, gap in gaps.items():
+        chains[i].check["edge_gap"] = gap
+        polylines[i][0], polylines[i][-1] = ends[i]
     return chains, polylines
 
 

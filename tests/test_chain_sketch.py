@@ -1,0 +1,115 @@
+"""Section sketches written straight from the chains, checked against OCC (real FreeCAD)."""
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import freecad_cagd  # noqa: F401
+import FreeCAD
+import Part
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
+
+
+@pytest.fixture
+def doc():
+    d = FreeCAD.newDocument("chains")
+    yield d
+    FreeCAD.closeDocument(d.Name)
+
+
+def _sketch_points(sketch, k=60):
+    """k points of every curve geometry, in 3-D (the sketch placement applied)."""
+    out = []
+    for g in sketch.Geometry:
+        if isinstance(g, Part.Point):
+            continue
+        edge = g.toShape()
+        edge.Placement = sketch.Placement
+        out.append(edge.discretize(k))
+    return out
+
+
+@pytest.mark.parametrize("case", ["bicubic3x3", "hammer_face"])
+def test_sketch_curves_lie_on_the_face_and_the_plane(doc, case):
+    from bench_section_e2e import NORMAL, face_of, levels_across
+    from freecad_cagd.app import make_section
+    from freecad_cagd.app.section_compute import default_tolerance
+    face = face_of(case)
+    src = doc.addObject("Part::Feature", "Face")
+    src.Shape = face
+    levels = levels_across(face, NORMAL, 3)
+    tol = default_tolerance([face])
+    brep_tol = face.getTolerance(1)
+    feature = make_section(src, NORMAL, levels, doc=doc)
+    n = np.array(NORMAL) / np.linalg.norm(NORMAL)
+    checked = 0
+    for name, level in zip(feature.SketchNames, levels):
+        sketch = doc.getObject(name)
+        for pts in _sketch_points(sketch):
+            assert len(pts) >= 50
+            xyz = np.array([[p.x, p.y, p.z] for p in pts])
+            assert np.abs(xyz @ n - level).max() <= tol
+            for p in pts:
+                v = Part.Vertex(p)
+                gap = v.distToShape(face)[0]
+                # the B-rep's own edges are only within their tolerance of the surface
+                # (hammer: edges 0.06, vertices 0.2): near them allow that, elsewhere tol
+                assert gap <= tol or (gap <= brep_tol and v.distToShape(face.OuterWire)[0] <= brep_tol), gap
+            checked += 1
+    assert checked >= 3
+
+
+def test_box_section_is_four_lines_and_its_offsets_have_the_closed_forms(doc):
+    from freecad_cagd.app import make_offset, make_section
+    a, d = 2.5, 0.5
+    box = doc.addObject("Part::Box", "Box")
+    box.Length = box.Width = box.Height = a
+    doc.recompute()
+    sec = make_section(box, (1, 0, 0), [a / 2], doc=doc)
+    sketch = doc.getObject(sec.SketchNames[0])
+    assert [type(g).__name__ for g in sketch.Geometry] == ["LineSegment"] * 4  # a corner starts a geometry
+    assert sketch.Shape.Length == pytest.approx(4 * a, abs=1e-9)
+    lengths = {}
+    for join in ("sharp", "round"):
+        before = {o.Name for o in doc.Objects}
+        off = make_offset(sketch, d, side="both", join=join, doc=doc)
+        out = [o for o in doc.Objects if o.TypeId == "Sketcher::SketchObject" and o.Name not in before]
+        wires = sorted(w.Length for o in out for w in o.Shape.Wires)
+        lengths[join] = wires
+        assert "cusps from d = none" in off.CriticalDistances[0]  # a square has no cusp distance
+        assert "collisions from d = %g" % (a / 2) in " ".join(off.CriticalDistances)  # collapses at a/2
+    assert lengths["sharp"] == pytest.approx([4 * (a - 2 * d), 4 * (a + 2 * d)], abs=1e-7)
+    assert lengths["round"] == pytest.approx([4 * (a - 2 * d), 4 * a + 2 * math.pi * d], abs=1e-7)
+
+
+def test_json_gives_the_bspline_and_points_at_points_tol(tmp_path):
+    from freecad_cagd.core import BSplineCurve
+    proc = subprocess.run([sys.executable, "-m", "freecad_cagd", "section", "sample:bicubic", "--normal", "0", "0",
+                           "1", "--offset", "0.3", "--json"], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    dense = subprocess.run([sys.executable, "-m", "freecad_cagd", "section", "sample:bicubic", "--normal", "0", "0",
+                            "1", "--offset", "0.3", "--points-tol", "0", "--json"], cwd=ROOT, capture_output=True,
+                           text=True, timeout=120)
+    comps = json.loads(proc.stdout)["planes"][0]["components"]
+    dense_comps = json.loads(dense.stdout)["planes"][0]["components"]
+    assert comps and all(c["kind"] != "point" for c in comps)
+    from freecad_cagd.app.samples import sample_face
+    face = sample_face("bicubic")
+    tol = 1e-7 * face.BoundBox.DiagonalLength
+    for c, cd in zip(comps, dense_comps):
+        assert len(c["points"]) < len(cd["points"])
+        s = c["bspline"]
+        curve = BSplineCurve(s["degree"], np.repeat(s["knots"], s["mults"]), np.array(s["poles"]),
+                             np.array(s["weights"]))
+        u = np.linspace(s["knots"][0], s["knots"][-1], 60)
+        pts = np.array([curve.evaluate(float(x)) for x in u])
+        assert np.abs(pts[:, 2] - 0.3).max() <= tol
+        assert max(Part.Vertex(FreeCAD.Vector(*p)).distToShape(face)[0] for p in pts) <= tol
+        for p in cd["points"][::50]:  # --points-tol 0: on the surface within --tol
+            assert Part.Vertex(FreeCAD.Vector(*p)).distToShape(face)[0] <= tol
