@@ -40,12 +40,14 @@ class Piece:
     ``closed`` (a whole closed carrier inside the face), ``gaps`` {key: distance} of
     the crossings that ended it (distance from the carrier to the crossing point),
     ``aliases`` [(key, key)]: keys that name one node (a carrier's own end key and a
-    crossing found at that end)."""
-    __slots__ = ("points", "keys", "closed", "gaps", "aliases")
+    crossing found at that end); ``span`` (ta, tb): the carrier parameters it runs over
+    (None: not cut from a carrier); ``chain``: its curve as a ``core.curves`` chain, or None."""
+    __slots__ = ("points", "keys", "closed", "gaps", "aliases", "span", "chain")
 
-    def __init__(self, points, keys, closed=False, gaps=None, aliases=()):
+    def __init__(self, points, keys, closed=False, gaps=None, aliases=(), span=None, chain=None):
         self.points, self.keys, self.closed, self.gaps = points, keys, closed, gaps or {}
         self.aliases = list(aliases)
+        self.span, self.chain = span, chain
 
 
 def _located(carrier, crossings, min_step):
@@ -80,7 +82,7 @@ def split_carrier(carrier, crossings, contains, tol, drop=None):
         if drop is not None and drop(pts[len(pts) // 2]):
             return []
         pts[-1] = pts[0]
-        return [Piece(pts, (None, None), closed=True)]
+        return [Piece(pts, (None, None), closed=True, span=(carrier.t0, carrier.t1))]
     aliases = []
     if carrier.closed:
         breaks = [(t, c.key, c.point, d) for t, c, d in located]
@@ -107,5 +109,5 @@ def split_carrier(carrier, crossings, contains, tol, drop=None):
         if drop is not None and drop(pts[len(pts) // 2] if len(pts) > 2 else 0.5 * (pts[0] + pts[-1])):
             continue
         gaps = {k: g for k, x, g in ((ka, xa, ga), (kb, xb, gb)) if x is not None}
-        out.append(Piece(pts, (ka, kb), gaps=gaps, aliases=aliases))
+        out.append(Piece(pts, (ka, kb), gaps=gaps, aliases=aliases, span=(ta, tb)))
     return out
