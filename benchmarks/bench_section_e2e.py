@@ -128,8 +128,8 @@ def run_face(case):
     _imports()
     import FreeCAD
     import Part
+    from freecad_cagd.app import make_section, owned_sketches
     from freecad_cagd.app.section_compute import compute_sections, default_tolerance
-    from freecad_cagd.app.section_feature import make_section
     face = face_of(case)
     levels = levels_across(face, NORMAL, 100)
     n = FreeCAD.Vector(*NORMAL)
@@ -142,12 +142,9 @@ def run_face(case):
     t_comp, c_comp, _ = _clock(lambda: compute_sections(face, NORMAL, levels))
 
     def ours():
-        feature = make_section(src, NORMAL, levels, doc=doc)
-        return [doc.getObject(nm) for nm in feature.SketchNames] if "SketchNames" in feature.PropertiesList \
-            else list(feature.OutList)
+        return owned_sketches(make_section(src, NORMAL, levels, doc=doc))
 
     t_ours, c_ours, sketches = _clock(ours)
-    sketches = [s for s in sketches if s.TypeId == "Sketcher::SketchObject"]
 
     def freecad():
         compound = face.slices(n, levels)

@@ -17,7 +17,7 @@ def concatenate(chains, closed=False):
     """One :class:`SpanChain` running through ``chains`` in order (same degree)."""
     if len(chains) == 1 and chains[0].closed == closed:
         return chains[0]
-    cps, breaks, owner, ids, qcp, truth, carriers = [], [0.0], [], [], [], [], []
+    cps, breaks, owner, ids, qcp, carriers = [], [0.0], [], [], [], []
     worst, tol = 0.0, 0.0
     for c in chains:
         cps.append(c.cp)
@@ -26,12 +26,11 @@ def concatenate(chains, closed=False):
         carriers.extend(c.carriers)
         ids.append(c.curve_ids)
         qcp.append(c.qcp if c.qcp is not None else np.full((c.spans, 4, 2), np.nan))
-        truth.append(c.truth)
         worst = max(worst, c.check.get("max_error", 0.0))
         tol = max(tol, c.check.get("tol", 0.0))
     check = dict(chains[0].check, max_error=worst, tol=tol)
     return SpanChain(np.concatenate(cps), breaks, closed, carriers, np.concatenate(owner), np.concatenate(ids),
-                     np.concatenate(qcp), check, np.concatenate(truth))
+                     np.concatenate(qcp), check)  # its truth: made on demand from the spans
 
 
 def _turn(a, b):

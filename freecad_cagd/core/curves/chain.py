@@ -42,7 +42,18 @@ class SpanChain:
         self.curve_ids = np.zeros(m, int) if curve_ids is None else np.asarray(curve_ids, int)
         self.qcp = qcp
         self.check = dict(check or {})
-        self.truth = np.zeros((0, self.cp.shape[2])) if truth is None else np.asarray(truth, float)
+        self._truth = None if truth is None else np.asarray(truth, float)
+
+    @property
+    def truth(self):
+        """True points (sketch plane) the chain is known to follow: the check points it was
+        built with, or (cut and joined chains) ``TRUTH_PER_SPAN`` per span made on first use."""
+        if self._truth is None:
+            if self.qcp is None or not self.carriers:
+                return np.zeros((0, self.cp.shape[2]))
+            self._truth = self.true_plane_points(np.repeat(np.arange(self.spans), TRUTH_PER_SPAN),
+                                                 np.tile(np.arange(TRUTH_PER_SPAN) / TRUTH_PER_SPAN, self.spans))
+        return self._truth
 
     @property
     def degree(self):
@@ -73,7 +84,7 @@ class SpanChain:
         b = self.breaks[-1] + self.breaks[0] - self.breaks[::-1]
         return SpanChain(self.cp[::-1, ::-1], b, self.closed, self.carriers, self.span_carrier[::-1],
                          self.curve_ids[::-1], None if self.qcp is None else self.qcp[::-1, ::-1],
-                         self.check, self.truth[::-1])
+                         self.check, None if self._truth is None else self._truth[::-1])
 
     # -- evaluation -----------------------------------------------------------------
     def locate(self, u):
@@ -135,7 +146,7 @@ class SpanChain:
     def piece(self, u0, u1):
         """The sub-chain over the global parameters ``[u0, u1]`` (inside ``[breaks[0], breaks[-1]]``,
         ``u0 < u1``): the spans it crosses, the end ones cut by de Casteljau (exact; the
-        parameter images ``qcp`` cut the same way, the true check points re-made)."""
+        parameter images ``qcp`` cut the same way; its ``truth`` made on demand)."""
         i, w = self.locate([u0, u1])
         (i0, i1), (w0, w1) = i.tolist(), w.tolist()
         if w1 <= 0.0 and i1 > i0:
@@ -145,11 +156,8 @@ class SpanChain:
         wa[0], wb[-1] = w0, w1
         qcp = None if self.qcp is None else bezier_spans.segments(self.qcp[idx], wa, wb)
         breaks = np.concatenate([[u0], self.breaks[i0 + 1:i1 + 1], [u1]])
-        out = SpanChain(bezier_spans.segments(self.cp[idx], wa, wb), breaks, False, self.carriers,
-                        self.span_carrier[idx], self.curve_ids[idx], qcp, self.check)
-        out.truth = out.true_plane_points(np.repeat(np.arange(out.spans), TRUTH_PER_SPAN),
-                                          np.tile(np.arange(TRUTH_PER_SPAN) / TRUTH_PER_SPAN, out.spans))
-        return out
+        return SpanChain(bezier_spans.segments(self.cp[idx], wa, wb), breaks, False, self.carriers,
+                         self.span_carrier[idx], self.curve_ids[idx], qcp, self.check)
 
     def _sample_params(self, chord_tol):
         """(span index, w) of the chord samples after the start point."""

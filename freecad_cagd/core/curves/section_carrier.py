@@ -31,9 +31,7 @@ def plane_frame(normal):
 
 def _rows(x, n):
     """x^0..x^(n-1) and their derivatives, (k, n) each."""
-    p = np.ones((x.size, n))
-    for j in range(1, n):
-        p[:, j] = p[:, j - 1] * x
+    p = np.cumprod(np.hstack([np.ones((x.size, 1)), np.repeat(x[:, None], n - 1, axis=1)]), axis=1)
     dp = np.zeros_like(p)
     dp[:, 1:] = p[:, :-1] * np.arange(1, n)
     return p, dp

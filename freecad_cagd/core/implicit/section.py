@@ -215,7 +215,7 @@ def section_patch_implicit(patch, normal, offset, tol, database_entry=None):
     if not _consistent(polylines, crossings, singular):
         return _parametric(patch, normal, offset, tol, "implicit section of a patch inconsistent with the "
                            "plane's crossings of the patch edges")
-    return polylines, isolated, singular, []
+    return polylines, isolated, singular, list(topo.messages)  # the tracer's fallbacks (chord closings)
 
 
 def _parametric(patch, normal, offset, tol, reason):

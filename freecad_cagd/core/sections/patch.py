@@ -476,7 +476,7 @@ def exact_section(hf, d, param_tol, analyze=None):
     cofactor goes (in exact power form) to ``analyze`` on the box [0,1]^2. Boundary
     points where the plane touches the patch without a curve through them (a corner,
     an edge tangency) are isolated points. Returns (polylines (param), isolated
-    [(s, t)], singular [((s, t), branches)], messages)."""
+    [(s, t)], singular [((s, t), branches)], messages: the tracer's fallbacks)."""
     if analyze is None:
         from freecad_cagd.core.topology import analyze
     Fb = exact_bernstein(hf, d)
@@ -484,7 +484,7 @@ def exact_section(hf, d, param_tol, analyze=None):
         return [], [], [], ["a patch lies in the plane (its section is a region; not drawn)"]
     edges, G = _bern_edge_factor(Fb)
     polylines = [np.array(_EDGE_LINES[e], float) for e in edges]
-    isolated, singular = [], []
+    isolated, singular, messages = [], [], []
     if len(G) > 1 or len(G[0]) > 1:
         Gp = bernstein_to_power_2d(G)
         poly = {(i, j): c for i, row in enumerate(Gp) for j, c in enumerate(row) if c != 0}
@@ -497,6 +497,7 @@ def exact_section(hf, d, param_tol, analyze=None):
             isolated = [tuple(p) for p in topo.isolated_points]
             isolated += [tuple(p) for p, k in topo.singular_points if k == 0 and tuple(p) not in isolated]
             singular = [(tuple(p), k) for p, k in topo.singular_points if k > 0]
+            messages = list(topo.messages)  # the tracer's fallbacks (arcs closed by chords)
     if edges:
         polylines = _split_edges_at(polylines, len(edges))
     else:
@@ -505,7 +506,7 @@ def exact_section(hf, d, param_tol, analyze=None):
             if not len(ends) or np.min(np.linalg.norm(ends - np.array(pt), axis=1)) > 1e-7:
                 if all(np.hypot(pt[0] - x, pt[1] - y) > 1e-9 for x, y in isolated):
                     isolated.append(pt)
-    return polylines, isolated, singular, []
+    return polylines, isolated, singular, messages
 
 
 def _split_edges_at(polylines, n_edges):
