@@ -40,7 +40,9 @@ from freecad_cagd.core.fit.rigid import check_corresponding, check_point_set
 from freecad_cagd.core.fit.robust import KINDS
 
 from .convert import face_data
-from .feature_proxy import FeatureProxy, remove_feature
+from . import labels
+from .feature_proxy import FeatureProxy, finish, remove_feature
+from .labels import relabel
 from .progress import progress_driver
 from .sources import resolve_source
 from .view_hooks import attach_view
@@ -210,6 +212,8 @@ class FormErrorFeature(FeatureProxy):
         obj.FaceNames = report.face_names
         obj.FootPoints = [FreeCAD.Vector(*p) for p in report.feet]
         obj.Report = report_lines(report, scale)
+        relabel(obj, labels.with_source("Form error %s" % labels.length(st["form_error"]),
+                                        [link[0] for link in obj.Source]))
         fitted = Points.Points()
         fitted.addPoints([FreeCAD.Vector(*p) for p in report.motion.apply(
             np.array([tuple(v) for v in obj.Measured], dtype=float))])
@@ -263,13 +267,7 @@ def make_form_error(source_faces, points, correspondence=None, tol_band=None, me
         obj.Band = float(tol_band or 0.0)
         obj.MaxIterations = int(max_iterations)
         obj.Label2 = "points: %s" % described
-        doc.recompute()
-        cancelled = getattr(obj.Proxy, "cancelled", None)
-        if cancelled is not None:
-            raise cancelled
-        if not obj.isValid():
-            raise InputError("form error failed: %s" % " ".join(obj.getStatusString().split()))
     except Exception:
         remove_feature(obj)
         raise
-    return obj
+    return finish(obj, "form error")

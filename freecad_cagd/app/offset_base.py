@@ -6,20 +6,18 @@
   ``OffsetFeature``, made on the first recompute, made again if deleted) that it
   places on a plane and fills with fitted curves (``sketch_writer.fill_sketch``,
   Block constraints); the feature's ``Shape`` is the same curves in 3D. It remembers
-  a cancel raised while computing, for ``finish``.
-* ``finish(doc, obj, what)``: the last step of ``make_*``: recompute; on any failure
-  remove what was made and re-raise (``OffsetCancelled``, or ``InputError`` with the
-  recompute's message).
+  a cancel raised while computing, for ``feature_proxy.finish``.
 * ``check_tolerance``: a tolerance argument (None = automatic).
 """
 import Part
 
-from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.validate import tolerance
 
 from . import sketch_writer
-from .feature_proxy import FeatureProxy, remove_feature
+from .feature_proxy import FeatureProxy
+from .labels import relabel
 from .ownership import adopt_named_sketches, new_sketch, owned_sketches
+from .view_hooks import style_sketch
 
 BACK_LINK = "OffsetFeature"
 
@@ -63,29 +61,20 @@ class OneSketchFeature(FeatureProxy):
     def sketch(self, obj):
         """The owned sketch (made now if there is none)."""
         owned = owned_sketches(obj)
-        return owned[0] if owned else new_sketch(obj, self.SKETCH_NAME, BACK_LINK)
+        if owned:
+            return owned[0]
+        sketch = new_sketch(obj, self.SKETCH_NAME, BACK_LINK)
+        style_sketch(sketch, "OffsetColor")
+        return sketch
 
     def write(self, obj, placement, polylines, tol, label):
-        """Fill the owned sketch on ``placement`` with ``polylines`` (within ``tol``); set ``Shape``."""
+        """Fill the owned sketch on ``placement`` with ``polylines`` (within ``tol``); set ``Shape``;
+        label the feature ``label`` and its sketch ``label`` with "sketch" after its first word."""
         sk = self.sketch(obj)
         sketch_writer.place_sketch(sk, placement)
         written = sketch_writer.fill_sketch(sk, polylines, tol=0.5 * tol)  # + sampling tol/4 < tol
-        sk.Label = label
+        relabel(obj, label)
+        first, _, rest = label.partition(" ")
+        relabel(sk, "%s sketch %s" % (first, rest))
         obj.Shape = _shape_of(sk, written["curves"], placement)
         sk.recompute()
-
-
-def finish(doc, obj, what):
-    """Recompute; on any failure remove what was made and raise ``InputError`` (or
-    ``OffsetCancelled`` when the user cancelled)."""
-    try:
-        doc.recompute()
-        cancelled = getattr(obj.Proxy, "cancelled", None)
-        if cancelled is not None:
-            raise cancelled
-        if not obj.isValid():
-            raise InputError("%s failed: %s" % (what, " ".join(obj.getStatusString().split())))
-    except Exception:
-        remove_feature(obj)
-        raise
-    return obj

@@ -2,6 +2,7 @@
 
 * ``load_shape(source)``: a SOURCE of the command line, a CAD file or a built-in
   ``sample:NAME``, as a ``Part.Shape``; ``faces_of`` picks faces by 1-based index.
+  A file FreeCAD cannot read gives one sentence naming it (``error_text``).
 * ``resolve_source(source)``: what ``make_section`` and the offset-surface section
   accept (an object with a Shape, ``(object, "FaceN")``, ``(object, [subnames])`` or
   a list of those, the form GUI selections give) as ``[(object, [subnames])]``;
@@ -26,10 +27,12 @@ import Part
 
 from freecad_cagd.core import BSplineCurve
 from freecad_cagd.core.errors import InputError
+from freecad_cagd.core.precision import model_tolerance
 from freecad_cagd.core.offsets.pieces import piece_from_bspline, split_at_corners
 
 from . import chain_sketch, samples, sketch_writer
 from .convert import curve_from_part
+from .error_text import no_faces, unreadable
 
 CAD_SUFFIXES = (".step", ".stp", ".iges", ".igs", ".brep", ".brp", ".fcstd", ".vda", ".vdafs")
 
@@ -56,8 +59,10 @@ def load_shape(source):
     if suffix not in CAD_SUFFIXES:
         raise InputError("%s: unsupported file type (use .step .stp .iges .igs .brep .FCStd .vda .vdafs or sample:NAME)"
                          % source)
-    if not os.path.isfile(source):
+    if not os.path.exists(source):
         raise InputError("%s: no such file" % source)
+    if not os.path.isfile(source):
+        raise InputError("%s is not a regular file" % source)
     try:
         if suffix == ".fcstd":
             shape = _shape_from_fcstd(source)
@@ -70,9 +75,9 @@ def load_shape(source):
     except InputError:
         raise
     except Exception as exc:  # OCC reader errors come as generic exceptions
-        raise InputError("%s: cannot read: %s" % (source, str(exc).strip() or type(exc).__name__))
+        raise InputError(unreadable(source, suffix, exc))
     if shape.isNull() or not shape.Faces:
-        raise InputError("%s: the file holds no faces" % source)
+        raise InputError(no_faces(source, suffix))
     return shape
 
 
@@ -175,8 +180,8 @@ def link_value(links):
 
 # ---------------------------------------------------------------- planar sources of offsets
 def default_tolerance(shape):
-    """1e-7 of the shape's bounding-box diagonal (as for the sections)."""
-    return 1e-7 * max(shape.BoundBox.DiagonalLength, 1e-9)
+    """The default tolerance of the shape's bounding-box diagonal (as for the sections)."""
+    return model_tolerance(shape.BoundBox.DiagonalLength)
 
 
 def _pieces_of_curve(curve3d, placement, tol, label):
