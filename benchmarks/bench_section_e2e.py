@@ -48,20 +48,10 @@ def _imports():
 
 
 def wavy_face(patches, degree=3, seed=7):
-    """A random bicubic height field of ``patches`` x ``patches`` Bezier patches."""
-    import numpy as np
-    import FreeCAD
-    import Part
-    rng = np.random.default_rng(seed)
-    n = patches + degree
-    poles = [[FreeCAD.Vector(10.0 * i / (n - 1), 10.0 * j / (n - 1),
-                             float(np.sin(0.9 * i) * np.cos(0.7 * j) + 0.3 * rng.uniform(-1, 1)))
-              for j in range(n)] for i in range(n)]
-    knots = [k / patches for k in range(patches + 1)]
-    mults = [degree + 1] + [1] * (patches - 1) + [degree + 1]
-    s = Part.BSplineSurface()
-    s.buildFromPolesMultsKnots(poles, mults, mults, knots, knots, False, False, degree, degree)
-    return Part.Face(s)
+    """A random bicubic height field of ``patches`` x ``patches`` Bezier patches (bench_section's)."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from bench_section import wavy_face as make
+    return make(patches, degree, seed)
 
 
 def face_of(case):

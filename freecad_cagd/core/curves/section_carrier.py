@@ -16,6 +16,8 @@ Sketch-plane coordinates: the plane ``n . x = d`` with the frame of
 """
 import numpy as np
 
+from freecad_cagd.core.sections.patch import newton_correction
+
 
 def plane_frame(normal):
     """(n, e1, e2): the unit normal, the world axis with the smallest ``|n_i|`` (first on ties)
@@ -112,7 +114,5 @@ class SectionCarrier:
             f = v[:, 4] - d * v[:, 3]
             fs = vs[:, 4] - d * vs[:, 3]
             ft = vt[:, 4] - d * vt[:, 3]
-            g2 = fs * fs + ft * ft
-            g2 = np.where(g2 > 1e-300, g2, np.inf)
-            q -= np.stack([f * fs / g2, f * ft / g2], axis=-1)
+            q -= newton_correction(f, fs, ft)
         return q

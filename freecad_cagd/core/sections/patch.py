@@ -328,10 +328,16 @@ def project_group(C5, d, q, iterations=3):
         f = v[:, 1] - d * v[:, 0]
         fs = vs[:, 1] - d * vs[:, 0]
         ft = vt[:, 1] - d * vt[:, 0]
-        g2 = fs * fs + ft * ft
-        g2 = np.where(g2 > 1e-300, g2, np.inf)
-        q -= np.stack([f * fs / g2, f * ft / g2], axis=-1)
+        q -= newton_correction(f, fs, ft)
     return q
+
+
+def newton_correction(f, fs, ft):
+    """The Newton step onto ``F = 0`` along ``grad F`` from values ``f`` and partials ``fs``,
+    ``ft`` (rows): ``f grad F / |grad F|^2`` (zero where the gradient vanishes)."""
+    g2 = fs * fs + ft * ft
+    g2 = np.where(g2 > 1e-300, g2, np.inf)
+    return np.stack([f * fs / g2, f * ft / g2], axis=-1)
 
 
 def _lift_group(C5, q):
