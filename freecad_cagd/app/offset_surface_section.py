@@ -27,6 +27,7 @@ import Part
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.offsets.trim import check_distance
 from freecad_cagd.core.validate import finite, unit_normal
+from freecad_cagd.core.budget import accepts_timeout
 
 from . import labels, sketch_writer
 from .convert import face_data
@@ -121,6 +122,13 @@ def offset_surface_section(faces, normal, level, distance, tol=None, side="front
     return SurfaceSection(tuple(n), level, d, side, comps, messages, focal)
 
 
+def preview_surface_section(source, normal, level, distance, side="front", tol=None):
+    """The ball-centre curves of ``source`` (what the task panel draws before OK): 3-D
+    polylines and no points; nothing is added to the document."""
+    section = offset_surface_section(source_faces(resolve_source(source)), normal, level, distance, tol, side)
+    return [c.points for c in section.components], []
+
+
 def preview_focal_distances(source, side="front"):
     """Per face of ``source``, the smallest radius of curvature on ``side`` (lines for the panel)."""
     from freecad_cagd.core.offsets.surface import focal_distance
@@ -171,6 +179,7 @@ class OffsetSurfaceSectionFeature(OneSketchFeature):
         self.write(obj, placement, polylines, tol, labels.with_source(label, [link[0] for link in obj.Source]))
 
 
+@accepts_timeout
 def make_offset_surface_section(source_faces_or_shape, normal, level=None, distance=None, tol=None,
                                 side="front", doc=None, offset=None):
     """Create a "CAGD Offset-surface section": the section by ``normal . x = level`` of the

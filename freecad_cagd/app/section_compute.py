@@ -42,6 +42,7 @@ from freecad_cagd.core.sections import surface as sections
 from freecad_cagd.core.geom2d import point_to_polyline
 from freecad_cagd.core.sections.trim import Piece, split_carrier
 from freecad_cagd.core.validate import tolerance, unit_normal
+from freecad_cagd.core.budget import accepts_timeout
 
 from .brep import BRepIndex, EdgeCrossings, box_heights
 from .convert import face_data
@@ -66,12 +67,17 @@ def _faces(shape):
     return list(shape.Faces)
 
 
-def default_tolerance(faces):
-    """The default tolerance (``core.sections.surface.default_tolerance``) of the faces' bounding box."""
+def _size(faces):
+    """The diagonal of the faces' bounding box."""
     box = faces[0].BoundBox
     for f in faces[1:]:
         box.add(f.BoundBox)
-    return sections.default_tolerance(box.DiagonalLength)
+    return box.DiagonalLength
+
+
+def default_tolerance(faces):
+    """The default tolerance (``core.sections.surface.default_tolerance``) of the faces' bounding box."""
+    return sections.default_tolerance(_size(faces))
 
 
 class SectionContext:
@@ -206,6 +212,7 @@ def _messages(ctx, pieces, open_ends, tol):
     return msgs
 
 
+@accepts_timeout
 def compute_sections(shape, normal, levels=None, tol=None, progress=None, method="parametric", offsets=None):
     """Sections of ``shape``'s faces by the planes ``normal . x = level`` for each level.
 
@@ -217,7 +224,7 @@ def compute_sections(shape, normal, levels=None, tol=None, progress=None, method
     n = unit_normal(normal)
     ds = sections.check_levels(levels if levels is not None else offsets)
     faces = _faces(shape)
-    tol = default_tolerance(faces) if tol is None else tolerance(tol)
+    tol = default_tolerance(faces) if tol is None else tolerance(tol, size=_size(faces))
     started = time.perf_counter()
     step, stop = progress_driver("CAGD sections", len(faces) + len(ds), SectionCancelled, progress,
                                  "section computation cancelled")

@@ -12,7 +12,7 @@ every level:
 * patches whose height range misses the level are skipped;
 * levels away from every critical value go together through the vectorised
   regular (Morse) path; levels near a critical value, and anything the regular
-  path doubts, go through the exact path (``sections.patch.exact_section``, the
+  path doubts, go through the exact path (``sections.exact_path.exact_section``, the
   curve topology of the notes' section 4) or, with ``method="implicit"``,
   through ``implicit.section``;
 * each piece becomes a chain of cubic Hermite spans built from the tracer's true
@@ -44,7 +44,9 @@ from freecad_cagd.core.curves.assemble import concatenate
 from freecad_cagd.core.curves.section_chains import attach_chains, lift, piece_chains
 from freecad_cagd.core.sections.carrier import PolylineCarrier
 from freecad_cagd.core.sections.join import join_pieces, join_tagged
-from freecad_cagd.core.sections.patch import PatchGeometry, exact_section, regular_sections
+from freecad_cagd.core.sections.exact_path import exact_section
+from freecad_cagd.core.sections.patch import PatchGeometry
+from freecad_cagd.core.sections.regular import regular_sections
 from freecad_cagd.core.sections.trim import Piece, split_carrier
 from freecad_cagd.core.validate import finite, tolerance, unit_normal
 
@@ -142,10 +144,9 @@ def section_surface(surface, normal, levels, tol=None, method="parametric"):
     level (in the given order): a list of ``PlaneSection``."""
     n = unit_normal(normal)
     ds = check_levels(levels)
-    if tol is None:
-        poles = np.asarray(surface.poles).reshape(-1, 3)
-        tol = default_tolerance(float(np.linalg.norm(poles.max(axis=0) - poles.min(axis=0))))
-    tol = tolerance(tol)
+    poles = np.asarray(surface.poles).reshape(-1, 3)
+    size = float(np.linalg.norm(poles.max(axis=0) - poles.min(axis=0)))
+    tol = default_tolerance(size) if tol is None else tolerance(tol, size=size)
     return section_patches(prepare_patches(surface, n, tol), n, ds, tol, method)
 
 
