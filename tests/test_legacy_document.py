@@ -17,7 +17,9 @@ import FreeCAD
 from freecad_cagd.app.ownership import owned_sketches
 
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
-LENGTH_TOL = 1e-6  # relative: the sketches are refitted within 1e-7 of the model size
+# relative: old sketches were refits, new ones the section chains, both within the section
+# tolerance (1e-7 of the model size) of the true curve, so lengths agree to a few tolerances
+LENGTH_TOL = 1e-5
 
 
 @pytest.fixture(scope="module")
@@ -57,10 +59,16 @@ def test_the_file_is_in_the_old_layout(legacy):
     assert ("freecad_cagd.app.offset_feature", "OffsetSurfaceSectionFeature") in proxies
 
 
-def _assert_same_sketch(sketch, numbers):
+def _assert_same_sketch(sketch, numbers, split_at_kinks=False):
+    """Same geometry and edge counts (at least as many with ``split_at_kinks``: the offset of
+    a source whose kinks the old refit smoothed has one more geometry per kink), length,
+    placement."""
     edges = sketch.Shape.Edges
-    assert sketch.GeometryCount == numbers["geometry"], sketch.Name
-    assert len(edges) == numbers["edges"], sketch.Name
+    if split_at_kinks:
+        assert sketch.GeometryCount >= numbers["geometry"] and len(edges) >= numbers["edges"], sketch.Name
+    else:
+        assert sketch.GeometryCount == numbers["geometry"], sketch.Name
+        assert len(edges) == numbers["edges"], sketch.Name
     assert sum(1 for g in sketch.Geometry if g.TypeId == "Part::GeomPoint") == numbers["points"]
     length = sum(e.Length for e in edges)
     assert abs(length - numbers["length"]) <= LENGTH_TOL * max(1.0, numbers["length"]), sketch.Name
@@ -89,7 +97,9 @@ def test_section_family_migrates_and_gives_the_same_sections(legacy):
         assert len(sketches) == len(want["sketches"])
     family = doc.getObject(expected["family"]["name"])
     assert list(family.Levels) == expected["family"]["offsets"]
-    assert len(family.Shape.Edges) == expected["family"]["shape_edges"]
+    # the old shape held polylines (81 edges); now one edge per sketch geometry
+    assert expected["family"]["shape_edges"] == 81
+    assert len(family.Shape.Edges) == sum(s.GeometryCount for s in owned_sketches(family))
     assert abs(family.Shape.Length - expected["family"]["shape_length"]) < LENGTH_TOL * family.Shape.Length
     assert [r.split(":")[0] for r in family.Report] == ["level = -300", "level = -200", "level = -100"]
     ranged = doc.getObject(expected["ranged"]["name"])
@@ -104,8 +114,13 @@ def test_offset_and_offset_surface_section_give_the_same_curves(legacy):
     assert "SketchName" not in offset.PropertiesList
     assert offset.Source.Name == expected["offset"]["source"]
     (sketch,) = owned_sketches(offset)
-    _assert_same_sketch(sketch, expected["offset"]["sketch"])
-    assert list(offset.FirstCritical) == pytest.approx(expected["offset"]["first_critical"], rel=1e-6)
+    _assert_same_sketch(sketch, expected["offset"]["sketch"], split_at_kinks=True)
+    # The old code reported a cusp distance of about 2e7 mm on one side, read from its smooth
+    # refit; the source (the die at x = -100) is three straight spans meeting at kinks of
+    # about 3e-6 rad (3-point curvature of its true points: about 1e-11 along the spans),
+    # so neither side has a radius of curvature the tolerance can see.
+    assert expected["offset"]["first_critical"][1] > 1e6
+    assert list(offset.FirstCritical) == [-1.0, -1.0]
     ball = doc.getObject(expected["ball"]["name"])
     assert type(ball.Proxy).__name__ == "OffsetSurfaceSectionFeature"
     assert "Offset" not in ball.PropertiesList and "SketchName" not in ball.PropertiesList

@@ -54,12 +54,17 @@ def _param_hermite(q0, g0, q1, g1, w):
 class _Nodes:
     """Flat node arrays of all curves (sorted by curve, then along the curve)."""
 
-    def __init__(self, carrier, q, ids):
+    def __init__(self, carrier, q, ids, gap):
         self.carrier = carrier
         self.q, self.ids = q, ids
         self.P, self.T, self.D = carrier.jet(q, ids)
         self.label = np.arange(len(ids))
-        self._orient(np.ones(len(ids), bool))
+        # a node repeating its predecessor (a tracer's closing point) has no chord to orient it by
+        same = np.concatenate([[False], (ids[1:] == ids[:-1]) & (np.linalg.norm(np.diff(self.P, axis=0), axis=1)
+                                                                  <= gap)])
+        if same.any():
+            self.delete(np.nonzero(same)[0])
+        self._orient(np.ones(len(self.ids), bool))
 
     def _orient(self, which):
         """Tangents of the nodes ``which`` point along the curve (central chord direction)."""
@@ -192,7 +197,7 @@ def build_chains(carrier, polylines, tol):
         return []
     q = np.vstack([np.asarray(pl, float).reshape(-1, 2) for pl in polylines])
     ids = np.repeat(np.arange(len(polylines)), [len(pl) for pl in polylines])
-    nodes = _Nodes(carrier, q, ids)
+    nodes = _Nodes(carrier, q, ids, 1e-3 * tol)
     _refine(nodes, tol)
     absorbed, owner = _coarsen(nodes, tol)
     s = nodes.span_starts()

@@ -37,21 +37,31 @@ NEWTON_BLOCK = 32  # cells whose Newton iterations run together
 
 
 def cusp_distance(chains, side, tol):
-    """(smallest radius of curvature on ``side``, point) or (None, None) if the side never curves in."""
+    """(smallest radius of curvature on ``side``, point) or (None, None) if the side never
+    curves in.
+
+    A curvature ``k`` that bends a chain of length ``L`` by less than ``tol`` over its
+    whole length (sagitta ``k L^2 / 8 <= tol``) does not count: the chain is straight
+    within the tolerance there, and such ``k`` (radii of 1e10 on a model of size 100)
+    is rounding in the straight spans of a B-spline, not a radius of the curve."""
     best, where = 0.0, None
     for chain in chains:
+        length, found = 0.0, (0.0, None)
         for piece in chain.pieces:
             s = sample_offset(piece, side, 0.0, tol)
+            length += float(np.linalg.norm(np.diff(s.P, axis=0), axis=1).sum())
             k = side * s.kappa
             i = int(np.argmax(k))
-            if k[i] <= best:
+            if k[i] <= max(best, found[0]):
                 continue
             lo, hi = s.t[max(i - 1, 0)], s.t[min(i + 1, len(s.t) - 1)]
             t, kmax = maximise(lambda u: side * piece.curvature(u), lo, hi)
             if kmax < k[i]:
                 t, kmax = s.t[i], k[i]
-            if kmax > best:
-                best, where = kmax, piece.point(t)
+            if kmax > found[0]:
+                found = (kmax, piece.point(t))
+        if found[0] > best and found[0] * length ** 2 / 8.0 > tol:
+            best, where = found
     if best <= 0.0:
         return None, None
     return 1.0 / best, where

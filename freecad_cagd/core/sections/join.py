@@ -51,11 +51,15 @@ class Component:
     @property
     def points(self):
         """(k, 3) points of the wire; with a chain (and ``dense_tol`` set), made on first use:
-        points ON the true curve at the chain's chord samples for ``dense_tol``, the
-        wire's own end points kept (the joining nodes)."""
+        points ON the true curve at the chain's chord samples for ``dense_tol``, an open
+        wire's own end points kept (the joining nodes; a closed wire's chain may start
+        elsewhere, at a corner: it ends on its own start)."""
         if self.chain is not None and self.dense_tol is not None:
             pts = self.chain.true_points(self.dense_tol)
-            pts[0], pts[-1] = self._points[0], self._points[-1]
+            if self.kind == "closed":
+                pts[-1] = pts[0]
+            else:
+                pts[0], pts[-1] = self._points[0], self._points[-1]
             self._points, self.dense_tol = pts, None
         return self._points
 
