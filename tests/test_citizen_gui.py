@@ -1,6 +1,8 @@
 """What a user meets in the real FreeCAD GUI (under Xvfb): labels that keep their numbers,
 section-panel defaults that cut the die at once, a preview removed by Cancel or Esc, Enter for
 OK, lengths with units in the property editor, and the preferences page read back."""
+import pytest
+
 from gui_runner import run_gui
 
 _KEYS = '''
@@ -185,9 +187,10 @@ def test_units_in_the_property_editor_and_preferences_read_back():
 
 def test_offset_panel_live_preview_is_the_offset_and_goes_with_cancel():
     """The offset panel draws the trimmed offset it would make: two curves for both sides of a
-    box's square section, every drawn point at distance d = 0.5 from the section curve (OCC's
-    distToShape, in the plane), the same lengths as the feature OK makes; Cancel removes the
-    drawing and leaves the document as it was."""
+    box's square section (side 2.5), every drawn point at distance d = 0.5 from the section
+    curve (OCC's distToShape, in the plane) except the sharp joins' miter corners at d sqrt(2),
+    the closed-form lengths 4 (a - 2d) = 6 and 4 (a + 2d) = 14, the same as the feature OK
+    makes; Cancel removes the drawing and leaves the document as it was."""
     result = run_gui('''
         import numpy as np
         import Part
@@ -222,8 +225,10 @@ def test_offset_panel_live_preview_is_the_offset_and_goes_with_cancel():
     ''')
     assert "error" not in result, result.get("error")
     assert result["drawn"] == 2 and result["nodes"] == 1 and result["nodes_after_cancel"] == 0
-    assert result["distances"] and max(abs(d - 0.5) for d in result["distances"]) < 1e-5
+    assert result["distances"] and all(min(abs(d - 0.5), abs(d - 0.5 * 2 ** 0.5)) < 1e-5
+                                       for d in result["distances"])
     assert result["z"] == [1.0]
+    assert result["lengths"] == pytest.approx([6.0, 14.0], rel=1e-9)
     assert all(abs(a - b) < 1e-6 * b for a, b in zip(result["lengths"], result["feature_lengths"]))
     assert result["after_cancel"] == result["made"]
 
