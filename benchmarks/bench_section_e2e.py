@@ -15,7 +15,7 @@ times, the ratio FreeCAD / ours (> 1: we are faster), the section's own compute 
 OCC's ``BSplineCurve.approximate`` (degree 3..5, C2, the same tolerance) needs for the
 same curves of the middle plane (fed with our sketch curve discretised at tol/10).
 
-``real``: the whole ``hammer.brep`` (45 B-spline faces, from Debian's ``occt-misc``),
+``real``: the whole ``hammer.brep`` (45 B-spline faces, ``tests/data/hammer.brep``),
 6 levels: compute time, end-to-end ``make_section`` time, and what writing adds.
 ``cli``: wall time of ``python3 -m freecad_cagd section`` for 1 and 100 planes of the
 3x3 face (written to a temporary .brep) against the computing time it reports.
@@ -35,7 +35,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
-HAMMER = "/usr/share/opencascade/data/occ/hammer.brep"
+HAMMER = os.path.join(ROOT, "tests", "data", "hammer.brep")
 NORMAL = (0.25, 0.15, 1.0)
 CASES = ("die", "bicubic3x3", "poles13x13", "hammer_face", "real", "cli")
 
@@ -117,7 +117,6 @@ def sketch_stats(sketches, tol, middle):
 def run_face(case):
     _imports()
     import FreeCAD
-    import Part
     from freecad_cagd.app import make_section, owned_sketches
     from freecad_cagd.app.section_compute import compute_sections, default_tolerance
     face = face_of(case)
