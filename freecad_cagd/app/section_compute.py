@@ -8,7 +8,9 @@ The mathematics is in ``core.sections``; this module is its document side:
 * planes, cylinders, cones, spheres and tori go by their exact route
   (``core.sections.analytic``: lines, conics and circles in closed form, the torus's
   quartic in its own parameters), with their trimming loops in their own parameters
-  (``convert.FaceLoops``); every other face becomes its NURBS surface
+  (``convert.FaceLoops``), their pieces as chains checked against the closed forms
+  (``core.curves.closed_form``: lines and circles are then recognised exactly by the
+  sketch writer); every other face becomes its NURBS surface
   (``convert.face_data``) and goes through the Bézier-patch pipeline
   (``core.sections.surface``);
 * a face whose bounding box misses the plane is skipped before any work; a face's
@@ -34,6 +36,7 @@ import numpy as np
 import Part
 
 from freecad_cagd.core import budget
+from freecad_cagd.core.curves.closed_form import closed_form_chains
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.sections import surface as sections
 from freecad_cagd.core.geom2d import point_to_polyline
@@ -168,11 +171,15 @@ def _analytic_pieces(face_rec, fi, ctx, d):
     sec = face_rec.section(ctx.n, d, ctx.tol)
     crossings, _flat = ctx.face_crossings(fi, d)
     drop = ctx.dropper(fi, d)
-    pieces = []
+    pieces, curves = [], []
     for c in sec.carriers:
         c.start_key = None if c.start_key is None else ("f", fi, c.start_key)
         c.end_key = None if c.end_key is None else ("f", fi, c.end_key)
-        pieces.extend(split_carrier(c, crossings, face_rec.contains_uv, ctx.tol, drop))
+        for piece in split_carrier(c, crossings, face_rec.contains_uv, ctx.tol, drop):
+            pieces.append(piece)
+            curves.append((c.xyz, piece.span[0], piece.span[1], c.straight))
+    for piece, chain in zip(pieces, closed_form_chains(curves, ctx.n, ctx.tol)):
+        piece.chain = chain
     points = [p for p in sec.points if face_rec.contains_point(p, ctx.tol)]
     return pieces, points
 

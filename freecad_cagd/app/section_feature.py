@@ -38,7 +38,7 @@ from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.validate import tolerance, unit_normal
 from freecad_cagd.core.budget import accepts_timeout
 
-from . import labels, sketch_writer
+from . import chain_sketch, labels, sketch_writer
 from .feature_proxy import FeatureProxy, finish, remove_feature, rename_property
 from .ownership import adopt_named_sketches, new_sketch, owned_sketches, renumber
 from .section_compute import compute_sections, default_tolerance
@@ -117,9 +117,9 @@ class SectionFeature(FeatureProxy):
         relabel(obj, labels.with_source("Section%s %s" % ("s" if len(levels) > 1 else "",
                                                            labels.levels(sections[0].normal, levels)), source))
         for sec, sketch in zip(sections, sketches):
-            _write_sketch(sketch, sec, tol_used)
+            geometries = _write_sketch(sketch, sec, tol_used)
             relabel(sketch, labels.with_source("Section sketch " + labels.plane(sec.normal, sec.level), source))
-            shapes.extend(section_shapes(sec))
+            shapes.extend(section_shapes(sec, geometries))
             report.append(report_line(sec))
         for sk in created:  # created during this recompute: not in its schedule
             sk.recompute()
@@ -167,11 +167,16 @@ def report_line(section):
     return line
 
 
-def section_shapes(section):
-    """Part shapes of a plane section: polygon wires and vertices."""
+def section_shapes(section, geometries=()):
+    """Part shapes of a plane section: the sketch ``geometries`` placed on the plane,
+    polygon wires of the components they do not cover (``geometries`` None for those),
+    and vertices."""
     out = []
-    for c in section.components:
-        if c.kind == "point":
+    placement = sketch_writer.plane_placement(section.normal, section.level)
+    for c, geos in zip(section.components, list(geometries) + [None] * len(section.components)):
+        if geos:
+            out.extend(sketch_writer.placed_edges(geos, placement))
+        elif c.kind == "point":
             out.append(Part.Vertex(FreeCAD.Vector(*c.points[0])))
         elif len(c.points) >= 2:
             out.append(Part.makePolygon([FreeCAD.Vector(*p) for p in c.points]))
@@ -184,15 +189,17 @@ def _write_sketch(sketch, section, tol):
     placement = sketch_writer.plane_placement(section.normal, section.level)
     sketch_writer.place_sketch(sketch, placement)
     polylines, points = [], []
-    for c in section.components:
-        pts2d = sketch_writer.to_sketch_coords(placement, c.points)
+    per_component = [chain_sketch.component_geometries(c, tol) for c in section.components]
+    for c, geos in zip(section.components, per_component):
         if c.kind == "point":
-            points.append(tuple(pts2d[0]))
-        else:
-            polylines.append((pts2d, c.kind == "closed"))
+            points.append(tuple(sketch_writer.to_sketch_coords(placement, c.points)[0]))
+        elif geos is None:
+            polylines.append((sketch_writer.to_sketch_coords(placement, c.points), c.kind == "closed"))
     for p in section.singular_points:
         points.append(tuple(sketch_writer.to_sketch_coords(placement, [p])[0]))
-    sketch_writer.fill_sketch(sketch, polylines, points=points, tol=tol)
+    sketch_writer.fill_sketch(sketch, polylines, points=points, tol=tol,
+                              geometries=[g for geos in per_component if geos for g in geos])
+    return per_component
 
 
 # ---------------------------------------------------------------- public API

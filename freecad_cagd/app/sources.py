@@ -31,7 +31,7 @@ from freecad_cagd.core.precision import model_tolerance
 from freecad_cagd.core.validate import tolerance
 from freecad_cagd.core.offsets.pieces import piece_from_bspline, split_at_corners
 
-from . import samples, sketch_writer
+from . import chain_sketch, samples, sketch_writer
 from .convert import curve_from_part
 from .error_text import no_faces, unreadable
 
@@ -252,13 +252,17 @@ def object_source(obj, tol=None):
 
 
 def section_pieces(section, tol):
-    """(placement, pieces) of one ``PlaneSection``'s curve components, each fitted within ``tol``."""
+    """(placement, pieces) of one ``PlaneSection``'s curve components: the geometries of
+    their chains' branches (``chain_sketch``: lines, arcs, the chains' own B-splines, no
+    refit), or for a component without chains its points fitted within ``tol``."""
     placement = sketch_writer.plane_placement(section.normal, section.level)
     pieces = []
     for comp in section.components:
-        if comp.kind == "point" or len(comp.points) < 2:
-            continue
-        pts = sketch_writer.to_sketch_coords(placement, comp.points)
-        geo = sketch_writer.fit_curve_2d(pts, tol, closed=comp.kind == "closed")
-        pieces.extend(pieces_of_edges([geo.toShape()], FreeCAD.Placement(), tol))
+        geos = chain_sketch.component_geometries(comp, tol)
+        if geos is None:
+            if comp.kind == "point" or len(comp.points) < 2:
+                continue
+            pts = sketch_writer.to_sketch_coords(placement, comp.points)
+            geos = [sketch_writer.fit_curve_2d(pts, tol, closed=comp.kind == "closed")]
+        pieces.extend(pieces_of_edges([g.toShape() for g in geos], FreeCAD.Placement(), tol))
     return placement, pieces

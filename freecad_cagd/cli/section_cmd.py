@@ -3,15 +3,21 @@
 Plane sections ``n . x = D`` (``n`` normalised) of every face of SOURCE, computed by
 ``app.section_compute.compute_sections``; ``--offset`` is a hidden alias of ``--level``.
 JSON (DESIGN.md): ``{"planes": [{"level", "offset" (the same value, its old name),
-"components": [{"kind", "points", "length"}], "singular_points"}], "seconds"}``
-plus per-plane counts and messages. ``--out`` writes a FreeCAD document holding
+"components": [{"kind", "points", "length", "bspline"}], "singular_points"}], "seconds"}``
+plus per-plane counts and messages; ``bspline`` ({"degree", "knots", "mults", "poles",
+"weights"}) is the component's curve (its chain, lossless), ``points`` its samples at the
+chord tolerance ``--points-tol`` (default 1e-4 of the model size; 0: the points within
+``--tol`` of the true curve). ``--out`` writes a FreeCAD document holding
 the source shape and a "CAGD Section" feature with one sketch per plane;
 ``--svg`` a picture of the sections seen along the normal.
 """
 import time
 
-from .common import add_level_argument, levels, output_path, positive, unit_normal, write_document
+from freecad_cagd.core.errors import InputError
 
+from .common import add_level_argument, finite, levels, output_path, positive, unit_normal, write_document
+
+POINTS_TOL = 1e-4  # default chord tolerance of the JSON/SVG points, relative to the model size
 HELP = "plane sections of the faces of a model (sketches, JSON, SVG)"
 
 
@@ -20,6 +26,8 @@ def add_arguments(parser):
     parser.add_argument("--normal", nargs=3, required=True, metavar=("NX", "NY", "NZ"), help="plane normal")
     add_level_argument(parser, several=True)
     parser.add_argument("--tol", help="tolerance (default 1e-7 of the model size)")
+    parser.add_argument("--points-tol", help="chord tolerance of the JSON/SVG points (default 1e-4 of the model "
+                        "size; 0: points within --tol of the true curve)")
     parser.add_argument("--out", metavar="FILE.FCStd", help="write a FreeCAD document with the sketches")
     parser.add_argument("--svg", metavar="FILE.svg", help="write a picture of the sections")
 
@@ -36,16 +44,27 @@ def run(args):
     started = time.perf_counter()
     sections = compute_sections(shape, normal, ds, tol=tol)
     seconds = time.perf_counter() - started
-    result = {"planes": [s.to_dict() for s in sections], "seconds": seconds,
+    points_tol = _points_tol(args.points_tol, shape)
+    result = {"planes": [s.to_dict(points_tol) for s in sections], "seconds": seconds,
               "normal": list(normal), "tolerance": tol if tol is not None else default_tolerance(shape.Faces)}
     if svg:
         from freecad_cagd.app.files import write_atomic
         from freecad_cagd.app.section_svg import write_svg
-        write_atomic(svg, lambda tmp: write_svg(tmp, sections), "--svg")
+        write_atomic(svg, lambda tmp: write_svg(tmp, sections, points_tol=points_tol), "--svg")
         result["svg"] = svg
     if out:
         result["out"] = _write_document(out, args.source, shape, normal, ds, tol)
     return result
+
+
+def _points_tol(text, shape):
+    """``--points-tol``, or ``POINTS_TOL`` of the model's bounding-box diagonal."""
+    if text is None:
+        return POINTS_TOL * shape.BoundBox.DiagonalLength
+    value = finite(text, "--points-tol")
+    if value < 0:
+        raise InputError("--points-tol must be >= 0, got %g" % value)
+    return value
 
 
 def _write_document(path, source, shape, normal, ds, tol):

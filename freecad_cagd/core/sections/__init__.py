@@ -5,8 +5,7 @@ Modules: ``height`` (the height function ``n . P / W`` of a patch and its critic
 values, which are the only levels where a section's topology can change),
 ``patch`` (the curve ``F = N - d W = 0`` of one patch and what its paths share),
 ``regular`` (the regular (Morse) path between critical values), ``exact_path`` (the
-exact path through the curve topology at and near them), ``densify`` (polylines
-refined onto the true curve to the tolerance),
+exact path through the curve topology at and near them),
 ``analytic`` (exact sections of planes, cylinders, cones, spheres and tori),
 ``carrier`` (the curves of a surface's untrimmed section), ``trim`` (exact trimming
 at the crossings of the plane with the face's edges), ``join`` (pieces joined by the

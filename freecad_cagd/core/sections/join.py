@@ -34,24 +34,58 @@ class Component:
     """A connected section wire: ``kind`` in {"closed", "open", "point"}, ``points`` (k, 3);
     ``params`` (k, c): extra columns joined along with the points (surface parameters
     of a face's own pieces), or None; ``end_keys``: the B-rep keys of an open wire's
-    ends (None where unknown)."""
+    ends (None where unknown); ``parts``: the (piece index, forward) of the input
+    pieces it runs through, in order. ``chain``, ``branches``, ``plane``: the
+    component's curve as chains (``core.curves.section_chains.attach_chains``) or None."""
 
-    def __init__(self, kind, points, end_keys=(None, None)):
+    def __init__(self, kind, points, end_keys=(None, None), parts=()):
         self.kind = kind
         arr = np.asarray(points, dtype=float)
         arr = arr.reshape(-1, arr.shape[-1] if arr.ndim == 2 else 3)
-        self.points = arr[:, :3]
+        self._points = arr[:, :3]
         self.params = arr[:, 3:] if arr.shape[1] > 3 else None
         self.end_keys = tuple(end_keys)
+        self.parts = list(parts)
+        self.chain, self.branches, self.plane, self.dense_tol = None, None, None, None
+
+    @property
+    def points(self):
+        """(k, 3) points of the wire; with a chain (and ``dense_tol`` set), made on first use:
+        points ON the true curve at the chain's chord samples for ``dense_tol``, an open
+        wire's own end points kept (the joining nodes; a closed wire's chain may start
+        elsewhere, at a corner: it ends on its own start)."""
+        if self.chain is not None and self.dense_tol is not None:
+            pts = self.chain.true_points(self.dense_tol)
+            if self.kind == "closed":
+                pts[-1] = pts[0]
+            else:
+                pts[0], pts[-1] = self._points[0], self._points[-1]
+            self._points, self.dense_tol = pts, None
+        return self._points
 
     @property
     def length(self):
+        if self.chain is not None:
+            return self.chain.length()
         if len(self.points) < 2:
             return 0.0
         return float(np.sum(np.linalg.norm(np.diff(self.points, axis=0), axis=1)))
 
-    def to_dict(self):
-        return {"kind": self.kind, "points": self.points.tolist(), "length": self.length}
+    def sample(self, points_tol=None):
+        """Display points: the chain sampled at chords of ``points_tol`` (lifted to the plane),
+        or ``points`` (within the tolerance of the true curve) for ``points_tol`` None or 0
+        or without a chain."""
+        if self.chain is None or not points_tol:
+            return self.points
+        from freecad_cagd.core.curves.section_chains import lift
+        return lift(self.chain.sample(points_tol), *self.plane)
+
+    def to_dict(self, points_tol=None):
+        out = {"kind": self.kind, "points": self.sample(points_tol).tolist(), "length": self.length}
+        if self.chain is not None:
+            from freecad_cagd.core.curves.section_chains import bspline_3d
+            out["bspline"] = bspline_3d(self.chain, *self.plane)
+        return out
 
 
 def cluster_points(points, tol):
@@ -89,11 +123,14 @@ def join_pieces(pieces, isolated=(), singular=(), join_tol=1e-7):
     joined by distance alone.
 
     Returns (components [Component], singular_points [(x, y, z)])."""
-    open_pieces = [np.asarray(p, float) for p, closed in pieces if not closed and len(p) >= 2]
-    closed_pieces = [np.asarray(p, float) for p, closed in pieces if closed and len(p) >= 3]
-    open_pieces = _long_enough(open_pieces, join_tol)
+    open_idx = [i for i, (p, closed) in enumerate(pieces) if not closed and len(p) >= 2]
+    open_idx = [i for i, p in zip(open_idx, _long_enough([np.asarray(pieces[i][0], float) for i in open_idx],
+                                                          join_tol)) if p]
+    closed_idx = [i for i, (p, closed) in enumerate(pieces) if closed and len(p) >= 3]
+    open_pieces = [np.asarray(pieces[i][0], float) for i in open_idx]
     labels, nodes = _distance_nodes(open_pieces, join_tol)
-    return _assemble(open_pieces, labels, nodes, closed_pieces, isolated, singular, join_tol, None)[:2]
+    return _assemble(open_pieces, labels, nodes, [np.asarray(pieces[i][0], float) for i in closed_idx], isolated,
+                     singular, join_tol, None, (open_idx, closed_idx))[:2]
 
 
 def join_tagged(pieces, isolated=(), singular=(), join_tol=1e-7, aliases=()):
@@ -105,11 +142,14 @@ def join_tagged(pieces, isolated=(), singular=(), join_tol=1e-7, aliases=()):
     name one node twice. Returns (components,
     singular_points, open_keys): ``open_keys`` lists the key (or None) of every node
     where a wire stops (one piece end only)."""
-    open_pieces = [(np.asarray(p, float), keys) for p, keys, closed in pieces if not closed and len(p) >= 2]
-    open_pieces = [(p, k) for p, k in open_pieces
-                   if np.sum(np.linalg.norm(np.diff(p[:, :3], axis=0), axis=1)) > join_tol
-                   or (k[0] is not None and k[1] is not None and k[0] != k[1])]
-    closed_pieces = [np.asarray(p, float) for p, _keys, closed in pieces if closed and len(p) >= 3]
+    open_idx = [i for i, (p, keys, closed) in enumerate(pieces) if not closed and len(p) >= 2]
+    open_pieces = [(np.asarray(pieces[i][0], float), pieces[i][1]) for i in open_idx]
+    long = [np.sum(np.linalg.norm(np.diff(p[:, :3], axis=0), axis=1)) > join_tol
+            or (k[0] is not None and k[1] is not None and k[0] != k[1]) for p, k in open_pieces]
+    open_idx = [i for i, ok in zip(open_idx, long) if ok]
+    open_pieces = [e for e, ok in zip(open_pieces, long) if ok]
+    closed_idx = [i for i, (p, _keys, closed) in enumerate(pieces) if closed and len(p) >= 3]
+    closed_pieces = [np.asarray(pieces[i][0], float) for i in closed_idx]
     m = len(open_pieces)
     same = _key_classes(aliases)
     keys = [same(k[0]) for _, k in open_pieces] + [same(k[1]) for _, k in open_pieces]
@@ -137,7 +177,8 @@ def join_tagged(pieces, isolated=(), singular=(), join_tol=1e-7, aliases=()):
                 node_pts.append(centre)
                 node_keys.append(None)
     comps, sing, open_nodes = _assemble([p for p, _ in open_pieces], labels, np.array(node_pts).reshape(-1, 3),
-                                        closed_pieces, isolated, singular, join_tol, node_keys)
+                                        closed_pieces, isolated, singular, join_tol, node_keys,
+                                        (open_idx, closed_idx))
     return comps, sing, [node_keys[k] for k in open_nodes]
 
 
@@ -158,8 +199,8 @@ def _key_classes(aliases):
 
 
 def _long_enough(open_pieces, join_tol):
-    """Pieces longer than the tolerance (a trimming cut at a face corner is no curve)."""
-    return [p for p in open_pieces if np.sum(np.linalg.norm(np.diff(p[:, :3], axis=0), axis=1)) > join_tol]
+    """Per piece, whether it is longer than the tolerance (a trimming cut at a face corner is no curve)."""
+    return [np.sum(np.linalg.norm(np.diff(p[:, :3], axis=0), axis=1)) > join_tol for p in open_pieces]
 
 
 def _distance_nodes(open_pieces, join_tol):
@@ -171,17 +212,19 @@ def _distance_nodes(open_pieces, join_tol):
     return labels, np.array([ends[labels == k].mean(axis=0) for k in range(labels.max() + 1)])
 
 
-def _assemble(open_pieces, labels, nodes, closed_pieces, isolated, singular, join_tol, node_keys):
+def _assemble(open_pieces, labels, nodes, closed_pieces, isolated, singular, join_tol, node_keys, origins):
     """Walk pieces through their end nodes into components (see the module docstring).
 
     ``labels``: node of each start end (first m) and end end (last m); ``node_keys``:
-    the key of each node (open components get theirs as ``end_keys``) or None. Returns
-    (components, singular_points, nodes where a wire stops)."""
+    the key of each node (open components get theirs as ``end_keys``) or None;
+    ``origins``: (open, closed) input indices of the pieces (the components' ``parts``).
+    Returns (components, singular_points, nodes where a wire stops)."""
+    open_idx, closed_idx = origins
     components = []
-    for p in closed_pieces:
+    for i, p in zip(closed_idx, closed_pieces):
         q = p if np.linalg.norm(p[0] - p[-1]) <= join_tol else np.vstack([p, p[:1]])
         q[-1] = q[0]
-        components.append(Component("closed", q))
+        components.append(Component("closed", q, parts=[(i, True)]))
     sing = np.asarray(list(singular), float).reshape(-1, 3)
     if len(sing):
         lab = cluster_points(sing, join_tol)
@@ -195,6 +238,7 @@ def _assemble(open_pieces, labels, nodes, closed_pieces, isolated, singular, joi
             p[-1] = nodes[labels[m + i]]
         keep = _unique_pieces(open_pieces, labels, m, join_tol)
         open_pieces = [open_pieces[i] for i in keep]
+        open_idx = [open_idx[i] for i in keep]
         labels = np.concatenate([labels[keep], labels[m + np.asarray(keep, int)]]) if keep else labels[:0]
         m = len(open_pieces)
         incident = [[] for _ in nodes]  # (piece, at_start)
@@ -213,6 +257,7 @@ def _assemble(open_pieces, labels, nodes, closed_pieces, isolated, singular, joi
         stops = [k for k, inc in enumerate(incident) if len(inc) == 1]
         passthrough = [len(inc) == 2 and not is_sing[k] for k, inc in enumerate(incident)]
         used = np.zeros(m, bool)
+        parts = []
 
         def keys_of(a, b):
             return (None, None) if node_keys is None else (node_keys[a], node_keys[b])
@@ -220,6 +265,7 @@ def _assemble(open_pieces, labels, nodes, closed_pieces, isolated, singular, joi
         def walk(i, forward):
             """Chain starting with piece i (oriented), following pass-through nodes."""
             chain = [open_pieces[i] if forward else open_pieces[i][::-1]]
+            parts.append([(open_idx[i], forward)])
             used[i] = True
             end_node = labels[m + i] if forward else labels[i]
             while passthrough[end_node]:
@@ -229,6 +275,7 @@ def _assemble(open_pieces, labels, nodes, closed_pieces, isolated, singular, joi
                 j, at_start = nxt[0]
                 used[j] = True
                 chain.append(open_pieces[j] if at_start else open_pieces[j][::-1])
+                parts[-1].append((open_idx[j], at_start))
                 end_node = labels[m + j] if at_start else labels[j]
             return chain, end_node
 
@@ -241,9 +288,9 @@ def _assemble(open_pieces, labels, nodes, closed_pieces, isolated, singular, joi
                     continue
                 chain, end_node = walk(i, at_start)
                 if end_node == k:     # a loop through a singular point (one lobe of a figure-eight)
-                    components.append(Component("closed", _concat(chain)))
+                    components.append(Component("closed", _concat(chain), parts=parts[-1]))
                 else:
-                    components.append(Component("open", _concat(chain), keys_of(k, end_node)))
+                    components.append(Component("open", _concat(chain), keys_of(k, end_node), parts[-1]))
         for i in range(m):  # what remains forms loops through pass-through nodes
             if used[i]:
                 continue
@@ -251,7 +298,8 @@ def _assemble(open_pieces, labels, nodes, closed_pieces, isolated, singular, joi
             chain, end_node = walk(i, True)
             pts = _concat(chain)
             kind = "closed" if end_node == start_node else "open"
-            components.append(Component(kind, pts, keys_of(start_node, end_node) if kind == "open" else (None, None)))
+            components.append(Component(kind, pts, keys_of(start_node, end_node) if kind == "open" else (None, None),
+                                        parts[-1]))
     curves = [c.points for c in components]
     iso = np.asarray(list(isolated), float).reshape(-1, 3)
     if len(iso):

@@ -9,9 +9,10 @@ all strictly on one side of ``d`` is skipped (convex hull property).
 Two paths are chosen per (patch, plane) with the critical values of the height
 function (``sections.height``): the *regular* path (``sections.regular``) for levels
 away from every critical value, the *exact* path (``sections.exact_path``) at and near
-them; their polylines are then densified to the tolerance (``sections.densify``).
+them; their pieces then become chains of spans on the true curve (``core.curves``).
 Here: ``PatchGeometry`` (the power forms ``X, Y, Z, W`` and lifting to 3-D), ``powers``
-(power rows and their derivatives) and ``height_of``.
+(power rows and their derivatives), ``newton_correction`` (one Newton step onto
+``F = 0``) and ``height_of``.
 """
 import numpy as np
 
@@ -41,6 +42,14 @@ def powers(x, n):
     dp = np.zeros((x.size, n))
     dp[:, 1:] = p[:, :-1] * np.arange(1, n)
     return p, dp
+
+
+def newton_correction(f, fs, ft):
+    """The Newton step onto ``F = 0`` along ``grad F`` from values ``f`` and partials ``fs``,
+    ``ft`` (rows): ``f grad F / |grad F|^2`` (zero where the gradient vanishes)."""
+    g2 = fs * fs + ft * ft
+    g2 = np.where(g2 > 1e-300, g2, np.inf)
+    return np.stack([f * fs / g2, f * ft / g2], axis=-1)
 
 
 def height_of(Pw, normal):

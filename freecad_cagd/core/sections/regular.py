@@ -15,7 +15,7 @@ import numpy as np
 
 from freecad_cagd.core.geom2d import segment_distances
 from freecad_cagd.core.poly.dense import batch_real_roots
-from freecad_cagd.core.sections.patch import powers
+from freecad_cagd.core.sections.patch import newton_correction, powers
 
 
 def _eval_rows(Fc, q, grad=True):
@@ -36,9 +36,7 @@ def _project(Fc, q, iterations=3):
     q = q.copy()
     for _ in range(iterations):
         f, fs, ft = _eval_rows(Fc, q)
-        g2 = fs * fs + ft * ft
-        g2 = np.where(g2 > 1e-300, g2, np.inf)
-        q -= np.stack([f * fs / g2, f * ft / g2], axis=-1)
+        q -= newton_correction(f, fs, ft)
     return q
 
 

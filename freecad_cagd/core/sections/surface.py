@@ -12,11 +12,13 @@ every level:
 * patches whose height range misses the level are skipped;
 * levels away from every critical value go together through the vectorised
   regular (Morse) path; levels near a critical value, and anything the regular
-  path doubts, go through the exact path (``sections.patch.exact_section``, the
+  path doubts, go through the exact path (``sections.exact_path.exact_section``, the
   curve topology of the notes' section 4) or, with ``method="implicit"``,
   through ``implicit.section``;
-* the pieces are densified to the tolerance, joined per surface into the
-  untrimmed section's curves, trimmed exactly to the face (``sections.trim``: split
+* each piece becomes a chain of cubic Hermite spans built from the tracer's true
+  points and exact tangents and checked against the true curve within ``tol / 2``
+  (``core.curves``); its chord samples within ``tol / 2`` are the piece's points;
+  the pieces are joined per surface into the untrimmed section's curves, trimmed exactly to the face (``sections.trim``: split
   where the plane crosses the face's edges, each piece classified by one interior
   point) and joined across faces by the B-rep's keys (``sections.join``).
 
@@ -38,9 +40,10 @@ from freecad_cagd.core import budget
 from freecad_cagd.core import precision
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.sections.height import HeightFunction
+from freecad_cagd.core.curves.assemble import concatenate
+from freecad_cagd.core.curves.section_chains import attach_chains, lift, piece_chains
 from freecad_cagd.core.sections.carrier import PolylineCarrier
 from freecad_cagd.core.sections.join import join_pieces, join_tagged
-from freecad_cagd.core.sections.densify import densify
 from freecad_cagd.core.sections.exact_path import exact_section
 from freecad_cagd.core.sections.patch import PatchGeometry
 from freecad_cagd.core.sections.regular import regular_sections
@@ -79,9 +82,9 @@ class PlaneSection:
         return {"curves": self.count("open") + self.count("closed"), "closed": self.count("closed"),
                 "isolated_points": self.count("point"), "singular_points": len(self.singular_points)}
 
-    def to_dict(self):
+    def to_dict(self, points_tol=None):
         out = {"level": self.level, "offset": self.level, "normal": list(self.normal),
-               "components": [c.to_dict() for c in self.components],
+               "components": [c.to_dict(points_tol) for c in self.components],
                "singular_points": [list(p) for p in self.singular_points]}
         if self.messages:
             out["messages"] = list(self.messages)
@@ -159,8 +162,9 @@ def section_patches(patches, normal, levels, tol, method="parametric", step=None
 
 
 class RawSection:
-    """The untrimmed work of one level: ``faces`` [(region, [(xyz (k, 3), uv (k, 2))])] (the
-    densified pieces of each surface, ``uv`` in its parameters), ``isolated`` and
+    """The untrimmed work of one level: ``faces`` [(region, [(xyz (k, 3), uv (k, 2), chain, u (k,))])]
+    (the pieces of each surface: chord samples of their chains, ``uv`` in the surface's
+    parameters, ``u`` the chain's parameters; chain and ``u`` None for a bare polyline), ``isolated`` and
     ``singular`` 3-D points (inside their regions), ``messages``, ``stats``."""
 
     def __init__(self, level, normal):
@@ -169,12 +173,12 @@ class RawSection:
         self.stats = {"patches_hit": 0, "exact_analyses": 0}
         self._by_region = {}
 
-    def add_piece(self, region, xyz, uv):
+    def add_piece(self, region, xyz, uv, chain=None, u=None):
         key = id(region)
         if key not in self._by_region:
             self._by_region[key] = []
             self.faces.append((region, self._by_region[key]))
-        self._by_region[key].append((xyz, uv))
+        self._by_region[key].append((xyz, uv, chain, u))
 
 
 def patch_sections(patches, normal, levels, tol, method="parametric", step=None):
@@ -243,20 +247,25 @@ def _section_chunk(patches, n, chunk, tol, method):
         for st, _branches in sing:
             if p.inside(st)[0]:
                 raw.singular.append(p.geo.lift(np.array([st]))[0])
-    stacks = {id(p): p.stack for _, p in owners}
-    dense = densify(lines, [id(p) for _, p in owners], line_d, stacks, tol)
-    for (k, p), (uv, xyz) in zip(owners, dense):
-        u, v = p.patch.to_parent(uv[:, 0], uv[:, 1])
-        per_plane[k].add_piece(p.region, xyz, np.stack([u, v], axis=-1))
+    budget.check("building section chains")
+    chains = piece_chains([(d, p.stack, pl) for (_, p), d, pl in zip(owners, line_d, lines)], n, tol)
+    for (k, p), d, chain in zip(owners, line_d, chains):
+        if chain is None:
+            continue
+        u, pts, q = chain.samples(0.5 * tol)
+        pu, pv = p.patch.to_parent(q[:, 0], q[:, 1])
+        per_plane[k].add_piece(p.region, lift(pts, d, n), np.stack([pu, pv], axis=-1), chain, u)
     return per_plane
 
 
 def face_pieces(region, polylines, level, tol):
-    """The trimmed pieces (``trim.Piece``) of one surface's densified ``polylines``
-    [(xyz, uv)] in ``region`` (None: the whole surface)."""
+    """The trimmed pieces (``trim.Piece``) of one surface's ``polylines`` [(xyz, uv, chain, u)]
+    (``RawSection.faces``) in ``region`` (None: the whole surface), with their chains cut
+    to them."""
     if region is None:
-        return [Piece(np.asarray(xyz, float), (None, None)) for xyz, _ in polylines]
-    joined, _ = join_pieces([(np.hstack([xyz, uv]), False) for xyz, uv in polylines], join_tol=precision.join_tolerance(tol))
+        return [Piece(np.asarray(e[0], float), (None, None), chain=e[2]) for e in polylines]
+    joined, _ = join_pieces([(np.hstack([e[0], e[1]]), False) for e in polylines],
+                            join_tol=precision.join_tolerance(tol))
     crossings = region.crossings(level)
     drop = getattr(region, "drop", None)
 
@@ -268,8 +277,47 @@ def face_pieces(region, polylines, level, tol):
         if comp.params is None:
             continue
         carrier = PolylineCarrier(comp.points, comp.params, closed=comp.kind == "closed")
-        out.extend(split_carrier(carrier, crossings, contains, tol, drop))
+        pieces = split_carrier(carrier, crossings, contains, tol, drop)
+        chain, s = _joined_chain(comp, polylines)
+        for piece in pieces:
+            piece.chain = None if chain is None else _cut(chain, s, piece.span)
+        out.extend(pieces)
     return out
+
+
+def _joined_chain(comp, polylines):
+    """(chain, s): the chains of a joined component's parts run in order, and the chain
+    parameter of each of its points (None, None when a part has no chain)."""
+    if not comp.parts or any(polylines[i][2] is None for i, _ in comp.parts):
+        return None, None
+    chains, params, offset = [], [], 0.0
+    for i, forward in comp.parts:
+        c, u = polylines[i][2], np.asarray(polylines[i][3], float)
+        b0, b1 = c.breaks[0], c.breaks[-1]
+        chains.append(c if forward else c.reversed())
+        s = offset + (u - b0 if forward else (b1 - u)[::-1])
+        params.append(s if not params else s[1:])
+        offset += b1 - b0
+    s = np.concatenate(params)
+    if len(s) != len(comp.points):
+        return None, None
+    return concatenate(chains), s
+
+
+def _cut(chain, s, span):
+    """The part of ``chain`` over the carrier parameters ``span`` (fractional point indices,
+    mapped to chain parameters through ``s``; past the end on a closed carrier it wraps)."""
+    index = np.arange(len(s), dtype=float)
+    period = index[-1]
+    ta, tb = span
+    ua = float(np.interp(ta, index, s))
+    if tb <= period:
+        ub = float(np.interp(tb, index, s))
+        return chain.piece(ua, ub) if ub > ua else None
+    ub = float(np.interp(tb - period, index, s))
+    parts = [c for c in ((chain.piece(ua, s[-1]) if s[-1] > ua else None),
+                         (chain.piece(s[0], ub) if ub > s[0] else None)) if c is not None]
+    return concatenate(parts) if parts else None
 
 
 def finish_section(raw, pieces, tol, messages=()):
@@ -278,6 +326,7 @@ def finish_section(raw, pieces, tol, messages=()):
     comps, sing, open_ends = join_tagged([(p.points, p.keys, p.closed) for p in pieces], raw.isolated,
                                          raw.singular, join_tol=precision.join_tolerance(tol),
                                          aliases=[a for p in pieces for a in p.aliases])
+    attach_chains(comps, [p.chain for p in pieces], raw.level, raw.normal, tol)
     msgs = list(dict.fromkeys(list(raw.messages) + list(messages)))
     if not comps and not msgs:
         msgs.append("plane misses the shape")
