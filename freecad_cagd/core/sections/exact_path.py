@@ -108,10 +108,8 @@ def exact_section(hf, d, param_tol, analyze=None):
         poly = {(i, j): c for i, row in enumerate(Gp) for j, c in enumerate(row) if c != 0}
         if poly and any(k != (0, 0) for k in poly):
             topo = analyze(poly, box=(0.0, 1.0, 0.0, 1.0))
-            for _eid, pl in topo.trace(param_tol):
-                pl = np.asarray(pl, float)
-                if len(pl) >= 2:
-                    polylines.append(pl)
+            arcs = [np.asarray(pl, float) for _eid, pl in topo.trace(param_tol)]
+            polylines.extend(close_loops([pl for pl in arcs if len(pl) >= 2]))
             isolated = [tuple(p) for p in topo.isolated_points]
             isolated += [tuple(p) for p, k in topo.singular_points if k == 0 and tuple(p) not in isolated]
             singular = [(tuple(p), k) for p, k in topo.singular_points if k > 0]
@@ -125,6 +123,35 @@ def exact_section(hf, d, param_tol, analyze=None):
                 if all(np.hypot(pt[0] - x, pt[1] - y) > 1e-9 for x, y in isolated):
                     isolated.append(pt)
     return polylines, isolated, singular, messages
+
+
+def close_loops(polylines):
+    """The tracer's arcs with two arcs between the same two nodes and no other arc at
+    either node joined into one closed polyline (its last point repeats its first): a
+    small oval of the section (near a tangent plane) is then one closed curve, whatever
+    its size against the join distance. Nodes are the arcs' exact end points."""
+    degree = {}
+    for pl in polylines:
+        for end in (pl[0], pl[-1]):
+            key = tuple(end)
+            degree[key] = degree.get(key, 0) + 1
+    pairs, out = {}, []
+    for pl in polylines:
+        a, b = tuple(pl[0]), tuple(pl[-1])
+        if a != b and degree[a] == 2 and degree[b] == 2:
+            pairs.setdefault(frozenset((a, b)), []).append(pl)
+        else:
+            out.append(pl)
+    for arcs in pairs.values():
+        if len(arcs) == 2:
+            first, second = arcs
+            if tuple(second[0]) == tuple(first[-1]):
+                out.append(np.vstack([first, second[1:]]))
+            else:
+                out.append(np.vstack([first, second[::-1][1:]]))
+        else:
+            out.extend(arcs)
+    return out
 
 
 def _split_edges_at(polylines, n_edges):

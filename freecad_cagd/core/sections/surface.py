@@ -249,13 +249,28 @@ def _section_chunk(patches, n, chunk, tol, method):
                 raw.singular.append(p.geo.lift(np.array([st]))[0])
     budget.check("building section chains")
     chains = piece_chains([(d, p.stack, pl) for (_, p), d, pl in zip(owners, line_d, lines)], n, tol)
-    for (k, p), d, chain in zip(owners, line_d, chains):
+    for (k, p), d, chain, pl in zip(owners, line_d, chains, lines):
         if chain is None:
             continue
         u, pts, q = chain.samples(0.5 * tol)
+        xyz = lift(pts, d, n)
+        if _is_loop(pl):
+            true = p.geo.lift(np.asarray(pl, float))  # the tracer's nodes: true points
+            if _diameter(true) < tol:
+                if p.inside(pl[0])[0]:
+                    per_plane[k].isolated.append(true[0])
+                    per_plane[k].messages.append(
+                        "a closed loop of diameter %.3g, below the tolerance %.3g, is drawn as the point "
+                        "(%.9g, %.9g, %.9g)" % ((_diameter(true), tol) + tuple(true[0])))
+                continue
         pu, pv = p.patch.to_parent(q[:, 0], q[:, 1])
-        per_plane[k].add_piece(p.region, lift(pts, d, n), np.stack([pu, pv], axis=-1), chain, u)
+        per_plane[k].add_piece(p.region, xyz, np.stack([pu, pv], axis=-1), chain, u)
     return per_plane
+
+
+def _diameter(xyz):
+    """Largest distance between two of the points ``xyz`` (k, 3)."""
+    return float(np.max(np.linalg.norm(xyz[:, None] - xyz[None], axis=-1)))
 
 
 def face_pieces(region, polylines, level, tol):
@@ -263,8 +278,8 @@ def face_pieces(region, polylines, level, tol):
     (``RawSection.faces``) in ``region`` (None: the whole surface), with their chains cut
     to them."""
     if region is None:
-        return [Piece(np.asarray(e[0], float), (None, None), chain=e[2]) for e in polylines]
-    joined, _ = join_pieces([(np.hstack([e[0], e[1]]), False) for e in polylines],
+        return [Piece(np.asarray(e[0], float), (None, None), closed=_is_loop(e[0]), chain=e[2]) for e in polylines]
+    joined, _ = join_pieces([(np.hstack([e[0], e[1]]), _is_loop(e[0])) for e in polylines],
                             join_tol=precision.join_tolerance(tol))
     crossings = region.crossings(level)
     drop = getattr(region, "drop", None)
@@ -283,6 +298,12 @@ def face_pieces(region, polylines, level, tol):
             piece.chain = None if chain is None else _cut(chain, s, piece.span)
         out.extend(pieces)
     return out
+
+
+def _is_loop(xyz):
+    """Whether a patch's piece is a closed loop (the exact path's ``close_loops``: its last
+    point IS its first), kept closed whatever its size against the join distance."""
+    return len(xyz) >= 3 and bool(np.array_equal(xyz[0], xyz[-1]))
 
 
 def _joined_chain(comp, polylines):
