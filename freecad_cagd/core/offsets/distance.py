@@ -18,7 +18,6 @@ import numpy as np
 
 GRID_CELLS = 512  # the bucket grid has at most this many cells along each axis
 PAIR_BLOCK = 2_000_000  # point-segment pairs evaluated at once
-POINT_BLOCK = 256  # consecutive points searched with one candidate set
 
 
 class SourceDistance:
@@ -74,21 +73,24 @@ class SourceDistance:
         idx = np.nonzero(near)[0]
         if not len(idx):
             return out
-        start, count = self._candidates(self._key(*c[idx].astype(int).T))
-        for k in range(0, len(idx), POINT_BLOCK):
-            # consecutive points are near each other: one candidate set for the block
-            n = count[k:k + POINT_BLOCK].ravel()
-            s0 = start[k:k + POINT_BLOCK].ravel()[n > 0]
+        # the points grouped by cell: each group against the segments of its 3 x 3 cells
+        keys = self._key(*c[idx].astype(int).T)
+        order = np.argsort(keys, kind="stable")
+        cells, first, members = np.unique(keys[order], return_index=True, return_counts=True)
+        start, count = self._candidates(cells)
+        for cell in range(len(cells)):
+            n = count[cell]
+            if not n.sum():
+                continue
+            s0 = start[cell][n > 0]
             n = n[n > 0]
-            if n.sum() >= len(self.seg):  # as many candidates as segments: take them all, unsorted
-                seg = np.arange(len(self.seg))
-            else:
-                pos = np.repeat(s0 - np.cumsum(n) + n, n) + np.arange(n.sum())
-                seg = np.unique(self.bucket[pos])
-            for j in range(0, len(seg), max(1, PAIR_BLOCK // POINT_BLOCK)):
-                part = seg[j:j + max(1, PAIR_BLOCK // POINT_BLOCK)]
-                rows = idx[k:k + POINT_BLOCK]
-                out[rows] = np.minimum(out[rows], self._distance(q[rows], part))
+            pos = np.repeat(s0 - np.cumsum(n) + n, n) + np.arange(n.sum())
+            seg = np.unique(self.bucket[pos])
+            rows = idx[order[first[cell]:first[cell] + members[cell]]]
+            step = max(1, PAIR_BLOCK // len(seg))
+            for k in range(0, len(rows), step):
+                part = rows[k:k + step]
+                out[part] = self._distance(q[part], seg)
         return out
 
     def _distance(self, q, seg):

@@ -29,11 +29,7 @@ from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.offsets.assemble import assemble
 from freecad_cagd.core.offsets.distance import SharpDistance, SourceDistance, keep_tolerance
 from freecad_cagd.core.offsets.intersect import crossing_cuts
-from freecad_cagd.core.offsets.level import arc_lengths, sample_count, spacing, stretches_below
 from freecad_cagd.core.offsets.raw import JOINS, SIDES, end_circle, raw_offset_paths
-
-DEEP = 4  # pieces are cut where their distance goes below d - DEEP keep_tol
-MAX_DISTANCE_WORK = 100_000_000  # point-segment distances the cutting of mixed pieces may take
 
 
 def _slice(path, start, end):
@@ -99,95 +95,37 @@ def _split(paths, cuts):
 
 def _probe_points(pts):
     """Up to 7 points spread over the interior of a polyline (by arc length)."""
-    L = arc_lengths(pts)
+    L = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
     if L[-1] == 0:
         return pts[:1]
     s = L[-1] * np.linspace(0.1, 0.9, 7)
     return np.column_stack([np.interp(s, L, pts[:, 0]), np.interp(s, L, pts[:, 1])])
 
 
-def _stretch(sub, L, a, b, n0, n1):
-    """The part of ``sub`` between arc lengths ``a < b`` (``L``: its vertex arc lengths)."""
-    m = len(L) - 1
-    ends = []
-    for s, side in ((a, "right"), (b, "left")):
-        i = min(max(int(np.searchsorted(L, s, side=side)) - 1, 0), m - 1)
-        u = (s - L[i]) / (L[i + 1] - L[i]) if L[i + 1] > L[i] else 0.0
-        ends.append((i, sub.pts[i] + u * (sub.pts[i + 1] - sub.pts[i])))
-    inner = np.nonzero((L > a) & (L < b))[0]
-    pts = np.vstack([ends[0][1][None], sub.pts[inner], ends[1][1][None]])
-    runs = np.concatenate([[sub.runs[ends[0][0]]], sub.runs[inner]]).astype(int)
-    return _Sub(sub.path_id, pts, runs, n0, n1, sub.seq, sub.next_seq)
-
-
-def _split_where_near(sub, near):
-    """``sub`` cut at the ends of its ``near`` stretches (arc-length intervals): the
-    stretches and the parts between them, in order; only the first keeps the cut node it
-    starts at and the last the one it ends at. A loop cut this way starts and ends at a
-    cut of its own."""
-    if not near:
-        return [sub]
-    L = arc_lengths(sub.pts)
-    bounds = [0.0] + [s for ab in near for s in ab] + [float(L[-1])]
-    if sub.loop and near[0][0] > 0 and near[-1][1] < L[-1]:
-        # the parts before the first and after the last stretch meet at the loop's seam
-        first, last = bounds[:2], bounds[-2:]
-        head = _stretch(sub, L, first[0], first[1], None, None)
-        tail = _stretch(sub, L, last[0], last[1], None, None)
-        seam = _Sub(sub.path_id, np.vstack([tail.pts, head.pts[1:]]), np.concatenate([tail.runs, head.runs]),
-                    None, None, sub.seq, sub.next_seq)
-        return [seam] + [_stretch(sub, L, a, b, None, None) for a, b in zip(bounds[1:-2], bounds[2:-1]) if b > a]
-    parts = [(a, b) for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
-    return [_stretch(sub, L, a, b, sub.n0 if n == 0 else None, sub.n1 if n == len(parts) - 1 else None)
-            for n, (a, b) in enumerate(parts)]
-
-
-def trim(paths, dist, distance, tol, cutters=(), messages=None):
+def trim(paths, dist, distance, tol, cutters=()):
     """Cut the raw paths at their crossings and keep the pieces at distance >= d - tol.
 
-    ``cutters`` only cut and are never kept: the circles of radius d about the ends of
-    open chains offset without end caps. A raw offset entering such a disc comes nearer
-    than d to the end point without crossing any other raw offset.
-
-    Nor does every entry into ``{dist < d}`` cross a path: the near set is bounded by the
-    offsets of *both* sides and the circles about *every* corner, and a concave-corner
-    bridge lies inside such a circle. So a piece between two cuts is also cut where its
-    distance to the source goes below ``d - DEEP keep_tol`` (``offsets.level``: every dip
-    below ``d - 2 DEEP keep_tol`` is found), and each resulting part is kept when the
-    median distance of 7 probes over its interior is at least ``d - keep_tol``. The two
-    levels make the rule stable: along a kept part the distance stays within the
-    polylines' error (``keep_tol``) of ``d`` and never reaches the cutting level, and the
-    short rest of a dropped piece beyond a crossing, where the distance falls from ``d``
-    to the cutting level, has most of its probes below ``d - keep_tol``.
-
-    That search runs when ``messages`` is a list and ``dist.size`` (its cost per point)
-    times the samples stays within ``MAX_DISTANCE_WORK``; otherwise (a message says so)
-    and for the sections of offset surfaces (no ``messages``: their distance to the surface
-    is an iteration per point) pieces are kept or dropped whole by their probes."""
+    ``cutters`` only cut and are never kept. That cutting is complete: the boundary of
+    the near set ``{q : dist(q, C) < d}`` is made of points at distance exactly ``d``
+    whose nearest source point is either a smooth point ``P`` of a piece (the point is
+    then ``P + s d N`` on the raw offset of one side, joins included) or an end of an
+    open chain (the point is on the circle of radius ``d`` about it). So when the paths
+    and cutters hold the raw offsets of *both* sides and the circles about the open
+    ends, a piece between two cuts never crosses that boundary: it lies wholly in the
+    near set or wholly outside it (touching it at most), and the median distance of 7
+    probes over its interior decides it. (At a corner the nearest point may be the corner
+    itself only on the convex side, where the join is the boundary: the round join's arc
+    of that circle, or the sharp join's miter, whose kite ``dist`` counts as near.)"""
     every = list(paths) + list(cutters)
     cuts = crossing_cuts(every, distance)
     subs = [sub for sub in _split(every, cuts) if sub.path_id < len(paths) and len(sub.pts) >= 2]
     keep_tol = keep_tolerance(tol, distance)
-    level = distance - DEEP * keep_tol
-    h = spacing(max(level, 0.0), DEEP * keep_tol)
-    work = sample_count([sub.pts for sub in subs], h) * dist.size if messages is not None and h > 0 else None
-    if work is not None and work <= MAX_DISTANCE_WORK:
-        near = stretches_below([sub.pts for sub in subs], dist, level, h)
-    else:
-        near = [[] for _ in subs]
-        if work is not None:
-            messages.append("the pieces of the offset between crossings are kept or dropped whole by 7 "
-                            "probes: cutting them where they come nearer than d would take %d point-segment "
-                            "distances (more than %d)" % (work, MAX_DISTANCE_WORK))
     kept = []
-    for sub, stretches in zip(subs, near):
-        for part in _split_where_near(sub, stretches):
-            budget.check("trimming the offset")
-            if len(part.pts) < 2:
-                continue
-            probes = _probe_points(part.pts)
-            if np.median(dist(probes)) >= distance - keep_tol:
-                kept.append(part)
+    for sub in subs:
+        budget.check("trimming the offset")
+        probes = _probe_points(sub.pts)
+        if np.median(dist(probes)) >= distance - keep_tol:
+            kept.append(sub)
     return assemble(every, kept)
 
 
@@ -283,7 +221,11 @@ def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progres
     capped = side == "both" and join == "round"  # open chains are then closed tubes
     cutters = [] if capped else [end_circle(P, d, tol) for chain in chains if not chain.closed
                                  for P in (chain.pieces[0].start(), chain.pieces[-1].end())]
-    result = trim(paths, dist, d, tol, cutters, messages)
+    other = tuple(s for s in SIDES["both"] if s not in SIDES[side])
+    for c, chain in enumerate(chains if other else ()):  # the other side's raw offsets cut too
+        if not (chain.closed and other == (1,) and d > extent.half_width(c) + tol):  # (no inside left)
+            cutters += raw_offset_paths(chain, other, d, join, tol)
+    result = trim(paths, dist, d, tol, cutters)
     report(len(chains) + 1, len(chains) + 1)
     messages += _vanished_messages(chains, paths, owner, result, d)
     return OffsetResult(result, messages, d, side, join, points, tol)
