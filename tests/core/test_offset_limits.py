@@ -116,3 +116,34 @@ def test_pieces_meeting_across_a_small_gap_are_bridged():
     result = offset(chains, 0.25, "both", join="round")
     pts = np.vstack([ch.points() for ch in result.chains])
     assert np.abs(segment_distance(pts, corners) - 0.25).max() <= 1e-6
+
+
+# closed polylines that cross themselves (found by a 120-case fuzz run): their left is not
+# one bounded inside, so d beyond half their box's smaller side must not drop that side
+CROSSING = [
+    ([(-0.3095, -0.9198), (0.9026, -2.138), (0.768, -2.6052), (1.0291, -1.7116), (0.0961, -1.6599)],
+     1.3119875930466427, "both", "sharp"),
+    ([(-0.0704, -0.5616), (-2.4947, 0.2125), (-2.8673, -0.6663), (-2.1904, 0.0739), (-1.3154, -0.1496),
+      (-0.7222, -0.671)], 0.842380423806699, "right", "round"),
+]
+
+
+def closed_polyline_distance(q, V):
+    """Exact distance from points ``q`` to the closed polyline through ``V``."""
+    A, B = V, np.roll(V, -1, axis=0)
+    AB = B - A
+    u = np.clip(np.einsum("qij,ij->qi", q[:, None] - A, AB) / np.einsum("ij,ij->i", AB, AB), 0, 1)
+    D = q[:, None] - A - u[..., None] * AB
+    return np.hypot(D[..., 0], D[..., 1]).min(axis=1)
+
+
+@pytest.mark.parametrize("V, d, side, join", CROSSING)
+def test_self_crossing_closed_polyline_offset_is_at_distance_d(V, d, side, join):
+    V = np.array(V)
+    pieces = [piece_from_segment(a, b) for a, b in zip(V, np.roll(V, -1, axis=0))]
+    result = offset(chain_pieces(pieces, 1e-9), d, side, join=join)
+    assert result.chains
+    for chain in result.chains:
+        P = chain.points()
+        Q = (P[:-1, None] + np.linspace(0, 1, 9)[None, :, None] * np.diff(P, axis=0)[:, None]).reshape(-1, 2)
+        assert closed_polyline_distance(Q, V).min() >= d - 4 * TOL

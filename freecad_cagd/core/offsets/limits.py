@@ -43,12 +43,13 @@ class SourceExtent:
     per chain the bounding box and the total absolute turning; the sample count."""
 
     def __init__(self, chains, tol):
-        self.boxes, self.turning = [], []
+        self.boxes, self.turning, self._points = [], [], []
         self.samples = 0
         for chain in chains:
             budget.check("sampling the offset's source")
             samples = chain.samples(tol)
             P = np.vstack([s.P for s in samples])
+            self._points.append((P, chain.closed))
             self.boxes.append((P.min(axis=0), P.max(axis=0)))
             self.samples += len(P)
             turn = sum(float(np.abs(np.diff(np.unwrap(np.arctan2(s.N[:, 1], s.N[:, 0])))).sum())
@@ -61,9 +62,34 @@ class SourceExtent:
 
     def half_width(self, k):
         """Half the smaller side of chain ``k``'s box: the inside of a closed chain has no
-        point farther than this from the chain."""
+        point farther than this from the chain (along the box's shorter side a line through
+        an inside point meets the chain on both sides within the box). That holds for a
+        simple closed chain only: one that crosses itself has lobes turning both ways, so its
+        left is not one bounded inside, and ``inf`` is returned."""
         lo, hi = self.boxes[k]
-        return 0.5 * float(np.min(hi - lo))
+        return math.inf if self.crosses_itself(k) else 0.5 * float(np.min(hi - lo))
+
+    def crosses_itself(self, k):
+        """Whether chain ``k``'s samples (within tol of it) cross each other."""
+        from freecad_cagd.core.offsets.intersect import segment_intersections
+        P, closed = self._points[k]
+        keep = np.concatenate([[True], np.any(np.diff(P, axis=0) != 0, axis=1)])
+        P = P[keep]
+        if closed and len(P) > 1 and np.array_equal(P[0], P[-1]):
+            P = P[:-1]
+        if len(P) < 3:
+            return False
+        polyline = _Polyline(np.vstack([P, P[:1]]) if closed else P, closed)
+        return bool(segment_intersections([polyline]))
+
+
+class _Polyline:
+    """The vertices ``V`` of a polyline (closed: its last vertex repeats its first), as the
+    raw paths give them to ``intersect.segment_intersections``."""
+    __slots__ = ("V", "closed")
+
+    def __init__(self, V, closed):
+        self.V, self.closed = V, closed
 
 
 def _tangent(n):
