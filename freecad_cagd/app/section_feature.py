@@ -111,6 +111,7 @@ class SectionFeature(FeatureProxy):
         sections = compute_sections(faces, normal, levels, tol=tol, method=obj.Method)
         obj.PlaneNormal = FreeCAD.Vector(*sections[0].normal)
         tol_used = tol if tol is not None else default_tolerance(faces)
+        self.computed = (sections, tol_used)  # for offsets of the sketches (not saved)
         sketches, created = self._sketches(obj, len(sections))
         report, shapes = [], []
         source = [link[0] for link in obj.Source]
@@ -200,6 +201,27 @@ def _write_sketch(sketch, section, tol):
     sketch_writer.fill_sketch(sketch, polylines, points=points, tol=tol,
                               geometries=[g for geos in per_component if geos for g in geos])
     return per_component
+
+
+def section_of_sketch(sketch):
+    """``(PlaneSection, tolerance)`` that a CAGD Section wrote into ``sketch``, or None for any
+    other sketch: the feature's last result (kept in memory by its proxy) or, after a reopen,
+    that plane computed again with the feature's source, tolerance and method."""
+    feature = getattr(sketch, BACK_LINK, None)
+    proxy = getattr(feature, "Proxy", None)
+    if not isinstance(proxy, SectionFeature) or "OwnerIndex" not in sketch.PropertiesList:
+        return None
+    index = sketch.OwnerIndex
+    computed = getattr(proxy, "computed", None)
+    if computed is None or index >= len(computed[0]):
+        normal, levels = proxy.planes(feature)
+        if index >= len(levels):
+            return None
+        tol = feature.Tolerance.Value or None
+        faces = link_faces(feature.Source)
+        (section,) = compute_sections(faces, normal, [levels[index]], tol=tol, method=feature.Method)
+        return section, tol if tol is not None else default_tolerance(faces)
+    return computed[0][index], computed[1]
 
 
 # ---------------------------------------------------------------- public API

@@ -16,7 +16,9 @@
   poles moved into plane coordinates (a rigid motion of the poles moves a rational
   curve exactly) and cut at its C0 knots (``split_at_corners``), so corners of the
   input are corners of the pieces. ``section_pieces`` does the same for a computed
-  plane section (its components fitted within the tolerance first).
+  plane section, reading each branch of its chains on the true curve where it can
+  (``core.curves.exact_pieces``: exact points, normals and curvatures of the section)
+  and its lines and arcs as such; ``sketch_source`` does so for a section's own sketch.
 """
 import os
 
@@ -26,6 +28,7 @@ import FreeCAD
 import Part
 
 from freecad_cagd.core import BSplineCurve
+from freecad_cagd.core.curves.exact_pieces import piece_from_chain
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.precision import model_tolerance
 from freecad_cagd.core.validate import tolerance
@@ -216,8 +219,32 @@ def sketch_source(sketch, tol):
         edges.append(geo.toShape())
     if not edges:
         raise InputError("%s is empty: no curves to offset" % sketch.Label)
+    exact = _written_section_pieces(sketch, edges, tol)
+    if exact is not None:
+        return placement, exact
     # the geometry is in sketch coordinates already: identity placement for the conversion
     return placement, pieces_of_edges(edges, FreeCAD.Placement(), tol)
+
+
+def _written_section_pieces(sketch, edges, tol):
+    """For a sketch a CAGD Section wrote and nobody edited since (the same curves, end
+    points within rounding), the pieces of its section read on the true curve
+    (``section_pieces``); else None."""
+    from .section_feature import section_of_sketch
+    found = section_of_sketch(sketch)
+    if found is None:
+        return None
+    section, section_tol = found
+    written = [g for c in section.components for g in (chain_sketch.component_geometries(c, section_tol) or [None])]
+    if len(written) != len(edges) or any(g is None for g in written):
+        return None
+    size = max(1.0, sketch.Shape.BoundBox.DiagonalLength)
+    for geo, edge in zip(written, edges):
+        mine = geo.toShape()
+        if abs(mine.Length - edge.Length) > 1e-9 * size or any(
+                (a.Point - b.Point).Length > 1e-9 * size for a, b in zip(mine.Vertexes, edge.Vertexes)):
+            return None
+    return section_pieces(section, tol, section_tol)[1]
 
 
 def shape_source(shape, tol, label="the source"):
@@ -251,18 +278,23 @@ def object_source(obj, tol=None):
     return placement, pieces, tol
 
 
-def section_pieces(section, tol):
+def section_pieces(section, tol, geometry_tol=None):
     """(placement, pieces) of one ``PlaneSection``'s curve components: the geometries of
     their chains' branches (``chain_sketch``: lines, arcs, the chains' own B-splines, no
     refit), or for a component without chains its points fitted within ``tol``."""
     placement = sketch_writer.plane_placement(section.normal, section.level)
     pieces = []
     for comp in section.components:
-        geos = chain_sketch.component_geometries(comp, tol)
+        geos = chain_sketch.component_geometries(comp, geometry_tol or tol)
         if geos is None:
             if comp.kind == "point" or len(comp.points) < 2:
                 continue
             pts = sketch_writer.to_sketch_coords(placement, comp.points)
             geos = [sketch_writer.fit_curve_2d(pts, tol, closed=comp.kind == "closed")]
-        pieces.extend(pieces_of_edges([g.toShape() for g in geos], FreeCAD.Placement(), tol))
+            pieces.extend(pieces_of_edges([g.toShape() for g in geos], FreeCAD.Placement(), tol))
+            continue
+        for branch, geo in zip(comp.branches, geos):
+            exact = piece_from_chain(branch, len(pieces)) if isinstance(geo, Part.BSplineCurve) else None
+            pieces.extend([exact] if exact is not None else
+                          pieces_of_edges([geo.toShape()], FreeCAD.Placement(), tol))
     return placement, pieces

@@ -181,7 +181,7 @@ class SpanChain:
         q = None if self.qcp is None else np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(3, w), self.qcp[idx])
         return self.breaks[idx] + w * np.diff(self.breaks)[idx], pts, q
 
-    def _true_params(self, idx, w):
+    def true_params(self, idx, w):
         """Carrier parameters of span ``idx`` at local ``w``, projected onto the true curve, per carrier."""
         q = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(3, w), self.qcp[idx])
         for c, carrier in enumerate(self.carriers):
@@ -194,7 +194,7 @@ class SpanChain:
         """Sketch-plane points ON the true curve at span ``idx``, local ``w`` (parameter images
         projected onto the carrier's curve)."""
         out = np.empty((len(idx), self.cp.shape[2]))
-        for carrier, rows, ids, q in self._true_params(idx, w):
+        for carrier, rows, ids, q in self.true_params(idx, w):
             out[rows] = carrier.points(q, ids)
         return out
 
@@ -205,6 +205,6 @@ class SpanChain:
         idx = np.concatenate([[0], idx])
         w = np.concatenate([[0.0], w])
         out = np.empty((len(idx), 3))
-        for carrier, rows, ids, q in self._true_params(idx, w):
+        for carrier, rows, ids, q in self.true_params(idx, w):
             out[rows] = carrier.space_points(q, ids)
         return out

@@ -31,12 +31,16 @@ def plane_frame(normal):
     return n, e1, np.cross(n, e1)
 
 
-def _rows(x, n):
-    """x^0..x^(n-1) and their derivatives, (k, n) each."""
+def _rows(x, n, second=False):
+    """x^0..x^(n-1) and their derivatives (and second derivatives), (k, n) each."""
     p = np.cumprod(np.hstack([np.ones((x.size, 1)), np.repeat(x[:, None], n - 1, axis=1)]), axis=1)
     dp = np.zeros_like(p)
     dp[:, 1:] = p[:, :-1] * np.arange(1, n)
-    return p, dp
+    if not second:
+        return p, dp
+    ddp = np.zeros_like(p)
+    ddp[:, 2:] = p[:, :-2] * (np.arange(2, n) * np.arange(1, n - 1))
+    return p, dp, ddp
 
 
 class SectionCarrier:
@@ -69,6 +73,50 @@ class SectionCarrier:
                 vs[rows] = np.einsum("rcq,rq->rc", np.tensordot(dS[rows], self.stacks[c], axes=(1, 1)), T[rows])
                 vt[rows] = np.einsum("rcq,rq->rc", M, dT[rows])
         return (v, vs, vt) if grad else v
+
+    def _second(self, q, ids):
+        """Values, first and second partials of the five power forms: six (k, 5) arrays
+        ``v, v_s, v_t, v_ss, v_st, v_tt``."""
+        P, Q = self.stacks.shape[2:]
+        S = _rows(q[:, 0], P, second=True)
+        T = _rows(q[:, 1], Q, second=True)
+        out = [np.empty((len(ids), 5)) for _ in range(6)]
+        patch = self.patch_of[ids]
+        for c in np.unique(patch):
+            rows = np.nonzero(patch == c)[0]
+            for slot, (i, j) in enumerate(((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2))):
+                M = np.tensordot(S[i][rows], self.stacks[c], axes=(1, 1))  # (r, 5, Q)
+                out[slot][rows] = np.einsum("rcq,rq->rc", M, T[j][rows])
+        return out
+
+    def curvature_frames(self, q, ids):
+        """(plane points, unit tangents, signed curvatures) at parameters ``q`` ON the curves,
+        exactly by the chain rule to second order: with ``tau = (-F_t, F_s)`` the curve
+        ``q' = tau`` has ``q'' = (-F_st tau_s - F_tt tau_t, F_ss tau_s + F_st tau_t)``, and
+        ``C = P(q)`` has ``C' = P_s tau_s + P_t tau_t`` and ``C'' = P_ss tau_s^2 +
+        2 P_st tau_s tau_t + P_tt tau_t^2 + P_s q''_s + P_t q''_t``, where ``P = H / W`` gives
+        ``P_s = (H_s - P W_s) / W``, ``P_ss = (H_ss - 2 P_s W_s - P W_ss) / W``,
+        ``P_st = (H_st - P_s W_t - P_t W_s - P W_st) / W``; the curvature of the plane curve
+        is ``(C' x C'') / |C'|^3`` in sketch coordinates (sign: the tangent's orientation)."""
+        v, vs, vt, vss, vst, vtt = self._second(q, ids)
+        d = self.levels[ids]
+        f_s, f_t = vs[:, 4] - d * vs[:, 3], vt[:, 4] - d * vt[:, 3]
+        f_ss, f_st, f_tt = vss[:, 4] - d * vss[:, 3], vst[:, 4] - d * vst[:, 3], vtt[:, 4] - d * vtt[:, 3]
+        W, Ws, Wt = v[:, 3:4], vs[:, 3:4], vt[:, 3:4]
+        P = v[:, :3] / W
+        Ps = (vs[:, :3] - P * Ws) / W
+        Pt = (vt[:, :3] - P * Wt) / W
+        Pss = (vss[:, :3] - 2 * Ps * Ws - P * vss[:, 3:4]) / W
+        Pst = (vst[:, :3] - Ps * Wt - Pt * Ws - P * vst[:, 3:4]) / W
+        Ptt = (vtt[:, :3] - 2 * Pt * Wt - P * vtt[:, 3:4]) / W
+        a, b = (-f_t)[:, None], f_s[:, None]
+        qa = (-f_st * a[:, 0] - f_tt * b[:, 0])[:, None]
+        qb = (f_ss * a[:, 0] + f_st * b[:, 0])[:, None]
+        C1 = (Ps * a + Pt * b) @ self.axes
+        C2 = (Pss * a * a + 2 * Pst * a * b + Ptt * b * b + Ps * qa + Pt * qb) @ self.axes
+        speed = np.maximum(np.hypot(C1[:, 0], C1[:, 1]), 1e-300)
+        kappa = (C1[:, 0] * C2[:, 1] - C1[:, 1] * C2[:, 0]) / speed ** 3
+        return self._to_plane(P, ids), C1 / speed[:, None], kappa
 
     def _to_plane(self, P, ids):
         return P @ self.axes - (self.levels[ids, None] * self.normal) @ self.axes

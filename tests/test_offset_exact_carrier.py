@@ -1,0 +1,74 @@
+"""Offsets read from the true curve (issue 12), against closed forms.
+
+* The parabolic cylinder ``z = y - x^2`` (one Bezier patch, exact) cut by ``z = 0`` is the
+  parabola ``y = x^2``: its smallest radius of curvature is 1/2, at its vertex ``x = 0``.
+  The offset of the section's sketch reads the section's true curve (exact points,
+  normals and curvatures), not the sketch's spans: the cusp distance is 1/2 within 1e-9
+  and lies at x = 0 within 1e-6, through ``make_offset`` and through the CLI's path
+  (``sources.section_pieces`` of a computed section).
+* An ellipse with semi-axes a > b (a sketch ``Part.Ellipse``, exact) has its cusp
+  distance b^2 / a on its inside.
+* A sketch that was edited after the section wrote it is read as it is.
+"""
+import pytest
+
+import FreeCAD
+import Part
+
+from freecad_cagd.app import make_offset, make_section, owned_sketches
+from freecad_cagd.app.section_compute import compute_sections
+from freecad_cagd.app.sources import object_source, section_pieces
+from freecad_cagd.core.offsets.critical import cusp_distance
+from freecad_cagd.core.offsets.pieces import chain_pieces
+
+
+def parabolic_cylinder():
+    xs, sq, ys = [-1.0, 0.0, 1.0], [1.0, -1.0, 1.0], [-1.0, 2.0]
+    poles = [[FreeCAD.Vector(xs[i], ys[j], ys[j] - sq[i]) for j in range(2)] for i in range(3)]
+    surface = Part.BSplineSurface()
+    surface.buildFromPolesMultsKnots(poles, [3, 3], [2, 2], [0, 1], [0, 1], False, False, 2, 1)
+    return surface.toShape()
+
+
+def _cusp(pieces, tol):
+    """(cusp distance, point) on the side where the curve bends in."""
+    found = [cusp_distance(chain_pieces(pieces, 1e-7), side, tol) for side in (1, -1)]
+    return [f for f in found if f[0] is not None]
+
+
+def test_parabola_section_cusp_is_one_half_at_its_vertex(doc):
+    obj = doc.addObject("Part::Feature", "ParabolicCylinder")
+    obj.Shape = parabolic_cylinder()
+    section = make_section(obj, (0, 0, 1), levels=[0.0], doc=doc)
+    (sketch,) = owned_sketches(section)
+    (found,) = _cusp(*object_source(sketch)[1:])
+    assert abs(found[0] - 0.5) <= 1e-9 and abs(found[1][0]) <= 1e-6 and abs(found[1][1]) <= 1e-6
+    offset = make_offset(sketch, 0.1, side="both", doc=doc)
+    assert sorted(offset.FirstCritical)[-1] == pytest.approx(0.5, abs=1e-9)
+    # the same from a computed section (the command line's offset of a model at a level)
+    (sec,) = compute_sections(obj.Shape, (0, 0, 1), [0.0])
+    (found,) = _cusp(section_pieces(sec, 1e-7)[1], 1e-7)
+    assert abs(found[0] - 0.5) <= 1e-9 and abs(found[1][0]) <= 1e-6
+
+
+def test_edited_section_sketch_is_read_as_it_is(doc):
+    obj = doc.addObject("Part::Feature", "ParabolicCylinder")
+    obj.Shape = parabolic_cylinder()
+    section = make_section(obj, (0, 0, 1), levels=[0.0], doc=doc)
+    (sketch,) = owned_sketches(section)
+    sketch.addGeometry(Part.LineSegment(FreeCAD.Vector(3, 0, 0), FreeCAD.Vector(4, 1, 0)))
+    doc.recompute()
+    _, pieces, _ = object_source(sketch)
+    assert len(pieces) == 2  # the section's curve and the user's line, from the sketch itself
+
+
+@pytest.mark.parametrize("a, b", [(2.0, 1.0), (3.0, 1.2)])
+def test_ellipse_cusp_is_b_squared_over_a(doc, a, b):
+    sketch = doc.addObject("Sketcher::SketchObject", "Ellipse")
+    sketch.addGeometry(Part.Ellipse(FreeCAD.Vector(0, 0, 0), a, b))
+    doc.recompute()
+    (found,) = _cusp(*object_source(sketch)[1:])
+    assert abs(found[0] - b * b / a) <= 1e-9
+    assert abs(abs(found[1][0]) - a) <= 1e-6 and abs(found[1][1]) <= 1e-6
+    offset = make_offset(sketch, 0.1, side="both", doc=doc)
+    assert max(offset.FirstCritical) == pytest.approx(b * b / a, abs=1e-9)
