@@ -9,8 +9,12 @@ Module map:
 * ``build``: ``build_chains`` - adaptive cubic Hermite chains from a carrier's exact
   points and tangents, refined and coarsened against the true curve.
 * ``section_carrier``: ``SectionCarrier`` (plane sections ``N - d W = 0`` of Bezier
-  patches, exact tangents by the chain rule) and ``plane_frame``.
+  patches, exact tangents and curvatures by the chain rule) and ``plane_frame``.
 * ``primitives``: exact lines and arcs recognised from the true points of a chain.
+* ``assemble``: the chains of one component concatenated, branches split at corners.
+* ``section_chains``: section pieces and components as chains (the tracer side).
+* ``closed_form``: chains of the closed-form sections of elementary surfaces.
+* ``exact_pieces``: offset sources sampled on a chain's true curve (exact frames).
 """
 from freecad_cagd.lazy_exports import lazy_exports
 
