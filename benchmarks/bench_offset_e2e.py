@@ -1,0 +1,104 @@
+"""End-to-end benchmark: an offset sketch in the document vs ``Wire.makeOffset2D`` plus one feature.
+
+Same process, same source, same distance, one side. For each face of
+``bench_section_e2e`` (``sample:die``, a random bicubic face of 3x3 patches, one of 13x13
+poles, face 18 of OCCT's ``hammer.brep``) the section by the middle oblique plane is made
+first (``make_section``, not timed); then, for every curve of that section sketch:
+
+* ours: ``make_offset(sketch, d, side="left")`` until its sketch exists and the document
+  is recomputed (``make_offset`` recomputes);
+* FreeCAD: ``wire.makeOffset2D(d, 0, False, open)`` of the sketch's wires (``open`` for open
+  wires: OCC's one-sided result) plus one ``Part::Feature`` holding them, recomputed.
+
+``d`` is 2 % of the face's bounding-box diagonal. Printed per face: both times, the ratio
+ours / FreeCAD (target <= 10, goal <= 1), whether FreeCAD failed, our offset sketch's
+geometries and poles per B-spline geometry. Run:
+``/usr/bin/python3 benchmarks/bench_offset_e2e.py [case ...]`` (each case in its own process,
+``--limit`` seconds, default 300).
+"""
+import json
+import os
+import subprocess
+import sys
+import time
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, ROOT)
+sys.path.insert(0, HERE)
+CASES = ("die", "bicubic3x3", "poles13x13", "hammer_face")
+
+
+def run_face(case):
+    import bench_section_e2e as sections
+    sections._imports()
+    import FreeCAD
+    import Part
+    from freecad_cagd.app import make_offset, make_section, owned_sketches
+    face = sections.face_of(case)
+    level = sections.levels_across(face, sections.NORMAL, 1)[0]
+    d = 0.02 * face.BoundBox.DiagonalLength
+    doc = FreeCAD.newDocument("bench")
+    src = doc.addObject("Part::Feature", "Face")
+    src.Shape = face
+    doc.recompute()
+    (sketch,) = owned_sketches(make_section(src, sections.NORMAL, [level], doc=doc))
+    t = time.perf_counter()
+    offset = make_offset(sketch, d, side="left", doc=doc)
+    ours = time.perf_counter() - t
+    (out,) = owned_sketches(offset)
+    poles = [g.NbPoles for g in out.Geometry if isinstance(g, Part.BSplineCurve)]
+    kinds = {}
+    for g in out.Geometry:
+        kinds[type(g).__name__] = kinds.get(type(g).__name__, 0) + 1
+    wires = sketch.Shape.Wires
+    t = time.perf_counter()
+    shapes, failed = [], 0
+    for w in wires:
+        try:
+            shapes.append(w.makeOffset2D(d, 0, False, not w.isClosed()))
+        except Exception:  # OCC's "result of offsetting is null" comes as Base.CADKernelError
+            failed += 1
+    obj = doc.addObject("Part::Feature", "Offsets")
+    obj.Shape = Part.makeCompound(shapes) if shapes else Part.Compound([])
+    doc.recompute()
+    freecad = time.perf_counter() - t
+    return {"case": case, "d": d, "ours": ours, "freecad": freecad, "wires": len(wires), "failed": failed,
+            "kinds": kinds, "poles": poles, "report": list(offset.Report)[:1]}
+
+
+def report(res):
+    ratio = res["ours"] / res["freecad"] if res["freecad"] > 0 else float("inf")
+    print("%-12s d = %.4g, %d wires: ours %.3f s, FreeCAD %.3f s (%s), ratio ours/FreeCAD %.1f "
+          "(target <= 10); our sketch %s, poles per B-spline %s"
+          % (res["case"], res["d"], res["wires"], res["ours"], res["freecad"],
+             "failed on %d" % res["failed"] if res["failed"] else "ok", ratio, res["kinds"], res["poles"]))
+
+
+def main(argv):
+    limit = 300.0
+    if "--limit" in argv:
+        i = argv.index("--limit")
+        limit = float(argv[i + 1])
+        argv = argv[:i] + argv[i + 2:]
+    if argv and argv[0] == "--one":
+        print(json.dumps(run_face(argv[1])))
+        return
+    for case in argv or CASES:
+        try:
+            res = subprocess.run([sys.executable, os.path.abspath(__file__), "--one", case], cwd=ROOT,
+                                 capture_output=True, text=True, timeout=limit)
+        except subprocess.TimeoutExpired:
+            print("%-12s did not finish in %.0f s" % (case, limit))
+            continue
+        lines = [ln for ln in res.stdout.splitlines() if ln.startswith("{")]
+        if res.returncode != 0 or not lines:
+            print("%-12s failed: %s" % (case, (res.stderr.strip().splitlines() or ["?"])[-1]))
+            continue
+        report(json.loads(lines[-1]))
+        sys.stdout.flush()
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
