@@ -48,7 +48,8 @@ class ClosedFormCarrier:
     def points(self, q, ids):
         return self.space_points(q, ids) @ self.axes
 
-    def project(self, q, ids):
+    def project(self, q, ids, iterations=None):
+        """The parameters themselves: every ``t`` is a point of the closed-form curve."""
         return np.array(q, float)
 
     def jet(self, q, ids):
