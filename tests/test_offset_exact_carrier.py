@@ -72,3 +72,25 @@ def test_ellipse_cusp_is_b_squared_over_a(doc, a, b):
     assert abs(abs(found[1][0]) - a) <= 1e-6 and abs(found[1][1]) <= 1e-6
     offset = make_offset(sketch, 0.1, side="both", doc=doc)
     assert max(offset.FirstCritical) == pytest.approx(b * b / a, abs=1e-9)
+
+
+def test_offset_of_a_real_model_section_is_at_distance_d():
+    """OCCT's hammer (45 B-spline faces) cut at z = 0: its section chain once ended in a
+    sliver span of zero length (a cut on the seam), which made the offset refuse the curve
+    as singular. Now the offset exists, and its points are at distance d from OCC's own
+    section of the model (``Shape.slice``)."""
+    import os
+    shape = Part.Shape()
+    shape.read(os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "hammer.brep"))
+    (sec,) = compute_sections(shape, (0, 0, 1), [0.0])
+    tol = 1e-7 * shape.BoundBox.DiagonalLength
+    from freecad_cagd.app.offset_feature import offset_pieces
+    d = 50.0
+    result, _ = offset_pieces(section_pieces(sec, tol)[1], d, "both", "round", tol)
+    assert result.chains
+    occ = Part.Compound(shape.slice(FreeCAD.Vector(0, 0, 1), 0.0))
+    for chain in result.chains:
+        P = chain.points()
+        for p in P[:: max(1, len(P) // 40)]:
+            gap = Part.Vertex(FreeCAD.Vector(p[0], p[1], 0.0)).distToShape(occ)[0]
+            assert abs(gap - d) <= 1e-6 * d, gap

@@ -25,6 +25,7 @@ import numpy as np
 from . import bezier_spans
 
 C1_RELATIVE = 1e-9  # relative mismatch of end derivatives still counted as C1
+SLIVER = 1e-9  # local parameter within which a cut end is taken to be at the span's break
 TRUTH_PER_SPAN = 8  # true points per span kept by a cut piece (for line/arc recognition)
 
 
@@ -149,8 +150,11 @@ class SpanChain:
         parameter images ``qcp`` cut the same way; its ``truth`` made on demand)."""
         i, w = self.locate([u0, u1])
         (i0, i1), (w0, w1) = i.tolist(), w.tolist()
-        if w1 <= 0.0 and i1 > i0:
+        # an end within rounding of a break ends there: no sliver span of zero length
+        if w1 <= SLIVER and i1 > i0:
             i1, w1 = i1 - 1, 1.0
+        if w0 >= 1.0 - SLIVER and i0 < i1:
+            i0, w0 = i0 + 1, 0.0
         idx = np.arange(i0, i1 + 1)
         wa, wb = np.zeros(idx.size), np.ones(idx.size)
         wa[0], wb[-1] = w0, w1

@@ -325,19 +325,24 @@ def _joined_chain(comp, polylines):
     return concatenate(chains), s
 
 
+CUT_ROUNDING = 1e-12  # relative parameter length below which a cut-off part is rounding
+
+
 def _cut(chain, s, span):
     """The part of ``chain`` over the carrier parameters ``span`` (fractional point indices,
     mapped to chain parameters through ``s``; past the end on a closed carrier it wraps)."""
     index = np.arange(len(s), dtype=float)
     period = index[-1]
     ta, tb = span
+    # a part shorter than rounding (a cut landing on the seam) would be a span of zero length
+    eps = CUT_ROUNDING * max(float(s[-1] - s[0]), 1e-300)
     ua = float(np.interp(ta, index, s))
     if tb <= period:
         ub = float(np.interp(tb, index, s))
-        return chain.piece(ua, ub) if ub > ua else None
+        return chain.piece(ua, ub) if ub > ua + eps else None
     ub = float(np.interp(tb - period, index, s))
-    parts = [c for c in ((chain.piece(ua, s[-1]) if s[-1] > ua else None),
-                         (chain.piece(s[0], ub) if ub > s[0] else None)) if c is not None]
+    parts = [c for c in ((chain.piece(ua, s[-1]) if s[-1] > ua + eps else None),
+                         (chain.piece(s[0], ub) if ub > s[0] + eps else None)) if c is not None]
     return concatenate(parts) if parts else None
 
 
