@@ -16,9 +16,7 @@ geometries and poles per B-spline geometry. Run:
 ``/usr/bin/python3 benchmarks/bench_offset_e2e.py [case ...]`` (each case in its own process,
 ``--limit`` seconds, default 300).
 """
-import json
 import os
-import subprocess
 import sys
 import time
 
@@ -76,29 +74,7 @@ def report(res):
              "failed on %d" % res["failed"] if res["failed"] else "ok", ratio, res["kinds"], res["poles"]))
 
 
-def main(argv):
-    limit = 300.0
-    if "--limit" in argv:
-        i = argv.index("--limit")
-        limit = float(argv[i + 1])
-        argv = argv[:i] + argv[i + 2:]
-    if argv and argv[0] == "--one":
-        print(json.dumps(run_face(argv[1])))
-        return
-    for case in argv or CASES:
-        try:
-            res = subprocess.run([sys.executable, os.path.abspath(__file__), "--one", case], cwd=ROOT,
-                                 capture_output=True, text=True, timeout=limit)
-        except subprocess.TimeoutExpired:
-            print("%-12s did not finish in %.0f s" % (case, limit))
-            continue
-        lines = [ln for ln in res.stdout.splitlines() if ln.startswith("{")]
-        if res.returncode != 0 or not lines:
-            print("%-12s failed: %s" % (case, (res.stderr.strip().splitlines() or ["?"])[-1]))
-            continue
-        report(json.loads(lines[-1]))
-        sys.stdout.flush()
-
-
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from case_runner import main
+    main(sys.argv[1:], __file__, CASES, run_face, report)
