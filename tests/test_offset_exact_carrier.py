@@ -94,3 +94,17 @@ def test_offset_of_a_real_model_section_is_at_distance_d():
         for p in P[:: max(1, len(P) // 40)]:
             gap = Part.Vertex(FreeCAD.Vector(p[0], p[1], 0.0)).distToShape(occ)[0]
             assert abs(gap - d) <= 1e-6 * d, gap
+
+
+def test_circle_and_arc_offset_to_circles_and_arcs(doc):
+    sketch = doc.addObject("Sketcher::SketchObject", "Round")
+    sketch.addGeometry(Part.Circle(FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(0, 0, 1), 10))
+    sketch.addGeometry(Part.ArcOfCircle(Part.Circle(FreeCAD.Vector(30, 0, 0), FreeCAD.Vector(0, 0, 1), 5), 0, 2))
+    doc.recompute()
+    (out,) = owned_sketches(make_offset(sketch, 1.0, side="both", doc=doc))
+    found = sorted((type(g).__name__, g.Radius, (g.Center.x, g.Center.y)) for g in out.Geometry)
+    want = [("ArcOfCircle", 4.0, (30, 0)), ("ArcOfCircle", 6.0, (30, 0)), ("Circle", 9.0, (0, 0)),
+            ("Circle", 11.0, (0, 0))]
+    assert [f[0] for f in found] == [w[0] for w in want]
+    for (_, r, c), (_, r0, c0) in zip(found, want):
+        assert abs(r - r0) <= 1e-7 and abs(c[0] - c0[0]) <= 1e-7 and abs(c[1] - c0[1]) <= 1e-7
