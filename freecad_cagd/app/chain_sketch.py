@@ -12,6 +12,7 @@ not at run time: no OCC projection here.
 import FreeCAD
 import Part
 
+from freecad_cagd.core.curves.offset_curves import offset_curves
 from freecad_cagd.core.curves.primitives import recognise
 
 _Z = FreeCAD.Vector(0, 0, 1)
@@ -32,12 +33,32 @@ def bspline_geometry(spline):
 def branch_geometry(chain, tol):
     """The Part geometry of one branch."""
     shape = recognise(chain, 0.5 * tol)
-    if shape is None:
-        return bspline_geometry(chain.to_bspline())
-    if shape.kind == "line":
+    return bspline_geometry(chain.to_bspline()) if shape is None else curve_geometry(shape)
+
+
+def curve_geometry(shape):
+    """The Part geometry of a ``primitives.Line``, ``primitives.Arc`` or ``SpanChain``."""
+    kind = getattr(shape, "kind", None)
+    if kind == "line":
         return Part.LineSegment(_vec(shape.start), _vec(shape.end))
-    circle = Part.Circle(_vec(shape.centre), _Z, shape.radius)
-    return circle if shape.full else Part.ArcOfCircle(circle, shape.a0, shape.a1)
+    if kind == "arc":
+        circle = Part.Circle(_vec(shape.centre), _Z, shape.radius)
+        return circle if shape.full else Part.ArcOfCircle(circle, shape.a0, shape.a1)
+    return bspline_geometry(shape.to_bspline())
+
+
+def offset_geometries(result, tol):
+    """``(geometries, polylines)`` of a trimmed offset (``core.offsets.trim.OffsetResult``):
+    each part's lines, arcs and chains on the true offset (``core.curves.offset_curves``),
+    and the polylines of the parts without them (written by the sketch writer's fit)."""
+    geometries, polylines = [], []
+    for chain, parts in zip(result.chains, offset_curves(result.chains, result.distance, tol)):
+        for (pts, _kind), shapes, line in zip(chain.parts, parts, chain.polylines()):
+            if shapes is None:
+                polylines.append(line)
+            else:
+                geometries.extend(curve_geometry(s) for s in shapes)
+    return geometries, polylines
 
 
 def component_geometries(component, tol):

@@ -67,12 +67,14 @@ class OneSketchFeature(FeatureProxy):
         style_sketch(sketch, "OffsetColor")
         return sketch
 
-    def write(self, obj, placement, polylines, tol, label):
-        """Fill the owned sketch on ``placement`` with ``polylines`` (within ``tol``); set ``Shape``;
-        label the feature ``label`` and its sketch ``label`` with "sketch" after its first word."""
+    def write(self, obj, placement, polylines, tol, label, geometries=()):
+        """Fill the owned sketch on ``placement`` with ready ``geometries`` and ``polylines``
+        (fitted within ``tol``); set ``Shape``; label the feature ``label`` and its sketch
+        ``label`` with "sketch" after its first word."""
         sk = self.sketch(obj)
         sketch_writer.place_sketch(sk, placement)
-        written = sketch_writer.fill_sketch(sk, polylines, tol=0.5 * tol)  # + sampling tol/4 < tol
+        written = sketch_writer.fill_sketch(sk, polylines, tol=0.5 * tol,  # + sampling tol/4 < tol
+                                            geometries=geometries)
         relabel(obj, label)
         first, _, rest = label.partition(" ")
         relabel(sk, "%s sketch %s" % (first, rest))

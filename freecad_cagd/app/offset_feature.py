@@ -34,7 +34,7 @@ from freecad_cagd.core.precision import join_tolerance
 from freecad_cagd.core.validate import finite
 from freecad_cagd.core.budget import accepts_timeout
 
-from . import offset_surface_section, sketch_writer
+from . import chain_sketch, offset_surface_section, sketch_writer
 from . import labels
 from .feature_proxy import finish, remove_feature
 from .offset_base import OffsetCancelled, OneSketchFeature, check_tolerance
@@ -139,8 +139,9 @@ class OffsetFeature(OneSketchFeature):
                   % (d, obj.Side, obj.Join, len(result.chains), sum(c.closed for c in result.chains),
                      len(result.corners()))] + result.messages
         obj.Report = report
-        self.write(obj, placement, result.polylines(), tol,
-                   labels.with_source("Offset %s %s" % (labels.length(d), obj.Side), [obj.Source]))
+        geometries, polylines = chain_sketch.offset_geometries(result, tol)
+        self.write(obj, placement, polylines, tol,
+                   labels.with_source("Offset %s %s" % (labels.length(d), obj.Side), [obj.Source]), geometries)
         FreeCAD.Console.PrintMessage("CAGD Offset %s:\n  %s\n" % (obj.Label, "\n  ".join(report)))
 
 

@@ -18,11 +18,15 @@ ARC_ALONE = math.radians(10.0)  # join arcs turning at least this much are outpu
 
 class OffsetChain:
     """One connected trimmed offset curve: ``parts`` = list of (points (k, 2), kind) in order
-    (split at corners and where the run changes), ``corners`` = the corner points, ``closed``."""
+    (split at corners and where the run changes), ``corners`` = the corner points, ``closed``;
+    ``runs`` = per part, its stretches of one raw run each: (path id, run id, points, path
+    positions of the points), from which ``core.curves.offset_curves`` reads the true offset."""
 
-    def __init__(self, parts, corners, closed, sides, path_ids=()):
+    def __init__(self, parts, corners, closed, sides, path_ids=(), runs=None, paths=()):
         self.parts, self.corners, self.closed, self.sides = parts, corners, closed, sides
         self.path_ids = frozenset(path_ids)  # the raw paths it was cut from
+        self.runs = runs if runs is not None else [[] for _ in parts]
+        self.paths = paths  # all raw paths of the trimming (``runs`` index them)
 
     def points(self):
         pts = [self.parts[0][0]] + [p[1:] for p, _ in self.parts[1:]]
@@ -98,31 +102,32 @@ def _chain_of(paths, kept, seq, succ, closed):
         start = 0
         for i in ends:
             kind = runs[sub.runs[start]][0]
-            pts = sub.pts[start:i + 1]
+            pts, pos = sub.pts[start:i + 1], sub.pos[start:i + 1]
+            record = (sub.path_id, int(sub.runs[start]))
             if kind == "miter" and len(pts) == 3:
-                pieces.append((pts[:2], "line", corner and start == 0))
-                pieces.append((pts[1:], "line", True))
+                pieces.append((pts[:2], "line", corner and start == 0, [record + (pts[:2], pos[:2])]))
+                pieces.append((pts[1:], "line", True, [record + (pts[1:], pos[1:])]))
             else:
-                pieces.append((pts, kind, corner and start == 0))
+                pieces.append((pts, kind, corner and start == 0, [record + (pts, pos)]))
             start = i
     seam_corner = closed and succ[seq[-1]][1]
     parts, corners = [], []
-    for pts, kind, corner in pieces:
+    for pts, kind, corner, records in pieces:
         alone = kind == "arc" and _turning(pts) >= ARC_ALONE
         if parts and not corner and not alone and not parts[-1][2]:
-            parts[-1] = (np.vstack([parts[-1][0], pts[1:]]), parts[-1][1], False)
+            parts[-1] = (np.vstack([parts[-1][0], pts[1:]]), parts[-1][1], False, parts[-1][3] + records)
         else:
             if corner:
                 corners.append(pts[0])
-            parts.append((pts, kind, alone))
+            parts.append((pts, kind, alone, records))
     if closed:
         if seam_corner or pieces[0][2]:
             corners.append(parts[0][0][0])
         elif len(parts) > 1 and not parts[0][2] and not parts[-1][2]:
             first = parts.pop(0)
-            parts[-1] = (np.vstack([parts[-1][0], first[0][1:]]), parts[-1][1], False)
-    return OffsetChain([(p, k) for p, k, _ in parts], corners, closed, sides,
-                       {kept[idx].path_id for idx in seq})
+            parts[-1] = (np.vstack([parts[-1][0], first[0][1:]]), parts[-1][1], False, parts[-1][3] + first[3])
+    return OffsetChain([(p, k) for p, k, _, _ in parts], corners, closed, sides,
+                       {kept[idx].path_id for idx in seq}, [r for _, _, _, r in parts], paths)
 
 
 def _turning(pts):

@@ -38,14 +38,17 @@ class RawPath:
         self.closed = closed
         self.runs = []
         self.wedges = []  # (corner, a, miter, b) of each miter join: its kite
+        self.centres = {}  # run index -> centre of each arc run (its radius is the distance)
+        self.run_t = {}  # run index -> the piece parameters at its first and last point (piece runs)
         self._V, self._run, self._t = [], [], []  # per run: vertices, run id, vertex parameters
 
     def _last(self):
         return self._V[-1][-1] if self._V else None
 
-    def add_run(self, kind, points, piece=None, ts=None, side=0):
+    def add_run(self, kind, points, piece=None, ts=None, side=0, centre=None):
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
         ts = np.full(len(pts), np.nan) if ts is None else np.asarray(ts, dtype=float)
+        ends = (float(ts[0]), float(ts[-1])) if len(ts) else None
         last = self._last()
         if last is not None and np.linalg.norm(pts[0] - last) > 1e-12 * (1 + np.abs(pts[0]).max()):
             self._append("bridge", None, 0, pts[:1], [np.nan])  # a straight bridge over the gap
@@ -53,6 +56,10 @@ class RawPath:
         if last is not None:
             pts, ts = pts[1:], ts[1:]  # continues from the previous run's end
         self._append(kind, piece, side, pts, ts)
+        if centre is not None:
+            self.centres[len(self.runs) - 1] = np.asarray(centre, dtype=float)
+        if piece is not None and ends is not None:
+            self.run_t[len(self.runs) - 1] = ends
 
     def _append(self, kind, piece, side, pts, ts):
         self.runs.append((kind, piece, side))
@@ -82,6 +89,7 @@ class RawPath:
             else:
                 V[-1] = V[0]
         self.V = V
+        self.vertex_run, self.vertex_t = run, t  # per vertex: its run and piece parameter (NaN: a join)
         # segment i runs from vertex i to i + 1 and belongs to the run of vertex i + 1; its
         # parameters are those of its ends when both lie on the same piece run
         self.seg_run = run[1:]
@@ -118,7 +126,7 @@ def _add_join(path, corner, n0, n1, t0, t1, side, distance, join, tol):
         path.add_run("miter", [a, miter, b], side=side)
         path.wedges.append((corner, a, miter, b))
     else:
-        path.add_run("arc", arc_points(corner, side * n0, phi, distance, tol), side=side)
+        path.add_run("arc", arc_points(corner, side * n0, phi, distance, tol), side=side, centre=corner)
 
 
 def _end_frame(samples, at_end):
@@ -139,10 +147,10 @@ def raw_offset_paths(chain, sides, distance, join, tol):
         path = RawPath(closed=True)
         _append_side(path, per_side[1], chain, 1, distance, join, tol)
         P, n, t = _end_frame(per_side[1][-1], True)
-        path.add_run("arc", arc_points(P, n, -math.pi, distance, tol), side=0)
+        path.add_run("arc", arc_points(P, n, -math.pi, distance, tol), side=0, centre=P)
         _append_side(path, per_side[-1][::-1], chain, -1, distance, join, tol, backwards=True)
         P, n, t = _end_frame(per_side[1][0], False)
-        path.add_run("arc", arc_points(P, -n, -math.pi, distance, tol), side=0)
+        path.add_run("arc", arc_points(P, -n, -math.pi, distance, tol), side=0, centre=P)
         return [path.finish(MERGE * tol)]
     for s in sides:
         path = RawPath(closed=chain.closed)

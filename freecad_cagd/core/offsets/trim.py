@@ -37,14 +37,16 @@ def _slice(path, start, end):
     (position = segment index + fraction; beyond the last segment it wraps around, closed paths)."""
     m = len(path.V) - 1
     i0, i1 = int(math.floor(start)), int(math.floor(end))
-    pts, runs = [_at(path, start)], []
+    pts, runs, pos = [_at(path, start)], [], [start]
     for i in range(i0 + 1, i1 + 1):
         runs.append(path.seg_run[(i - 1) % m])
         pts.append(path.V[i % m])
+        pos.append(float(i))
     if end > i1 or i1 == i0:
         runs.append(path.seg_run[i1 % m])
         pts.append(_at(path, end))
-    return np.array(pts), np.array(runs, dtype=int)
+        pos.append(end)
+    return np.array(pts), np.array(runs, dtype=int), np.array(pos)
 
 
 def _at(path, pos):
@@ -55,11 +57,13 @@ def _at(path, pos):
 
 
 class _Sub:
-    """A piece of a raw path between two cuts (or path ends)."""
+    """A piece of a raw path between two cuts (or path ends): its points, the run of each
+    segment and the path position (segment index + fraction) of each point."""
 
-    def __init__(self, path_id, pts, runs, n0, n1, seq, next_seq, loop=False):
+    def __init__(self, path_id, pts, runs, n0, n1, seq, next_seq, loop=False, pos=None):
         self.path_id, self.pts, self.runs, self.n0, self.n1 = path_id, pts, runs, n0, n1
         self.seq, self.next_seq, self.loop = seq, next_seq, loop
+        self.pos = np.arange(len(pts), dtype=float) if pos is None else pos
 
 
 def _split(paths, cuts):
@@ -75,9 +79,9 @@ def _split(paths, cuts):
                 s1, node1, X1 = c[(n + 1) % len(c)]
                 if n == len(c) - 1:
                     s1 += m
-                pts, runs = _slice(path, s0, s1)
+                pts, runs, pos = _slice(path, s0, s1)
                 pts[0], pts[-1] = X0, X1
-                subs.append(_Sub(k, pts, runs, node0, node1, n, (n + 1) % len(c)))
+                subs.append(_Sub(k, pts, runs, node0, node1, n, (n + 1) % len(c), pos=pos))
         else:
             bounds = [(0.0, None, path.V[0])] + c + [(float(m), None, path.V[-1])]
             for n in range(len(bounds) - 1):
@@ -86,10 +90,11 @@ def _split(paths, cuts):
                 if s1 >= m:
                     pts = np.vstack([_at(path, s0)[None], path.V[int(math.floor(s0)) + 1:]])
                     runs = path.seg_run[int(math.floor(s0)):]
+                    pos = np.concatenate([[s0], np.arange(int(math.floor(s0)) + 1, m + 1, dtype=float)])
                 else:
-                    pts, runs = _slice(path, s0, s1)
+                    pts, runs, pos = _slice(path, s0, s1)
                 pts[0], pts[-1] = X0, X1
-                subs.append(_Sub(k, pts, runs, node0, node1, n, n + 1))
+                subs.append(_Sub(k, pts, runs, node0, node1, n, n + 1, pos=pos))
     return subs
 
 

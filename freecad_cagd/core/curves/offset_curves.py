@@ -1,0 +1,192 @@
+"""The trimmed offset as curves on the true offset: lines, arcs and chains of spans.
+
+Each part of an ``offsets.assemble.OffsetChain`` is made of stretches of one raw run each
+(``OffsetChain.runs``: path, run, points, path positions):
+
+* a stretch of a run offsetting a source piece lies on the true offset
+  ``O(t) = P(t) + s d N(t)`` (``s`` the side): its points, within ``tol / 4`` of ``O``, are
+  given parameters (interpolated from the run's samples, then Gauss-Newton on
+  ``|O(t) - X|``), and from every ``NODE_STRIDE``-th of them a chain of cubic Hermite
+  spans is built on :class:`OffsetCarrier`
+  (``build.build_chains``: exact points and tangents of ``O``, checked against ``O``
+  within ``tol / 2``; ``O' = P' (1 - s d k)``); a chain within ``tol / 2`` of a line or a
+  circle is that line or arc (``primitives.recognise``);
+* a join arc or end cap is the arc of radius ``d`` about its centre, exactly;
+* miter legs (and anything else: bridges, cutters) are straight segments, exactly.
+
+``offset_curves(chains, distance, tol)``: per offset chain, per part, a list of
+``primitives.Line``, ``primitives.Arc`` or :class:`chain.SpanChain` in order, or None for
+a part without run records (its polyline is then written as it is).
+"""
+
+import math
+
+import numpy as np
+
+from freecad_cagd.core.offsets.pieces import frame_quantities
+
+from .build import build_chains
+from .primitives import Arc, Line, recognise
+
+GAUSS_NEWTON = 4  # steps projecting a stretch's points onto the true offset
+SLIVER = 1e-3  # stretches shorter than this many tolerances are rounding, not drawn
+NODE_STRIDE = 16  # the chain starts from every 16th point (the offset's polyline is within
+# tol / 4, far denser than spans within tol / 2 need) and refines where the check asks
+
+
+class OffsetCarrier:
+    """Offsets ``O(t) = P(t) + s d N(t)`` of source pieces: curve ``i`` is ``curves[i]`` =
+    (piece, side) at distance ``distance``; parameters ``q = (t, 0)``."""
+    monotone = True
+
+    def __init__(self, curves, distance):
+        self.curves, self.distance = list(curves), float(distance)
+
+    def _frames(self, q, ids):
+        """(O, O') at parameters ``q`` of curves ``ids`` (rows)."""
+        O, dO = np.empty((len(ids), 2)), np.empty((len(ids), 2))
+        for i in np.unique(ids):
+            rows = np.nonzero(ids == i)[0]
+            piece, side = self.curves[int(i)]
+            P, D1, D2 = piece.frames(q[rows, 0])
+            N, _speed, kappa = frame_quantities(D1, D2)
+            O[rows] = P + side * self.distance * N
+            dO[rows] = D1 * (1.0 - side * self.distance * kappa)[:, None]
+        return O, dO
+
+    def points(self, q, ids):
+        return self._frames(np.asarray(q, float), ids)[0]
+
+    def jet(self, q, ids):
+        O, dO = self._frames(np.asarray(q, float), ids)
+        speed = np.maximum(np.hypot(dO[:, 0], dO[:, 1]), 1e-300)
+        D = np.zeros((len(ids), 2))
+        D[:, 0] = 1.0 / speed
+        return O, dO / speed[:, None], D
+
+    def project(self, q, ids, iterations=None):
+        return np.array(q, float)  # every parameter is a point of the offset
+
+
+def _guess_params(path, run, pos):
+    """Piece parameters at path positions ``pos`` of a stretch of ``run``: interpolated
+    between the run's own vertices (and its first parameter at the vertex it starts from)."""
+    m = len(path.V) - 1
+    own = np.nonzero(path.vertex_run == run)[0]
+    at, ts = own.astype(float), path.vertex_t[own]
+    first = path.run_t.get(run)
+    if first is not None and own[0] > 0 and path.vertex_run[own[0] - 1] != run:
+        at, ts = np.concatenate([[own[0] - 1.0], at]), np.concatenate([[first[0]], ts])
+    ok = np.isfinite(ts)
+    at, ts = at[ok], ts[ok]
+    if not len(at):
+        return None
+    p = np.asarray(pos, float)
+    if path.closed:  # a stretch after the seam has positions beyond the last vertex
+        p = np.where(p > at[-1] + 0.5, p - m, p)
+    return np.interp(p, at, ts)
+
+
+def _project(piece, side, distance, X, t):
+    """Gauss-Newton on ``|O(t) - X|^2`` from ``t`` (within the piece's domain)."""
+    lo, hi = piece.domain
+    for _ in range(GAUSS_NEWTON):
+        P, D1, D2 = piece.frames(t)
+        N, _speed, kappa = frame_quantities(D1, D2)
+        O = P + side * distance * N
+        dO = D1 * (1.0 - side * distance * kappa)[:, None]
+        g = np.einsum("kd,kd->k", dO, dO)
+        t = np.clip(t + np.einsum("kd,kd->k", X - O, dO) / np.where(g > 0, g, np.inf), lo, hi)
+    return t
+
+
+def _arc(centre, radius, pts):
+    ang = np.unwrap(np.arctan2(pts[:, 1] - centre[1], pts[:, 0] - centre[0]))
+    a0, a1 = (ang[0], ang[-1]) if ang[-1] >= ang[0] else (ang[-1], ang[0])
+    return Arc(centre, radius, a0, a1)
+
+
+def offset_curves(chains, distance, tol):
+    """See the module docstring."""
+    out, pending, curves, nodes = [], [], [], []
+    for chain in chains:
+        per_part = []
+        for (part_pts, _kind), records in zip(chain.parts, chain.runs):
+            if not records:
+                per_part.append(None)
+                continue
+            shapes = []
+            for path_id, run, pts, pos in records:
+                if np.hypot(*np.diff(pts, axis=0).T).sum() <= SLIVER * tol:
+                    continue  # a stretch of rounding (a cut on a run's end)
+                path = chain.paths[path_id]
+                kind, piece, side = path.runs[run]
+                if kind == "piece" and piece is not None:
+                    t = _guess_params(path, run, pos)
+                    if t is not None:
+                        t = _project(piece, side, distance, np.asarray(pts, float), t)
+                        pending.append((len(out), len(per_part), len(shapes), pts, chain.closed and
+                                        len(chain.parts) == 1 and len(records) == 1))
+                        curves.append((piece, side))
+                        keep = np.unique(np.r_[np.arange(0, len(t), NODE_STRIDE), len(t) - 1])
+                        nodes.append(np.column_stack([t[keep], np.zeros(len(keep))]))
+                        shapes.append(None)  # the chain, built below with all the others
+                        continue
+                if kind == "arc" and run in path.centres:
+                    shapes.append(_arc(path.centres[run], distance, np.asarray(pts, float)))
+                elif np.linalg.norm(pts[-1] - pts[0]) > SLIVER * tol:
+                    shapes.append(Line(pts[0], pts[-1]))
+            per_part.append(shapes)
+        out.append(per_part)
+    built = build_chains(OffsetCarrier(curves, distance), nodes, 0.5 * tol) if nodes else []
+    for (c, p, s, pts, closed), chain in zip(pending, built):
+        if chain is None:  # its nodes were one point
+            out[c][p][s] = Line(pts[0], pts[-1]) if np.linalg.norm(pts[-1] - pts[0]) > SLIVER * tol else None
+            continue
+        chain.closed = bool(closed)
+        shape = recognise(chain, 0.5 * tol)
+        out[c][p][s] = shape if shape is not None else chain
+    return [[None if shapes is None else _merged([x for x in shapes if x is not None], tol) for shapes in per_part]
+            for per_part in out]
+
+
+def _merged(shapes, tol):
+    """Consecutive arcs of one circle (the offsets of the pieces of one arc) as one arc, a
+    whole circle when they go all round; consecutive collinear lines as one line."""
+    out = []
+    for shape in shapes:
+        prev = out[-1] if out else None
+        kind = getattr(shape, "kind", None)
+        if prev is not None and kind == "arc" and getattr(prev, "kind", None) == "arc" and \
+                np.linalg.norm(prev.centre - shape.centre) <= tol and abs(prev.radius - shape.radius) <= tol:
+            joined = _join_arcs(prev, shape, tol)
+            if joined is not None:
+                out[-1] = joined
+                continue
+        if prev is not None and kind == "line" and getattr(prev, "kind", None) == "line":
+            a, b = prev.start, shape.end
+            ab = b - a
+            L = float(np.linalg.norm(ab))
+            mid = prev.end - a
+            if L > 0 and abs(mid[0] * ab[1] - mid[1] * ab[0]) / L <= 0.5 * tol and 0 < mid @ ab / L < L:
+                out[-1] = Line(a, b)
+                continue
+        out.append(shape)
+    return out
+
+
+def _join_arcs(first, second, tol):
+    """The arc running through ``first`` then ``second`` (each counter-clockwise from ``a0``
+    to ``a1``) when they meet end to start either way round, else None."""
+    def meets(a, b):
+        return abs(math.remainder(a - b, 2 * math.pi)) * first.radius <= tol
+    sweep = (first.a1 - first.a0) + (second.a1 - second.a0)
+    if meets(first.a1, second.a0):
+        a0 = first.a0
+    elif meets(second.a1, first.a0):
+        a0 = second.a0
+    else:
+        return None
+    if abs(sweep - 2 * math.pi) * first.radius <= tol:
+        sweep = 2 * math.pi
+    return Arc(first.centre, first.radius, a0, a0 + sweep) if sweep <= 2 * math.pi else None
