@@ -141,12 +141,20 @@ def _check(nodes, a, b, extra=None, extra_span=None):
 
 
 def _refine(nodes, tol):
+    """Split spans above ``tol`` until none is; a span checked once and found within ``tol``
+    is not checked again (its two nodes, by label, stay as they are)."""
+    passed = np.zeros(0, np.int64)  # label pairs of the spans found within tol
     for _ in range(MAX_LEVELS):
         s = nodes.span_starts()
+        key = nodes.label[s].astype(np.int64) * (1 << 31) + nodes.label[s + 1]
+        s = s[~np.isin(key, passed)]
+        if not len(s):
+            return
         err, _, qt = _check(nodes, s, s + 1)
         # a span no longer than tol is within tol of the curve near it: not split again
         # (at a singular point the tangent is undefined and the check never passes)
         bad = (err > tol) & (np.linalg.norm(nodes.P[s + 1] - nodes.P[s], axis=1) > tol)
+        passed = np.union1d(passed, nodes.label[s[~bad]].astype(np.int64) * (1 << 31) + nodes.label[s[~bad] + 1])
         if not bad.any():
             return
         split = s[bad]
@@ -158,12 +166,16 @@ def _coarsen(nodes, tol):
     absorbed = np.zeros((0, nodes.P.shape[1]))
     owner = np.zeros(0, int)  # label of the start node of the span holding the point
     quiet = 0
+    refused = set()  # (previous, node, next) labels of removals found above tol: they stay so
     for p in range(MAX_PASSES):
         n = len(nodes.ids)
         inner = np.zeros(n, bool)
         inner[1:-1] = (nodes.ids[:-2] == nodes.ids[1:-1]) & (nodes.ids[1:-1] == nodes.ids[2:])
         first = np.searchsorted(nodes.ids, nodes.ids)
         cand = np.nonzero(inner & ((np.arange(n) - first) % 2 == p % 2))[0]
+        triples = list(zip(nodes.label[cand - 1].tolist(), nodes.label[cand].tolist(), nodes.label[cand + 1].tolist()))
+        fresh = np.array([t not in refused for t in triples], bool)
+        cand, triples = cand[fresh], [t for t, f in zip(triples, fresh) if f]
         accepted = np.zeros(0, int)
         if cand.size:
             slot = {int(lab): k for k, lab in enumerate(nodes.label[cand - 1])}
@@ -174,6 +186,7 @@ def _coarsen(nodes, tol):
             extra_span = np.concatenate([mine[sel], np.arange(cand.size)])
             err, _, _ = _check(nodes, cand - 1, cand + 1, extra, extra_span)
             accepted = cand[err <= tol]
+            refused.update(t for t, e in zip(triples, err) if not e <= tol)
         if accepted.size:
             gone = set(nodes.label[accepted].tolist())
             prev_label = dict(zip(nodes.label[accepted].tolist(), nodes.label[accepted - 1].tolist()))
