@@ -5,7 +5,9 @@ points, absorbed points: ``chain.truth``) lies within ``tol`` of the segment bet
 its end points, and a *circle/arc* when a least-squares circle through them (Kasa:
 minimise ``sum (|p - c|^2 - r^2)^2``, linear in ``c`` and ``r^2 - |c|^2``) has every
 true point within ``tol`` of it and the chain runs monotonically round the centre.
-"Within" is checked at those points only (the same points that check the chain).
+"Within" is checked at those points only (the same points that check the chain); the
+chain's span ends, true points too, are tried first, so a chain that is neither costs no
+projection.
 
 Results: ``Line(start, end)``, ``Arc(centre, radius, start_angle, end_angle)`` (counter-
 clockwise from start to end; ``end - start`` = 2 pi for a full circle), with their
@@ -75,11 +77,21 @@ def _kasa(pts):
     return (sol[:2], math.sqrt(r2)) if np.isfinite(r2) and r2 > 0 else (None, None)
 
 
+def _nodes(chain):
+    """The chain's span ends: points of the true curve, a first test that needs no projection."""
+    return np.vstack([chain.cp[:, 0], chain.cp[-1:, -1]])
+
+
+def _off_line(pts, a, ab, L):
+    rel = pts - a
+    return np.abs(rel[:, 0] * ab[1] - rel[:, 1] * ab[0]) / L
+
+
 def as_line(chain, tol):
     a, b = chain.start, chain.end
     ab = b - a
     L = float(np.linalg.norm(ab))
-    if chain.closed or L <= tol:
+    if chain.closed or L <= tol or _off_line(_nodes(chain), a, ab, L).max() > tol:
         return None
     rel = chain.truth - a
     along = rel @ ab / L
@@ -90,6 +102,11 @@ def as_line(chain, tol):
 
 
 def as_arc(chain, tol):
+    nodes = _nodes(chain)
+    if len(nodes) >= 3:
+        centre, r = _kasa(nodes)
+        if centre is None or np.abs(np.linalg.norm(nodes - centre, axis=1) - r).max() > tol:
+            return None  # the true nodes are already off every circle near them
     pts = chain.truth
     if len(pts) < 5:
         return None
