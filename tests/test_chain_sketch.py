@@ -110,5 +110,8 @@ def test_json_gives_the_bspline_and_points_at_points_tol(tmp_path):
         pts = np.array([curve.evaluate(float(x)) for x in u])
         assert np.abs(pts[:, 2] - 0.3).max() <= tol
         assert max(Part.Vertex(FreeCAD.Vector(*p)).distToShape(face)[0] for p in pts) <= tol
+        # how the curve was checked is said, and it is not claimed certified
+        assert c["check"]["certified"] is False and c["check"]["points_per_span"] >= 5
+        assert c["check"]["max_error"] <= 0.5 * tol
         for p in cd["points"][::50]:  # --points-tol 0: on the surface within --tol
             assert Part.Vertex(FreeCAD.Vector(*p)).distToShape(face)[0] <= tol

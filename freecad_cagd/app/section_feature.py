@@ -163,6 +163,11 @@ def report_line(section):
     s = section.summary()
     line = ("level = %.9g: %d curves (%d closed), %d isolated points, %d singular points"
             % (section.level, s["curves"], s["closed"], s["isolated_points"], s["singular_points"]))
+    checks = [c.chain.check for c in section.components if c.chain is not None and c.chain.check]
+    if checks:
+        line += (", curves checked against the true curve at %d points per span (largest error %.2g; "
+                 "sampled, not certified)" % (max(c.get("points_per_span", 0) for c in checks),
+                                             max(c.get("max_error", 0.0) for c in checks)))
     if section.messages:
         line += " [%s]" % "; ".join(section.messages)
     return line

@@ -85,7 +85,14 @@ class Component:
         if self.chain is not None:
             from freecad_cagd.core.curves.section_chains import bspline_3d
             out["bspline"] = bspline_3d(self.chain, *self.plane)
+            out["check"] = check_summary(self.chain.check)
         return out
+
+
+def check_summary(check):
+    """How a chain was checked against its true curve, for reports: ``{"certified": False,
+    "points_per_span": k, "max_error": e, "tol": t}`` (sampled: no bound covers a whole span)."""
+    return {key: check[key] for key in ("certified", "points_per_span", "max_error", "tol") if key in check}
 
 
 def cluster_points(points, tol):
