@@ -17,6 +17,8 @@ same curves of the middle plane (fed with our sketch curve discretised at tol/10
 
 ``real``: the whole ``hammer.brep`` (45 B-spline faces, ``tests/data/hammer.brep``),
 6 levels: compute time, end-to-end ``make_section`` time, and what writing adds.
+``cancel``: how long after a cancel request ``make_section`` of the whole hammer by 300
+planes stops (and whether it left the document unchanged).
 ``cli``: wall time of ``python3 -m freecad_cagd section`` for 1 and 100 planes of the
 3x3 face (written to a temporary .brep) against the computing time it reports.
 
@@ -37,7 +39,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 HAMMER = os.path.join(ROOT, "tests", "data", "hammer.brep")
 NORMAL = (0.25, 0.15, 1.0)
-CASES = ("die", "bicubic3x3", "poles13x13", "hammer_face", "real", "cli")
+CASES = ("die", "bicubic3x3", "poles13x13", "hammer_face", "real", "cancel", "cli")
 
 
 def _imports():
@@ -171,6 +173,36 @@ def run_real(_case):
             "ours": t_ours, "writing": t_ours - t_comp, "freecad_slices": t_fc}
 
 
+def run_cancel(_case):
+    """Cancel latency: ``make_section`` of the whole hammer by 300 planes, with a cancel
+    predicate (the GUI's Cancel button is one) that turns true 0.5 s in; the time from then
+    until ``make_section`` has raised and left the document as it was."""
+    _imports()
+    import FreeCAD
+    import Part
+    from freecad_cagd.app.section_feature import make_section
+    from freecad_cagd.core import budget
+    from freecad_cagd.core.errors import InputError
+    shape = Part.Shape()
+    shape.read(HAMMER)
+    levels = levels_across(shape, (0.0, 0.0, 1.0), 300)
+    doc = FreeCAD.newDocument("bench")
+    src = doc.addObject("Part::Feature", "Hammer")
+    src.Shape = shape
+    doc.recompute()
+    before = len(doc.Objects)
+    start = time.perf_counter()
+    press = start + 0.5
+    try:
+        with budget.limited(cancelled=lambda: time.perf_counter() >= press):
+            make_section(src, (0.0, 0.0, 1.0), levels, doc=doc)
+        raised = False
+    except InputError as exc:  # the feature reports the cancel as its failure
+        raised = "cancelled" in str(exc)
+    end = time.perf_counter()
+    return {"case": "cancel", "raised": raised, "latency": end - press, "unchanged": len(doc.Objects) == before}
+
+
 def run_cli(_case):
     _imports()
     face = wavy_face(3)
@@ -207,6 +239,8 @@ def run_case(case):
         return run_real(case)
     if case == "cli":
         return run_cli(case)
+    if case == "cancel":
+        return run_cancel(case)
     return run_face(case)
 
 
@@ -217,6 +251,11 @@ def report(res):
               "(%.2f of compute; target <= 0.5); Shape.slices %.2f s"
               % (case, res["faces"], res["planes"], res["compute"], res["ours"], res["writing"],
                  res["writing"] / res["compute"], res["freecad_slices"]))
+        return
+    if case == "cancel":
+        print("cancel       hammer, 300 planes, Cancel pressed 0.5 s in: %s %.3f s later, document %s "
+              "(target <= 0.5 s)" % ("raised" if res["raised"] else "FINISHED before it,", res["latency"],
+                                     "unchanged" if res["unchanged"] else "CHANGED"))
         return
     if case == "cli":
         one, many = res["1"], res["100"]

@@ -35,6 +35,8 @@ bound covers the whole span.
 """
 import numpy as np
 
+from freecad_cagd.core import budget
+
 from . import bezier_spans
 from .chain import SpanChain
 
@@ -145,6 +147,7 @@ def _refine(nodes, tol):
     is not checked again (its two nodes, by label, stay as they are)."""
     passed = np.zeros(0, np.int64)  # label pairs of the spans found within tol
     for _ in range(MAX_LEVELS):
+        budget.check("refining curve spans")
         s = nodes.span_starts()
         key = nodes.label[s].astype(np.int64) * (1 << 31) + nodes.label[s + 1]
         s = s[~np.isin(key, passed)]
@@ -168,6 +171,7 @@ def _coarsen(nodes, tol):
     quiet = 0
     refused = set()  # (previous, node, next) labels of removals found above tol: they stay so
     for p in range(MAX_PASSES):
+        budget.check("coarsening curve spans")
         n = len(nodes.ids)
         inner = np.zeros(n, bool)
         inner[1:-1] = (nodes.ids[:-2] == nodes.ids[1:-1]) & (nodes.ids[1:-1] == nodes.ids[2:])
