@@ -180,9 +180,10 @@ def _double_normal_cells(chains, tol):
     g2 = np.einsum("ijk,jk->ij", D, T)
     step_ok = chain_ids[:-1] == chain_ids[1:]
 
-    def changes(g):
-        c = np.stack([g[:-1, :-1], g[1:, :-1], g[:-1, 1:], g[1:, 1:]])
-        return (c.min(axis=0) <= 0) & (c.max(axis=0) >= 0)
+    def changes(g):  # a cell whose corners have g <= 0 and g >= 0
+        up, down = g >= 0, g <= 0
+        return ((up[:-1, :-1] | up[1:, :-1] | up[:-1, 1:] | up[1:, 1:])
+                & (down[:-1, :-1] | down[1:, :-1] | down[:-1, 1:] | down[1:, 1:]))
     cells = changes(g1) & changes(g2) & step_ok[:, None] & step_ok[None, :]
     cells &= np.triu(np.ones_like(cells, dtype=bool), k=2)
     return grid, dense, g1, g2, np.nonzero(cells)
