@@ -186,13 +186,14 @@ class SpanChain:
         return self.breaks[idx] + w * np.diff(self.breaks)[idx], pts, q
 
     def true_params(self, idx, w):
-        """Carrier parameters of span ``idx`` at local ``w``, projected onto the true curve, per carrier."""
+        """Carrier parameters of span ``idx`` at local ``w``, projected onto the true curve, per
+        carrier (two Newton steps from the span's parameter image, as the chain's own check)."""
         q = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(3, w), self.qcp[idx])
         for c, carrier in enumerate(self.carriers):
             rows = np.nonzero(self.span_carrier[idx] == c)[0]
             if rows.size:
                 ids = self.curve_ids[idx[rows]]
-                yield carrier, rows, ids, carrier.project(q[rows], ids)
+                yield carrier, rows, ids, carrier.project(q[rows], ids, iterations=2)
 
     def true_plane_points(self, idx, w):
         """Sketch-plane points ON the true curve at span ``idx``, local ``w`` (parameter images

@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from freecad_cagd.core.offsets.pieces import maximise, sample_offset
+from freecad_cagd.core.offsets.pieces import curvatures, maximise, sample_offset
 from freecad_cagd.core.geom2d import turn_angle
 from freecad_cagd.core.offsets.raw import CORNER_ANGLE, SIDES
 
@@ -55,7 +55,7 @@ def cusp_distance(chains, side, tol):
             if k[i] <= max(best, found[0]):
                 continue
             lo, hi = s.t[max(i - 1, 0)], s.t[min(i + 1, len(s.t) - 1)]
-            t, kmax = maximise(lambda u: side * piece.curvature(u), lo, hi)
+            t, kmax = maximise(lambda u: side * curvatures(piece, u), lo, hi)
             if kmax < k[i]:
                 t, kmax = s.t[i], k[i]
             if kmax > found[0]:

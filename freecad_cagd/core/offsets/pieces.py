@@ -272,25 +272,26 @@ def sample_frames(piece, tol, distance):
     return data
 
 
-GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 
 
-def maximise(f, lo, hi, iterations=60):
-    """Golden-section search for the maximum of a unimodal ``f`` on ``[lo, hi]``."""
-    a, b = lo, hi
-    c, d = b - GOLDEN * (b - a), a + GOLDEN * (b - a)
-    fc, fd = f(c), f(d)
-    for _ in range(iterations):
-        if fc > fd:
-            b, d, fd = d, c, fc
-            c = b - GOLDEN * (b - a)
-            fc = f(c)
-        else:
-            a, c, fc = c, d, fd
-            d = a + GOLDEN * (b - a)
-            fd = f(d)
+def maximise(f, lo, hi, points=17, rounds=12):
+    """The maximum of ``f`` (vectorised: an array of parameters to an array of values) on
+    ``[lo, hi]``, unimodal there: ``f`` at ``points`` equal steps, the bracket shrunk to the
+    two steps about the best, ``rounds`` times (each round shrinks it ``(points - 1) / 2``-fold:
+    12 rounds of 17 points leave 1.5e-11 of it, in 12 calls instead of one per step)."""
+    a, b = float(lo), float(hi)
+    for _ in range(rounds):
+        t = np.linspace(a, b, points)
+        i = int(np.argmax(f(t)))
+        a, b = t[max(i - 1, 0)], t[min(i + 1, points - 1)]
     t = 0.5 * (a + b)
-    return t, f(t)
+    return t, float(np.asarray(f(np.array([t])))[0])
+
+
+def curvatures(piece, ts):
+    """Signed curvatures of ``piece`` at the parameters ``ts`` (one batched evaluation)."""
+    _, D1, D2 = piece.frames(ts)
+    return frame_quantities(D1, D2)[2]
 
 
 def _bisect(f, lo, hi, iterations=60):
@@ -337,7 +338,7 @@ def cusp_parameters(piece, t, kappa, side, distance, band=0.0):
     near = np.nonzero((mid < 0) & (mid + reach > band) & (mid > left) & (mid >= right))[0] + 1
     for i in near:  # local maxima of s k below 1 / d at the samples that might exceed it between
         budget.check("locating the offset's cusps")
-        tm, km = maximise(lambda u: side * piece.curvature(u), t[i - 1], t[i + 1])
+        tm, km = maximise(lambda u: side * curvatures(piece, u), t[i - 1], t[i + 1])
         if km > 1.0 / distance + band:
             out.extend([_bisect(h, t[i - 1], tm), _bisect(h, tm, t[i + 1])])
     return sorted(out)
