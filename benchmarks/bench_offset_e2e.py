@@ -11,7 +11,8 @@ first (``make_section``, not timed); then, for every curve of that section sketc
   wires: OCC's one-sided result) plus one ``Part::Feature`` holding them, recomputed.
 
 ``d`` is 2 % of the face's bounding-box diagonal. Printed per face: both times, the ratio
-ours / FreeCAD (target <= 10, goal <= 1), whether FreeCAD failed, our offset sketch's
+ours / FreeCAD (target <= 10, goal <= 1; none where FreeCAD fails on a wire: not the
+same work then), our offset sketch's
 geometries and poles per B-spline geometry. Run:
 ``/usr/bin/python3 benchmarks/bench_offset_e2e.py [case ...]`` (each case in its own process,
 ``--limit`` seconds, default 300).
@@ -67,11 +68,13 @@ def run_face(case):
 
 
 def report(res):
-    ratio = res["ours"] / res["freecad"] if res["freecad"] > 0 else float("inf")
-    print("%-12s d = %.4g, %d wires: ours %.3f s, FreeCAD %.3f s (%s), ratio ours/FreeCAD %.1f "
+    if res["failed"]:  # not the same work: no ratio
+        ratio = "none (FreeCAD failed on %d of %d wires)" % (res["failed"], res["wires"])
+    else:
+        ratio = "%.1f" % (res["ours"] / res["freecad"]) if res["freecad"] > 0 else "inf"
+    print("%-12s d = %.4g, %d wires: ours %.3f s, FreeCAD %.3f s, ratio ours/FreeCAD %s "
           "(target <= 10); our sketch %s, poles per B-spline %s"
-          % (res["case"], res["d"], res["wires"], res["ours"], res["freecad"],
-             "failed on %d" % res["failed"] if res["failed"] else "ok", ratio, res["kinds"], res["poles"]))
+          % (res["case"], res["d"], res["wires"], res["ours"], res["freecad"], ratio, res["kinds"], res["poles"]))
 
 
 if __name__ == "__main__":

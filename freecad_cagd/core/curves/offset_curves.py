@@ -5,9 +5,9 @@ Each part of an ``offsets.assemble.OffsetChain`` is made of stretches of one raw
 
 * a stretch of a run offsetting a source piece lies on the true offset
   ``O(t) = P(t) + s d N(t)`` (``s`` the side): its points, within ``tol / 4`` of ``O``, are
-  given parameters (interpolated from the run's samples, then Gauss-Newton on
-  ``|O(t) - X|``), and from every ``NODE_STRIDE``-th of them a chain of cubic Hermite
-  spans is built on :class:`OffsetCarrier`
+  given parameters (interpolated from the run's samples); every ``NODE_STRIDE``-th of
+  them (and the last) is projected onto ``O`` (Gauss-Newton on ``|O(t) - X|``), and from
+  those nodes a chain of cubic Hermite spans is built on :class:`OffsetCarrier`
   (``build.build_chains``: exact points and tangents of ``O``, checked against ``O``
   within ``tol / 2``; ``O' = P' (1 - s d k)``); a chain within ``tol / 2`` of a line or a
   circle is that line or arc (``primitives.recognise``);
@@ -124,12 +124,12 @@ def offset_curves(chains, distance, tol):
                 if kind == "piece" and piece is not None:
                     t = _guess_params(path, run, pos)
                     if t is not None:
-                        t = _project(piece, side, distance, np.asarray(pts, float), t)
+                        keep = np.unique(np.r_[np.arange(0, len(t), NODE_STRIDE), len(t) - 1])
+                        t = _project(piece, side, distance, np.asarray(pts, float)[keep], t[keep])
                         pending.append((len(out), len(per_part), len(shapes), pts, chain.closed and
                                         len(chain.parts) == 1 and len(records) == 1))
                         curves.append((piece, side))
-                        keep = np.unique(np.r_[np.arange(0, len(t), NODE_STRIDE), len(t) - 1])
-                        nodes.append(np.column_stack([t[keep], np.zeros(len(keep))]))
+                        nodes.append(np.column_stack([t, np.zeros(len(t))]))
                         shapes.append(None)  # the chain, built below with all the others
                         continue
                 if kind == "arc" and run in path.centres:
