@@ -3,7 +3,9 @@
 Same process, same source, same distance, one side. For each face of
 ``bench_section_e2e`` (``sample:die``, a random bicubic face of 3x3 patches, one of 13x13
 poles, face 18 of OCCT's ``hammer.brep``) the section by the middle oblique plane is made
-first (``make_section``, not timed); then, for every curve of that section sketch:
+first (``make_section``, not timed; its result stays in the feature's memory, and our
+offset reads the section's true curve from it, as it does in a document after the section
+is made); then, for every curve of that section sketch:
 
 * ours: ``make_offset(sketch, d, side="left")`` until its sketch exists and the document
   is recomputed (``make_offset`` recomputes);

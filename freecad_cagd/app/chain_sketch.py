@@ -48,17 +48,10 @@ def curve_geometry(shape):
 
 
 def offset_geometries(result, tol):
-    """``(geometries, polylines)`` of a trimmed offset (``core.offsets.trim.OffsetResult``):
-    each part's lines, arcs and chains on the true offset (``core.curves.offset_curves``),
-    and the polylines of the parts without them (written by the sketch writer's fit)."""
-    geometries, polylines = [], []
-    for chain, parts in zip(result.chains, offset_curves(result.chains, result.distance, tol)):
-        for (pts, _kind), shapes, line in zip(chain.parts, parts, chain.polylines()):
-            if shapes is None:
-                polylines.append(line)
-            else:
-                geometries.extend(curve_geometry(s) for s in shapes)
-    return geometries, polylines
+    """The Part geometries of a trimmed offset (``core.offsets.trim.OffsetResult``): each
+    part's lines, arcs and chains on the true offset (``core.curves.offset_curves``)."""
+    return [curve_geometry(s) for parts in offset_curves(result.chains, result.distance, tol)
+            for shapes in parts for s in shapes]
 
 
 def component_geometries(component, tol):

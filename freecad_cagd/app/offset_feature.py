@@ -139,9 +139,9 @@ class OffsetFeature(OneSketchFeature):
                   % (d, obj.Side, obj.Join, len(result.chains), sum(c.closed for c in result.chains),
                      len(result.corners()))] + result.messages
         obj.Report = report
-        geometries, polylines = chain_sketch.offset_geometries(result, tol)
-        self.write(obj, placement, polylines, tol,
-                   labels.with_source("Offset %s %s" % (labels.length(d), obj.Side), [obj.Source]), geometries)
+        self.write(obj, placement, [], tol,
+                   labels.with_source("Offset %s %s" % (labels.length(d), obj.Side), [obj.Source]),
+                   chain_sketch.offset_geometries(result, tol))
         FreeCAD.Console.PrintMessage("CAGD Offset %s:\n  %s\n" % (obj.Label, "\n  ".join(report)))
 
 

@@ -49,24 +49,6 @@ def _clean(points, closed):
     return pts
 
 
-def _thin(pts, gap):
-    """``pts`` without the points nearer than ``gap`` to the last point kept (greedy, the
-    end point always kept): clusters of points within rounding of each other, which OCC's
-    interpolation refuses, become one point. Every dropped point is within ``gap`` of a kept one."""
-    step = np.linalg.norm(np.diff(pts, axis=0), axis=1)
-    if len(pts) < 3 or step.min() >= gap:
-        return pts
-    keep, last = [0], pts[0]
-    for i in range(1, len(pts) - 1):
-        if np.linalg.norm(pts[i] - last) >= gap:
-            keep.append(i)
-            last = pts[i]
-    if np.linalg.norm(pts[-1] - last) < gap and len(keep) > 1:
-        keep.pop()
-    keep.append(len(pts) - 1)
-    return pts[keep]
-
-
 def _segment_distances(q, a, b):
     """Distance of each q[i] to the segment [a[i], b[i]] (arrays (k, 2))."""
     d = b - a
@@ -212,10 +194,7 @@ def fit_curve_2d(points, tol, closed=False):
     circle = _as_circle(pts, tol, closed)
     if circle is not None:
         return circle
-    try:
-        return _as_bspline(pts, tol, closed)
-    except Part.OCCError:  # clusters of points within tol (a zero-angle join of an offset)
-        return _as_bspline(_thin(pts, 0.5 * tol), 0.5 * tol, closed)
+    return _as_bspline(pts, tol, closed)
 
 
 def placed_edges(geometries, placement):

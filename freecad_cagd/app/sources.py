@@ -235,8 +235,12 @@ def _written_section_pieces(sketch, edges, tol):
     if found is None:
         return None
     section, section_tol = found
-    written = [g for c in section.components for g in (chain_sketch.component_geometries(c, section_tol) or [None])]
-    if len(written) != len(edges) or any(g is None for g in written):
+    curves = [c for c in section.components if c.kind != "point"]  # points are not offset
+    per_component = [chain_sketch.component_geometries(c, section_tol) for c in curves]
+    if any(geos is None for geos in per_component):  # a component fitted from points: read the sketch
+        return None
+    written = [g for geos in per_component for g in geos]
+    if len(written) != len(edges):
         return None
     size = max(1.0, sketch.Shape.BoundBox.DiagonalLength)
     for geo, edge in zip(written, edges):
@@ -244,7 +248,7 @@ def _written_section_pieces(sketch, edges, tol):
         if abs(mine.Length - edge.Length) > 1e-9 * size or any(
                 (a.Point - b.Point).Length > 1e-9 * size for a, b in zip(mine.Vertexes, edge.Vertexes)):
             return None
-    return section_pieces(section, tol, section_tol)[1]
+    return [p for comp, geos in zip(curves, per_component) for p in _branch_pieces(comp, geos, tol)]
 
 
 def shape_source(shape, tol, label="the source"):
@@ -278,14 +282,14 @@ def object_source(obj, tol=None):
     return placement, pieces, tol
 
 
-def section_pieces(section, tol, geometry_tol=None):
+def section_pieces(section, tol):
     """(placement, pieces) of one ``PlaneSection``'s curve components: the geometries of
     their chains' branches (``chain_sketch``: lines, arcs, the chains' own B-splines, no
     refit), or for a component without chains its points fitted within ``tol``."""
     placement = sketch_writer.plane_placement(section.normal, section.level)
     pieces = []
     for comp in section.components:
-        geos = chain_sketch.component_geometries(comp, geometry_tol or tol)
+        geos = chain_sketch.component_geometries(comp, tol)
         if geos is None:
             if comp.kind == "point" or len(comp.points) < 2:
                 continue
@@ -293,8 +297,15 @@ def section_pieces(section, tol, geometry_tol=None):
             geos = [sketch_writer.fit_curve_2d(pts, tol, closed=comp.kind == "closed")]
             pieces.extend(pieces_of_edges([g.toShape() for g in geos], FreeCAD.Placement(), tol))
             continue
-        for branch, geo in zip(comp.branches, geos):
-            exact = piece_from_chain(branch, len(pieces)) if isinstance(geo, Part.BSplineCurve) else None
-            pieces.extend([exact] if exact is not None else
-                          pieces_of_edges([geo.toShape()], FreeCAD.Placement(), tol))
+        pieces.extend(_branch_pieces(comp, geos, tol))
     return placement, pieces
+
+
+def _branch_pieces(comp, geometries, tol):
+    """The pieces of a component's branches: read on the true curve where the branch is
+    written as its chain's B-spline (``core.curves.exact_pieces``), else of its line or arc."""
+    pieces = []
+    for branch, geo in zip(comp.branches, geometries):
+        exact = piece_from_chain(branch) if isinstance(geo, Part.BSplineCurve) else None
+        pieces.extend([exact] if exact is not None else pieces_of_edges([geo.toShape()], FreeCAD.Placement(), tol))
+    return pieces

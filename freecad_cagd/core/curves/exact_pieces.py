@@ -31,7 +31,7 @@ def _frames(chain, u):
     return P, T * sign[:, None], k * sign, np.hypot(g[:, 0], g[:, 1])
 
 
-def piece_from_chain(chain, label=None):
+def piece_from_chain(chain):
     """The exact-frame piece of ``chain`` (see the module docstring), or None."""
     if chain.qcp is None or not chain.carriers or np.isnan(chain.qcp).any() or \
             not all(hasattr(c, "curvature_frames") for c in chain.carriers):
@@ -45,6 +45,6 @@ def piece_from_chain(chain, label=None):
         out[:, 0], out[:, 1], out[:, 2] = P, s[:, None] * T, (k * s * s)[:, None] * N
         return out
 
-    piece = Piece(lambda t: batch([t])[0], (chain.breaks[0], chain.breaks[-1]), chain.breaks[1:-1], label, batch)
+    piece = Piece(lambda t: batch([t])[0], (chain.breaks[0], chain.breaks[-1]), chain.breaks[1:-1], None, batch)
     piece.min_samples = SAMPLES_PER_SPAN
     return piece

@@ -15,8 +15,7 @@ Each part of an ``offsets.assemble.OffsetChain`` is made of stretches of one raw
 * miter legs (and anything else: bridges, cutters) are straight segments, exactly.
 
 ``offset_curves(chains, distance, tol)``: per offset chain, per part, a list of
-``primitives.Line``, ``primitives.Arc`` or :class:`chain.SpanChain` in order, or None for
-a part without run records (its polyline is then written as it is).
+``primitives.Line``, ``primitives.Arc`` or :class:`chain.SpanChain` in order.
 """
 
 import math
@@ -74,9 +73,9 @@ def _guess_params(path, run, pos):
     m = len(path.V) - 1
     own = np.nonzero(path.vertex_run == run)[0]
     at, ts = own.astype(float), path.vertex_t[own]
-    first = path.run_t.get(run)
+    first = path.run_start.get(run)
     if first is not None and own[0] > 0 and path.vertex_run[own[0] - 1] != run:
-        at, ts = np.concatenate([[own[0] - 1.0], at]), np.concatenate([[first[0]], ts])
+        at, ts = np.concatenate([[own[0] - 1.0], at]), np.concatenate([[first], ts])
     ok = np.isfinite(ts)
     at, ts = at[ok], ts[ok]
     if not len(at):
@@ -111,10 +110,7 @@ def offset_curves(chains, distance, tol):
     out, pending, curves, nodes = [], [], [], []
     for chain in chains:
         per_part = []
-        for (part_pts, _kind), records in zip(chain.parts, chain.runs):
-            if not records:
-                per_part.append(None)
-                continue
+        for records in chain.runs:
             shapes = []
             for path_id, run, pts, pos in records:
                 if np.hypot(*np.diff(pts, axis=0).T).sum() <= SLIVER * tol:
@@ -134,20 +130,24 @@ def offset_curves(chains, distance, tol):
                         continue
                 if kind == "arc" and run in path.centres:
                     shapes.append(_arc(path.centres[run], distance, np.asarray(pts, float)))
-                elif np.linalg.norm(pts[-1] - pts[0]) > SLIVER * tol:
-                    shapes.append(Line(pts[0], pts[-1]))
+                else:
+                    shapes.append(_line(pts, tol))
             per_part.append(shapes)
         out.append(per_part)
     built = build_chains(OffsetCarrier(curves, distance), nodes, 0.5 * tol) if nodes else []
     for (c, p, s, pts, closed), chain in zip(pending, built):
         if chain is None:  # its nodes were one point
-            out[c][p][s] = Line(pts[0], pts[-1]) if np.linalg.norm(pts[-1] - pts[0]) > SLIVER * tol else None
+            out[c][p][s] = _line(pts, tol)
             continue
         chain.closed = bool(closed)
         shape = recognise(chain, 0.5 * tol)
         out[c][p][s] = shape if shape is not None else chain
-    return [[None if shapes is None else _merged([x for x in shapes if x is not None], tol) for shapes in per_part]
-            for per_part in out]
+    return [[_merged([x for x in shapes if x is not None], tol) for shapes in per_part] for per_part in out]
+
+
+def _line(pts, tol):
+    """The segment between the first and last of ``pts``, or None when they are one point."""
+    return Line(pts[0], pts[-1]) if np.linalg.norm(pts[-1] - pts[0]) > SLIVER * tol else None
 
 
 def _merged(shapes, tol):

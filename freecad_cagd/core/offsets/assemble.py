@@ -22,10 +22,10 @@ class OffsetChain:
     ``runs`` = per part, its stretches of one raw run each: (path id, run id, points, path
     positions of the points), from which ``core.curves.offset_curves`` reads the true offset."""
 
-    def __init__(self, parts, corners, closed, sides, path_ids=(), runs=None, paths=()):
+    def __init__(self, parts, corners, closed, sides, path_ids, runs, paths):
         self.parts, self.corners, self.closed, self.sides = parts, corners, closed, sides
         self.path_ids = frozenset(path_ids)  # the raw paths it was cut from
-        self.runs = runs if runs is not None else [[] for _ in parts]
+        self.runs = runs
         self.paths = paths  # all raw paths of the trimming (``runs`` index them)
 
     def points(self):

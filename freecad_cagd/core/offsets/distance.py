@@ -26,9 +26,9 @@ class SourceDistance:
 
     The segments are bucketed in a grid of square cells of side ``c >= reach``, each segment
     in every cell its bounding box meets. A segment within ``reach`` of a point meets the
-    ``3 x 3`` cells about the point's cell, so only those buckets are searched (their union
-    for a block of consecutive points): the minimum over them is the minimum over all
-    segments whenever it is below ``reach``."""
+    ``3 x 3`` cells about the point's cell, so the points of each cell are searched against
+    those buckets only: the minimum over them is the minimum over all segments whenever it
+    is below ``reach``."""
 
     def __init__(self, chains, tol, reach):
         segs = []
@@ -54,7 +54,6 @@ class SourceDistance:
         self._inv = 1.0 / np.maximum(np.einsum("ij,ij->i", AB, AB), 1e-300)
         # squared distances overflow beyond about 1e154: hypot then (slower, same value)
         self._huge = float(np.abs(self.seg).max()) + float(reach) > 1e150
-        self.size = float(self._candidates(np.unique(self.keys))[1].sum(axis=1).mean())  # per point, on average
 
     def _candidates(self, keys):
         """Start and count, in the sorted buckets, of the 3 x 3 cells about the cells ``keys``."""
@@ -116,7 +115,6 @@ class SharpDistance:
     def __init__(self, source, wedges, distance):
         self.source, self.distance = source, distance
         self.kites = np.array(wedges, dtype=float).reshape(-1, 4, 2)
-        self.size = source.size + len(self.kites)
 
     def __call__(self, q):
         out = self.source(q)

@@ -43,7 +43,7 @@ class SourceExtent:
     per chain the bounding box and the total absolute turning; the sample count."""
 
     def __init__(self, chains, tol):
-        self.boxes, self.turning, self._points = [], [], []
+        self.boxes, self.turning, self._points, self._crossing = [], [], [], {}
         self.samples = 0
         for chain in chains:
             budget.check("sampling the offset's source")
@@ -70,9 +70,14 @@ class SourceExtent:
         return math.inf if self.crosses_itself(k) else 0.5 * float(np.min(hi - lo))
 
     def crosses_itself(self, k):
-        """Whether chain ``k``'s samples (within tol of it) cross each other."""
+        """Whether chain ``k``'s samples (within tol of it) cross each other (found once)."""
+        if k not in self._crossing:
+            self._crossing[k] = self._find_crossing(*self._points[k])
+        return self._crossing[k]
+
+    @staticmethod
+    def _find_crossing(P, closed):
         from freecad_cagd.core.offsets.intersect import segment_intersections
-        P, closed = self._points[k]
         keep = np.concatenate([[True], np.any(np.diff(P, axis=0) != 0, axis=1)])
         P = P[keep]
         if closed and len(P) > 1 and np.array_equal(P[0], P[-1]):

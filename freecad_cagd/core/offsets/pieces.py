@@ -272,8 +272,6 @@ def sample_frames(piece, tol, distance):
     return data
 
 
-
-
 def maximise(f, lo, hi, points=17, rounds=12):
     """The maximum of ``f`` (vectorised: an array of parameters to an array of values) on
     ``[lo, hi]``, unimodal there: ``f`` at ``points`` equal steps, the bracket shrunk to the

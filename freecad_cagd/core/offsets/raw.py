@@ -39,7 +39,7 @@ class RawPath:
         self.runs = []
         self.wedges = []  # (corner, a, miter, b) of each miter join: its kite
         self.centres = {}  # run index -> centre of each arc run (its radius is the distance)
-        self.run_t = {}  # run index -> the piece parameters at its first and last point (piece runs)
+        self.run_start = {}  # run index -> the piece parameter of its first point (piece runs)
         self._V, self._run, self._t = [], [], []  # per run: vertices, run id, vertex parameters
 
     def _last(self):
@@ -48,7 +48,7 @@ class RawPath:
     def add_run(self, kind, points, piece=None, ts=None, side=0, centre=None):
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
         ts = np.full(len(pts), np.nan) if ts is None else np.asarray(ts, dtype=float)
-        ends = (float(ts[0]), float(ts[-1])) if len(ts) else None
+        start = float(ts[0]) if len(ts) else None
         last = self._last()
         if last is not None and np.linalg.norm(pts[0] - last) > 1e-12 * (1 + np.abs(pts[0]).max()):
             self._append("bridge", None, 0, pts[:1], [np.nan])  # a straight bridge over the gap
@@ -58,8 +58,8 @@ class RawPath:
         self._append(kind, piece, side, pts, ts)
         if centre is not None:
             self.centres[len(self.runs) - 1] = np.asarray(centre, dtype=float)
-        if piece is not None and ends is not None:
-            self.run_t[len(self.runs) - 1] = ends
+        if piece is not None and start is not None:
+            self.run_start[len(self.runs) - 1] = start
 
     def _append(self, kind, piece, side, pts, ts):
         self.runs.append((kind, piece, side))

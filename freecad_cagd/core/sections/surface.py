@@ -256,7 +256,8 @@ def _section_chunk(patches, n, chunk, tol, method):
         xyz = lift(pts, d, n)
         if _is_loop(pl):
             true = p.geo.lift(np.asarray(pl, float))  # the tracer's nodes: true points
-            if _diameter(true) < tol:
+            # the box first: a big loop costs no point pairs
+            if np.ptp(true, axis=0).max() < tol and _diameter(true) < tol:
                 if p.inside(pl[0])[0]:
                     per_plane[k].isolated.append(true[0])
                     per_plane[k].messages.append(
