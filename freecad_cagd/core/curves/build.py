@@ -30,6 +30,10 @@ the distance of that true point to the span is found by Newton foot points
    span that replaces its two spans is still within ``tol`` at its check points and
    at every true point absorbed so far (greedy; stops when two passes remove nothing).
 
+Every check is kept by the labels of the span's two nodes (``_Checked``): the final
+spans take their errors and true check points from their latest check, not from a
+check of their own.
+
 The result is "checked at CHECKS points per span" (``check["certified"] = False``): no
 bound covers the whole span.
 """
@@ -114,6 +118,32 @@ class _Nodes:
             setattr(self, name, getattr(self, name)[keep])
 
 
+class _Checked:
+    """The latest check of every span checked so far, by the labels of its two nodes: its
+    error and true check points (a span's nodes never change, so a result stays valid
+    while both nodes remain neighbours)."""
+
+    def __init__(self):
+        self.keys, self.err, self.truth = [], [], []
+
+    @staticmethod
+    def key(nodes, a, b):
+        return nodes.label[a].astype(np.int64) * (1 << 31) + nodes.label[b]
+
+    def add(self, keys, err, truth):
+        self.keys.append(keys)
+        self.err.append(err)
+        self.truth.append(truth)
+
+    def get(self, keys):
+        """(errors, true check points) of the spans ``keys`` (each must have been checked)."""
+        allkeys = np.concatenate(self.keys)
+        last = len(allkeys) - 1 - np.unique(allkeys[::-1], return_index=True)[1]  # latest entry per key
+        order = np.argsort(allkeys[last])
+        rows = last[order][np.searchsorted(allkeys[last][order], keys)]
+        return np.concatenate(self.err)[rows], np.concatenate(self.truth)[rows]
+
+
 def _check(nodes, a, b, extra=None, extra_span=None):
     """Errors (m,) of the spans a -> b against the true curve, the true check points
     (m, CHECKS, dim) and the projected parameters (m, CHECKS, 2).
@@ -142,22 +172,24 @@ def _check(nodes, a, b, extra=None, extra_span=None):
     return err, truth, qt
 
 
-def _refine(nodes, tol):
+def _refine(nodes, tol, checked):
     """Split spans above ``tol`` until none is; a span checked once and found within ``tol``
     is not checked again (its two nodes, by label, stay as they are)."""
     passed = np.zeros(0, np.int64)  # label pairs of the spans found within tol
     for _ in range(MAX_LEVELS):
         budget.check("refining curve spans")
         s = nodes.span_starts()
-        key = nodes.label[s].astype(np.int64) * (1 << 31) + nodes.label[s + 1]
-        s = s[~np.isin(key, passed)]
+        key = checked.key(nodes, s, s + 1)
+        fresh = ~np.isin(key, passed)
+        s, key = s[fresh], key[fresh]
         if not len(s):
             return
-        err, _, qt = _check(nodes, s, s + 1)
+        err, truth, qt = _check(nodes, s, s + 1)
+        checked.add(key, err, truth)
         # a span no longer than tol is within tol of the curve near it: not split again
         # (at a singular point the tangent is undefined and the check never passes)
         bad = (err > tol) & (np.linalg.norm(nodes.P[s + 1] - nodes.P[s], axis=1) > tol)
-        passed = np.union1d(passed, nodes.label[s[~bad]].astype(np.int64) * (1 << 31) + nodes.label[s[~bad] + 1])
+        passed = np.union1d(passed, key[~bad])
         if not bad.any():
             return
         split = s[bad]
@@ -165,7 +197,7 @@ def _refine(nodes, tol):
         nodes.insert(split, mid, nodes.ids[split])
 
 
-def _coarsen(nodes, tol):
+def _coarsen(nodes, tol, checked):
     absorbed = np.zeros((0, nodes.P.shape[1]))
     owner = np.zeros(0, int)  # label of the start node of the span holding the point
     quiet = 0
@@ -188,8 +220,10 @@ def _coarsen(nodes, tol):
             sel = mine >= 0
             extra = np.vstack([absorbed[sel], nodes.P[cand]])
             extra_span = np.concatenate([mine[sel], np.arange(cand.size)])
-            err, _, _ = _check(nodes, cand - 1, cand + 1, extra, extra_span)
-            accepted = cand[err <= tol]
+            err, truth, _ = _check(nodes, cand - 1, cand + 1, extra, extra_span)
+            ok = err <= tol
+            accepted = cand[ok]
+            checked.add(checked.key(nodes, accepted - 1, accepted + 1), err[ok], truth[ok])
             refused.update(t for t, e in zip(triples, err) if not e <= tol)
         if accepted.size:
             gone = set(nodes.label[accepted].tolist())
@@ -217,12 +251,13 @@ def build_chains(carrier, polylines, tol):
     q = np.vstack([np.asarray(pl, float).reshape(-1, 2) for pl in polylines])
     ids = np.repeat(np.arange(len(polylines)), [len(pl) for pl in polylines])
     nodes = _Nodes(carrier, q, ids, 1e-3 * tol)
-    _refine(nodes, tol)
-    absorbed, owner = _coarsen(nodes, tol)
+    checked = _Checked()
+    _refine(nodes, tol, checked)
+    absorbed, owner = _coarsen(nodes, tol, checked)
     s = nodes.span_starts()
     slot = {int(lab): k for k, lab in enumerate(nodes.label[s])}
     extra_span = np.array([slot[int(o)] for o in owner], int)
-    err, truth, _ = _check(nodes, s, s + 1, absorbed, extra_span)
+    err, truth = checked.get(checked.key(nodes, s, s + 1))
     cp, h, g0, g1 = nodes.spans(s, s + 1)
     qa, qb = nodes.q[s], nodes.q[s + 1]
     qcp = np.stack([qa, qa + g0 / 3.0, qb - g1 / 3.0, qb], axis=1)  # the parameter Hermite as Bezier
