@@ -44,7 +44,7 @@ from freecad_cagd.core import budget
 from . import bezier_spans
 from .chain import SpanChain
 
-CHECKS = 7  # interior check points per span (odd: the middle one is the split point)
+CHECKS = 5  # interior check points per span (odd: the middle one is the split point)
 MAX_LEVELS = 40
 MAX_PASSES = 24
 
