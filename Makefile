@@ -11,11 +11,11 @@ DEMO_OUT  := demo-output
 
 .PHONY: core-deps deps install demo screenshots test test-core lint bench clean
 
-# what the core needs (numpy, sympy, python-flint, pytest, pyflakes): no FreeCAD
+# what the core needs (numpy, scipy, sympy, python-flint, pytest, pyflakes): no FreeCAD
 core-deps:
-	@$(PY) -c "import pytest, numpy, sympy, pyflakes" 2>/dev/null \
+	@$(PY) -c "import pytest, numpy, scipy, sympy, pyflakes" 2>/dev/null \
 	  || (apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y \
-	       python3-pytest python3-pip python3-numpy python3-sympy python3-pyflakes)
+	       python3-pytest python3-pip python3-numpy python3-scipy python3-sympy python3-pyflakes)
 	@$(PY) -m pip --version >/dev/null 2>&1 || (apt-get update && \
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y python3-pip)
 	@PYTHONPATH=$(PKGDIR) $(PY) -c "import flint" 2>/dev/null || (mkdir -p $(PKGDIR) && \

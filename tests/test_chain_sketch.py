@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import freecad_cagd.app as cagd
+from freecad_cagd.core.curves.build import CHAIN_SHARE
 import FreeCAD
 import Part
 
@@ -112,6 +113,6 @@ def test_json_gives_the_bspline_and_points_at_points_tol(tmp_path):
         assert max(Part.Vertex(FreeCAD.Vector(*p)).distToShape(face)[0] for p in pts) <= tol
         # how the curve was checked is said, and it is not claimed certified
         assert c["check"]["certified"] is False and c["check"]["points_per_span"] >= 5
-        assert c["check"]["max_error"] <= 0.5 * tol
+        assert c["check"]["max_error"] <= CHAIN_SHARE * tol
         for p in cd["points"][::50]:  # --points-tol 0: on the surface within --tol
             assert Part.Vertex(FreeCAD.Vector(*p)).distToShape(face)[0] <= tol

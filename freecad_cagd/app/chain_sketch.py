@@ -1,10 +1,11 @@
-"""Sketch geometry straight from section chains (``core.curves``): no fitting, no projection.
+"""Sketch geometry straight from section chains (``core.curves``): no OCC fitting, no projection.
 
 Each branch of a component (a chain between corners) becomes ONE Part geometry in
-the sketch's XY plane: a ``Part.LineSegment`` or ``Part.Circle``/``Part.ArcOfCircle``
-where ``core.curves.primitives.recognise`` finds the true points within ``tol / 2``
-of one (the chain itself is within ``tol / 2`` of the true curve), else the chain's
-own B-spline (``SpanChain.to_bspline``: its poles, knots and multiplicities, lossless).
+the sketch's XY plane, its written form (``core.curves.compact.written_forms``): a
+``Part.LineSegment`` or ``Part.Circle``/``Part.ArcOfCircle`` where the true points are
+within ``tol / 2`` of one, else the compact quintic B-spline within ``tol`` minus the
+chain's own error of the chain, else the chain's own B-spline (``SpanChain.to_bspline``,
+lossless; the chain is within ``CHAIN_SHARE tol`` of the true curve).
 The chains are already in sketch coordinates (``core.curves.plane_frame``, the rule
 of ``sketch_writer.plane_placement``). Checked in tests (``tests/test_chain_sketch.py``),
 not at run time: no OCC projection here.
@@ -12,8 +13,8 @@ not at run time: no OCC projection here.
 import FreeCAD
 import Part
 
+from freecad_cagd.core.curves.compact import compact_forms, margins, written_forms
 from freecad_cagd.core.curves.offset_curves import offset_curves
-from freecad_cagd.core.curves.primitives import recognise
 
 _Z = FreeCAD.Vector(0, 0, 1)
 
@@ -30,14 +31,15 @@ def bspline_geometry(spline):
     return curve
 
 
-def branch_geometry(chain, tol):
-    """The Part geometry of one branch."""
-    shape = recognise(chain, 0.5 * tol)
-    return bspline_geometry(chain.to_bspline()) if shape is None else curve_geometry(shape)
+def prepare(sections, tol):
+    """Find the written forms of every branch of ``sections`` in one batch (cached on the
+    branches, so the sketches of all planes cost one least-squares solve per round)."""
+    written_forms([b for sec in sections for comp in sec.components for b in (comp.branches or [])], tol)
 
 
 def curve_geometry(shape):
-    """The Part geometry of a ``primitives.Line``, ``primitives.Arc`` or ``SpanChain``."""
+    """The Part geometry of a ``primitives.Line``, ``primitives.Arc``, ``compact.CompactSpline``
+    or ``SpanChain``."""
     kind = getattr(shape, "kind", None)
     if kind == "line":
         return Part.LineSegment(_vec(shape.start), _vec(shape.end))
@@ -49,9 +51,13 @@ def curve_geometry(shape):
 
 def offset_geometries(result, tol):
     """The Part geometries of a trimmed offset (``core.offsets.trim.OffsetResult``): each
-    part's lines, arcs and chains on the true offset (``core.curves.offset_curves``)."""
-    return [curve_geometry(s) for parts in offset_curves(result.chains, result.distance, tol)
-            for shapes in parts for s in shapes]
+    part's lines, arcs and chains on the true offset (``core.curves.offset_curves``), a
+    chain written as its compact B-spline where that is smaller (within ``tol`` of the true
+    offset: ``compact.margins``)."""
+    shapes = [s for parts in offset_curves(result.chains, result.distance, tol) for shapes in parts for s in shapes]
+    chains = [s for s in shapes if getattr(s, "kind", None) is None]
+    compact = dict(zip(map(id, chains), compact_forms(chains, margins(chains, tol))))
+    return [curve_geometry(compact.get(id(s)) or s) for s in shapes]
 
 
 def component_geometries(component, tol):
@@ -59,4 +65,4 @@ def component_geometries(component, tol):
     component has no chains (an edge lying in the plane: its points are fitted instead)."""
     if component.kind == "point" or not component.branches:
         return None
-    return [branch_geometry(b, tol) for b in component.branches]
+    return [curve_geometry(s) for s in written_forms(component.branches, tol)]

@@ -112,6 +112,7 @@ class SectionFeature(FeatureProxy):
         obj.PlaneNormal = FreeCAD.Vector(*sections[0].normal)
         tol_used = tol if tol is not None else default_tolerance(faces)
         self.computed = (sections, tol_used)  # for offsets of the sketches (not saved)
+        chain_sketch.prepare(sections, tol_used)  # every plane's written forms in one batch
         sketches, created = self._sketches(obj, len(sections))
         report, shapes = [], []
         source = [link[0] for link in obj.Source]

@@ -11,6 +11,10 @@ Module map:
 * ``section_carrier``: ``SectionCarrier`` (plane sections ``N - d W = 0`` of Bezier
   patches, exact tangents and curvatures by the chain rule) and ``plane_frame``.
 * ``primitives``: exact lines and arcs recognised from the true points of a chain.
+* ``lsq_spline``: least-squares B-splines with simple (or given) knots, many curves in one
+  banded solve.
+* ``compact``: the form a branch is written in (line, arc, compact quintic B-spline
+  within what the chain leaves of the tolerance, or the chain itself).
 * ``assemble``: the chains of one component concatenated, branches split at corners.
 * ``section_chains``: section pieces and components as chains (the tracer side).
 * ``closed_form``: chains of the closed-form sections of elementary surfaces.

@@ -44,6 +44,7 @@ from freecad_cagd.core import budget
 from . import bezier_spans
 from .chain import SpanChain
 
+CHAIN_SHARE = 0.75  # share of a sketch's tolerance a section chain may use (the rest: its written form)
 CHECKS = 5  # interior check points per span (odd: the middle one is the split point)
 MAX_LEVELS = 40
 MAX_PASSES = 24

@@ -44,6 +44,7 @@ class SpanChain:
         self.qcp = qcp
         self.check = dict(check or {})
         self._truth = None if truth is None else np.asarray(truth, float)
+        self.written = (None, None)  # (tol, the form a sketch writes): cached by compact.written_forms
 
     @property
     def truth(self):

@@ -12,7 +12,7 @@ refined until they are within ``tol`` or no longer than ``tol``.
 """
 import numpy as np
 
-from .build import build_chains
+from .build import CHAIN_SHARE, build_chains
 from .section_carrier import plane_frame
 
 STEP = 1e-5        # central-difference step, relative to the parameter range
@@ -77,10 +77,10 @@ class ClosedFormCarrier:
 
 
 def closed_form_chains(pieces, normal, tol):
-    """Chains within ``tol / 2`` of closed-form curve pieces ``pieces`` [(xyz, ta, tb, straight)]
+    """Chains within ``CHAIN_SHARE tol`` of closed-form curve pieces ``pieces`` [(xyz, ta, tb, straight)]
     (one per piece, in order)."""
     if not pieces:
         return []
     carrier = ClosedFormCarrier([p[0] for p in pieces], [abs(p[2] - p[1]) for p in pieces], normal)
     nodes = [np.linspace(ta, tb, 2 if straight else START_NODES) for _, ta, tb, straight in pieces]
-    return build_chains(carrier, [np.stack([t, np.zeros_like(t)], axis=1) for t in nodes], 0.5 * tol)
+    return build_chains(carrier, [np.stack([t, np.zeros_like(t)], axis=1) for t in nodes], CHAIN_SHARE * tol)

@@ -3,7 +3,7 @@
 ``piece_chains(entries, normal, tol)``: for section pieces given as parameter polylines
 of true points on their patches (``entries``: (level, patch stack [X, Y, Z, W, N], uv)),
 one cubic Hermite chain each, built on the patches' :class:`SectionCarrier` in the
-plane's sketch coordinates and checked against the true curve within ``tol / 2``
+plane's sketch coordinates and checked against the true curve within ``CHAIN_SHARE tol``
 (all pieces of all patches and levels together).
 
 ``attach_chains(components, chains, level, normal)``: after joining, each component
@@ -15,7 +15,7 @@ chord tolerance of its dense true ``points``.
 import numpy as np
 
 from .assemble import branches, concatenate
-from .build import build_chains
+from .build import CHAIN_SHARE, build_chains
 from .section_carrier import SectionCarrier, plane_frame
 
 DENSE_CHORD = 0.15  # chord tolerance of a component's dense points, relative to tol
@@ -39,7 +39,7 @@ def lift(points2d, level, normal):
 
 def piece_chains(entries, normal, tol):
     """Chains (one per entry, None for a piece of fewer than two nodes) of the pieces
-    ``entries`` [(level, stack, uv (k, 2))], within ``tol / 2`` of the true curves."""
+    ``entries`` [(level, stack, uv (k, 2))], within ``CHAIN_SHARE tol`` of the true curves."""
     if not entries:
         return []
     keys, stacks, patch_of = {}, [], []
@@ -50,7 +50,7 @@ def piece_chains(entries, normal, tol):
             stacks.append(np.asarray(stack, float))
         patch_of.append(keys[key])
     carrier = SectionCarrier(_padded(stacks), patch_of, [e[0] for e in entries], normal)
-    return build_chains(carrier, [np.array(e[2], float) for e in entries], 0.5 * tol)
+    return build_chains(carrier, [np.array(e[2], float) for e in entries], CHAIN_SHARE * tol)
 
 
 def bspline_3d(chain, level, normal):

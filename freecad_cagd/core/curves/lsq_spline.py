@@ -1,0 +1,125 @@
+"""Least-squares B-splines with simple inner knots, many curves in one banded solve.
+
+Curve ``c`` is the clamped B-spline of degree ``p`` over its breaks ``b_0 < ... < b_K``
+(knot vector ``b_0^(p+1), b_1, ..., b_{K-1}, b_K^(p+1)``: C^(p-1) at every inner break,
+``K + p`` poles ``d_0 .. d_{K+p-1}``). Given samples ``x_j`` at parameters ``u_j`` it
+minimises ``sum_j |S(u_j) - x_j|^2`` with its end poles fixed, ``d_0 = x_start`` and
+``d_last = x_end`` (the curve's end points). The inner poles of all
+curves are numbered along them, so the normal matrix ``A^T A`` (the same for every
+coordinate) is banded (a sample touches ``p + 1`` consecutive poles) and block diagonal
+over the curves: one Cholesky factorisation of a band matrix solves all curves and
+coordinates together (``scipy.linalg.solveh_banded``).
+
+Basis values are the Cox-de Boor triangle (The NURBS Book, algorithm A2.2).
+"""
+import numpy as np
+from scipy.linalg import solveh_banded
+
+RIDGE = 1e-13  # relative diagonal shift that keeps the factorisation of a barely sampled span alive
+
+
+class Knots:
+    """Breaks ``breaks[c]`` (K_c + 1,) of many curves of one ``degree``, flattened; inner
+    break ``i`` of curve ``c`` has multiplicity ``mults[c][i]`` (1 by default: C^(p-1);
+    ``m``: C^(p-m) there)."""
+
+    def __init__(self, breaks, degree, mults=None):
+        self.degree = p = int(degree)
+        self.breaks = [np.asarray(b, float) for b in breaks]
+        self.mults = [np.ones(len(b) - 2, int) if mults is None else np.asarray(mults[c], int)
+                      for c, b in enumerate(self.breaks)]
+        self.spans = np.array([len(b) - 1 for b in self.breaks], int)
+        vectors = [np.concatenate([[b[0]] * (p + 1), np.repeat(b[1:-1], m), [b[-1]] * (p + 1)])
+                   for b, m in zip(self.breaks, self.mults)]
+        self.flat = np.concatenate(vectors)
+        self.first_knot = np.concatenate([[0], np.cumsum([len(v) for v in vectors])[:-1]])
+        self.poles = np.array([len(v) - p - 1 for v in vectors], int)
+        self.first_pole = np.concatenate([[0], np.cumsum(self.poles)[:-1]])
+        self.first_span = np.concatenate([[0], np.cumsum(self.spans)[:-1]])
+        # per span: its first pole (the last knot at its start is that pole's index + p)
+        self.span_pole = np.concatenate([f + np.concatenate([[0], np.cumsum(m)]) for f, m in
+                                         zip(self.first_pole, self.mults)])
+        self.span_knot = self.span_pole + np.repeat(self.first_knot - self.first_pole + p, self.spans)
+        # locating: curve c's breaks shifted past every earlier curve's
+        width = np.array([b[-1] - b[0] for b in self.breaks])
+        self._shift = np.concatenate([[0.0], np.cumsum(2.0 * width + 1.0)[:-1]])
+        self._origin = np.array([b[0] for b in self.breaks])
+        self._located = np.concatenate([b - b[0] + s for b, s in zip(self.breaks, self._shift)])
+
+    def span_of(self, curve, u):
+        """Local span index (clamped to the curve's spans) of parameters ``u`` on ``curve``."""
+        key = u - self._origin[curve] + self._shift[curve]
+        g = np.searchsorted(self._located, key, side="right") - 1 - (self.first_span + np.arange(len(self.spans)))[curve]
+        return np.clip(g, 0, self.spans[curve] - 1)
+
+    def basis(self, curve, u):
+        """(N (R, p+1), first pole index (R,)) of the basis functions at ``u`` on ``curve``."""
+        p, T = self.degree, self.flat
+        g = self.first_span[curve] + self.span_of(curve, u)
+        s = self.span_knot[g]
+        N = np.ones((len(u), 1))
+        for r in range(1, p + 1):
+            left = np.stack([u - T[s + 1 - k] for k in range(1, r + 1)], axis=1)
+            right = np.stack([T[s + k] - u for k in range(1, r + 1)], axis=1)
+            new = np.zeros((len(u), r + 1))
+            saved = np.zeros(len(u))
+            for j in range(r):
+                den = right[:, j] + left[:, r - j - 1]
+                tmp = N[:, j] / np.where(den > 0, den, 1.0)
+                new[:, j] = saved + right[:, j] * tmp
+                saved = left[:, r - j - 1] * tmp
+            new[:, r] = saved
+            N = new
+        return N, self.span_pole[g]
+
+    def as_dicts(self, poles):
+        """Each curve as {"degree", "knots", "mults", "poles", "weights"}."""
+        out = []
+        for b, m, f, n in zip(self.breaks, self.mults, self.first_pole, self.poles):
+            mults = [self.degree + 1] + m.tolist() + [self.degree + 1]
+            out.append({"degree": self.degree, "knots": b.tolist(), "mults": mults,
+                        "poles": poles[f:f + n].tolist(), "weights": [1.0] * int(n)})
+        return out
+
+
+def solve(knots, N, first, x, start, end):
+    """Least-squares poles (all curves, flattened) for samples ``x`` (R, D) with basis rows
+    ``N`` (R, p+1) on poles ``first .. first + p``, the end poles fixed at ``start``/``end``
+    (C, D): the normal equations of the inner poles in band form (bandwidth ``p``, one
+    matrix for every coordinate), one Cholesky solve."""
+    C = len(knots.spans)
+    n = knots.poles
+    NP = int(n.sum())
+    curve = np.repeat(np.arange(C), n)
+    local = np.arange(NP) - knots.first_pole[curve]
+    inner = (local > 0) & (local < n[curve] - 1)
+    unknown = np.where(inner, np.arange(NP) - 1 - 2 * curve, -1)
+    fixed = np.zeros((NP, x.shape[1]))
+    fixed[knots.first_pole] = start
+    fixed[knots.first_pole + n - 1] = end
+    poles = fixed.copy()
+    m = int(inner.sum())
+    if m == 0:
+        return poles
+    w = N.shape[1]
+    pole = first[:, None] + np.arange(w)
+    col = unknown[pole]  # (R, w): consecutive where not -1 (a curve's inner poles are numbered along it)
+    val = np.where(col >= 0, N, 0.0)
+    rhs = x - np.einsum("rk,rkd->rd", N, fixed[pole])
+    p = knots.degree
+    band = np.zeros((p + 1, m))
+    for d in range(w):  # entries (col_i, col_i + d): band row p - d at the column col_i + d
+        c = col[:, d:]
+        ok = (c >= 0) & (col[:, :w - d] >= 0)
+        band[p - d] = np.bincount(c[ok], weights=(val[:, :w - d] * val[:, d:])[ok], minlength=m)
+    ok = col >= 0
+    b = np.stack([np.bincount(col[ok], weights=(val * rhs[:, d:d + 1])[ok], minlength=m) for d in range(x.shape[1])],
+                 axis=1)
+    band[p] += RIDGE * max(float(band[p].max()), 1e-300)
+    poles[inner] = solveh_banded(band, b, lower=False, check_finite=False)
+    return poles
+
+
+def values(poles, N, first):
+    """``sum_k N[:, k] poles[first + k]``: points (R, D)."""
+    return np.einsum("rk,rkd->rd", N, poles[first[:, None] + np.arange(N.shape[1])])
