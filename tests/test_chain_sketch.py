@@ -36,7 +36,7 @@ def _sketch_points(sketch, k=60):
     return out
 
 
-@pytest.mark.parametrize("case", ["bicubic3x3", "hammer_face"])
+@pytest.mark.parametrize("case", ["die", "bicubic3x3", "hammer_face"])
 def test_sketch_curves_lie_on_the_face_and_the_plane(doc, case):
     from bench_section_e2e import NORMAL, face_of, levels_across
     from freecad_cagd.app import make_section
@@ -63,6 +63,28 @@ def test_sketch_curves_lie_on_the_face_and_the_plane(doc, case):
                 assert gap <= tol or (gap <= brep_tol and v.distToShape(face.OuterWire)[0] <= brep_tol), gap
             checked += 1
     assert checked >= 3
+
+
+@pytest.mark.parametrize("case", ["die", "hammer_face", "poles13x13"])
+def test_sketch_bsplines_need_at_most_half_again_occs_poles(doc, case):
+    """Every B-spline of the middle plane's sketch against what OCC's approximate (degree 3..5,
+    C2, the same tolerance) needs for the same curve (the benchmark's comparison). Curves of
+    more than 200 poles (chains longer than ``compact.MAX_SPANS``, written as they are) are
+    left to the benchmark: OCC's approximation of them takes a minute (and needs more poles)."""
+    from bench_section_e2e import NORMAL, _occ_poles, face_of, levels_across
+    from freecad_cagd.app import make_section
+    from freecad_cagd.app.section_compute import default_tolerance
+    face = face_of(case)
+    src = doc.addObject("Part::Feature", "Face")
+    src.Shape = face
+    level = levels_across(face, NORMAL, 3)[1]
+    tol = default_tolerance([face])
+    sketch = cagd.owned_sketches(make_section(src, NORMAL, [level], doc=doc))[0]
+    curves = [g for g in sketch.Geometry if isinstance(g, Part.BSplineCurve) and g.NbPoles <= 200]
+    assert curves
+    for g in curves:
+        occ = _occ_poles(g.toShape(), tol)
+        assert g.NbPoles <= 1.5 * occ, (g.NbPoles, occ)
 
 
 def test_box_section_is_four_lines_and_its_offsets_have_the_closed_forms(doc):

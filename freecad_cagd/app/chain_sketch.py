@@ -3,9 +3,9 @@
 Each branch of a component (a chain between corners) becomes ONE Part geometry in
 the sketch's XY plane, its written form (``core.curves.compact.written_forms``): a
 ``Part.LineSegment`` or ``Part.Circle``/``Part.ArcOfCircle`` where the true points are
-within ``tol / 2`` of one, else the compact quintic B-spline within ``tol`` minus the
-chain's own error of the chain, else the chain's own B-spline (``SpanChain.to_bspline``,
-lossless; the chain is within ``CHAIN_SHARE tol`` of the true curve).
+within ``tol / 2`` of one, else the compact quintic B-spline within ``CHAIN_SHARE tol`` of
+the true curve, else the chain's own B-spline (``SpanChain.to_bspline``, lossless; the
+chain too is within ``CHAIN_SHARE tol`` of the true curve).
 The chains are already in sketch coordinates (``core.curves.plane_frame``, the rule
 of ``sketch_writer.plane_placement``). Checked in tests (``tests/test_chain_sketch.py``),
 not at run time: no OCC projection here.
@@ -13,7 +13,8 @@ not at run time: no OCC projection here.
 import FreeCAD
 import Part
 
-from freecad_cagd.core.curves.compact import compact_forms, margins, written_forms
+from freecad_cagd.core.curves.build import CHAIN_SHARE
+from freecad_cagd.core.curves.compact import compact_forms, written_forms
 from freecad_cagd.core.curves.offset_curves import offset_curves
 
 _Z = FreeCAD.Vector(0, 0, 1)
@@ -52,11 +53,11 @@ def curve_geometry(shape):
 def offset_geometries(result, tol):
     """The Part geometries of a trimmed offset (``core.offsets.trim.OffsetResult``): each
     part's lines, arcs and chains on the true offset (``core.curves.offset_curves``), a
-    chain written as its compact B-spline where that is smaller (within ``tol`` of the true
-    offset: ``compact.margins``)."""
+    chain written as its compact B-spline where that is smaller (within ``CHAIN_SHARE tol``
+    of the true offset, as the chain)."""
     shapes = [s for parts in offset_curves(result.chains, result.distance, tol) for shapes in parts for s in shapes]
     chains = [s for s in shapes if getattr(s, "kind", None) is None]
-    compact = dict(zip(map(id, chains), compact_forms(chains, margins(chains, tol))))
+    compact = dict(zip(map(id, chains), compact_forms(chains, CHAIN_SHARE * tol)))
     return [curve_geometry(compact.get(id(s)) or s) for s in shapes]
 
 

@@ -2,7 +2,7 @@
 
 An import hook (a ``sys.meta_path`` finder) refuses ``FreeCAD``, ``FreeCADGui``,
 ``Part``, ``Sketcher`` and the Qt bindings, and FreeCAD's library folders are
-taken off ``sys.path``: only numpy, sympy and python-flint (and the standard
+taken off ``sys.path``: only numpy, scipy, sympy and python-flint (and the standard
 library) remain. A core module that imports FreeCAD, even lazily inside a
 function a test reaches, fails here. Exit status: pytest's.
 """

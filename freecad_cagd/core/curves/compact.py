@@ -2,44 +2,44 @@
 
 A chain of cubic Hermite spans needs two poles per span, and one span per patch piece at
 least. The written form of a branch that is no line or arc is a B-spline of degree
-``DEGREE`` fitted to the chain by least squares (:mod:`.lsq_spline`), with as few poles as
-the search below finds within ``tol`` of the chain:
+``DEGREE`` fitted by least squares (:mod:`.lsq_spline`) to points of the TRUE curve, with as
+few poles as the search below finds within ``tol`` of them:
 
-* *Samples.* ``PER_CHAIN_SPAN`` points per chain span, at equal steps of its parameter (so
-  they crowd where the chain's spans do: where the curve is hard to follow); their
-  parameter ``u`` is the cumulative chord. A chain whose span above ``tol`` holds too few
-  samples to be cut is sampled twice as densely (up to ``MAX_PER_CHAIN_SPAN``).
-* *Knots.* The first knots are every ``FIRST_RATIO``-th chain break (simple knots:
-  C^(DEGREE-1)).
-* *Fit.* The chain's end points are kept. The error of a span of the form is
-  ``max_j |S(u_j) - x_j|`` over its samples: an upper bound of the distance of each
-  sample to the form and of each ``S(u_j)`` to the chain.
-* *Refinement.* All chains together. At a joint of two pieces (two patches' carriers)
-  the section of a C2 surface is C2 but its third derivative jumps, which a C^4 quintic
-  follows only as ``h^3``: a span above ``tol`` and ``JOINT_FACTOR`` times above every span
-  without a joint gets a knot of multiplicity ``JOINT_MULT`` (C2) at its joints. Any other span above ``tol`` is cut into
-  ``ceil(1.1 (e / tol)^(1 / (DEGREE + 1)))`` spans of equal sample counts (the error of a
-  degree-p fit falls as ``h^(p+1)``), each keeping ``SAMPLES_PER_FIT_SPAN`` samples. A chain
-  keeps its own lossless B-spline where it has more than ``MAX_SPANS`` spans (the work
-  stays bounded: its own poles are already fewer per length than on short chains), where
-  the form would need more than ``GAIN`` of its poles, or a span
-  cannot be cut at the densest sampling, or after ``ROUNDS`` fits.
+* *Samples.* ``PER_CHAIN_SPAN`` points per chain span: its parameter image at equal steps
+  projected onto the true curve (so they crowd where the chain's spans do: where the curve
+  is hard to follow); their parameter ``u`` is the cumulative chord. A chain too thinly
+  sampled for the spans it needs is sampled twice as densely (up to ``MAX_PER_CHAIN_SPAN``).
+* *Fit.* The chain's end points are kept. The error is ``max_j |S(u_j) - x_j|`` over the
+  samples: an upper bound of the distance of each true sample to the form and of each
+  ``S(u_j)`` to the true curve.
+* *Knots.* ``K`` spans uniform in ``u`` with simple knots (C^(DEGREE-1)), first
+  ``K = m // FIRST_RATIO`` for a chain of ``m`` spans. At a joint of two pieces (two
+  patches' carriers) the section of a C2 surface is C2 but its third derivative jumps,
+  which a C^4 quintic follows only as ``h^3``: a joint where the error gathers (the samples
+  within ``NEAR`` of its span's length are above ``tol`` and ``JOINT_FACTOR`` times above the
+  rest of the span) gets a knot of multiplicity ``JOINT_MULT`` (C2).
+* *Search.* All chains together, at most ``ROUNDS`` fits. A chain above ``tol`` away from
+  its C2 joints gets ``K <- max(K + 1, ceil(min(MAX_GROWTH, 1.1 (e / tol)^(1 / (DEGREE + 1))) K))``
+  (the error of a degree-p fit falls as ``h^(p+1)``). A chain keeps its own lossless
+  B-spline where it has more than ``MAX_SPANS`` spans (the work stays bounded; a long chain
+  already has few poles per length), where the form would need more than ``GAIN`` of its
+  poles, where it is too thinly sampled at the densest sampling, or after ``ROUNDS`` fits.
 
 Checked at the samples only (``SAMPLES_PER_FIT_SPAN`` per span at least): sampled, not
-certified. A sketch at tolerance ``tol`` asks for a form within ``tol`` minus the chain's
-own checked error (:func:`margins`; a section chain is built within ``CHAIN_SHARE tol``,
-:mod:`.build`), so the form is within ``tol`` of the true curve at the samples.
+certified. A sketch asks for ``CHAIN_SHARE tol``, what its chains are built to
+(:mod:`.build`).
 """
-
 import math
 
 import numpy as np
 
-from . import bezier_spans, lsq_spline
+from . import lsq_spline
+from .build import CHAIN_SHARE
 from .primitives import recognise
 
 DEGREE = 5
 JOINT_MULT = DEGREE - 2
+NEAR = 0.15  # share of its span's length around a joint that counts as near it
 JOINT_FACTOR = 4.0  # a joint's span this far above every span without a joint gets the joint
 PER_CHAIN_SPAN = 12
 MAX_PER_CHAIN_SPAN = 48
@@ -63,11 +63,12 @@ class CompactSpline:
 
 
 def _samples(chain, per):
-    """(points (R, dim), chord parameters (R,), parameters of the chain's breaks (m+1,)):
-    ``per`` points per chain span."""
-    w = np.arange(per) / per
-    x = np.einsum("kj,mjd->mkd", bezier_spans.bernstein_rows(chain.degree, w), chain.cp)
-    x = np.vstack([x.reshape(-1, chain.cp.shape[2]), chain.cp[-1, -1]])
+    """(TRUE points (R, dim), chord parameters (R,), parameters of the chain's breaks (m+1,)):
+    ``per`` points per chain span, each span's parameter image at equal steps projected onto
+    the true curve (``SpanChain.true_plane_points``), and the chain's end."""
+    idx = np.repeat(np.arange(chain.spans), per)
+    w = np.tile(np.arange(per) / per, chain.spans)
+    x = np.vstack([chain.true_plane_points(idx, w), chain.cp[-1, -1]])
     u = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
     return x, u, u[::per]
 
@@ -78,14 +79,29 @@ def _joints(chain, at):
     return at[1:-1][np.any(piece[1:] != piece[:-1], axis=1)]
 
 
-def compact_forms(chains, tols):
-    """A :class:`CompactSpline` within ``tols[k]`` of chain ``k``, or None where the chain's
-    own B-spline is as small (see the module docstring)."""
+def _hot_joints(brk, joints, u, err, tol):
+    """(joints that get a C2 knot, the largest error away from them): a joint is hot when
+    the samples within ``NEAR`` of its span's length around it are above ``tol`` and
+    ``JOINT_FACTOR`` times above the rest of its span."""
+    span = np.clip(np.searchsorted(brk, joints, side="right") - 1, 0, len(brk) - 2)
+    reach = NEAR * (brk[span + 1] - brk[span])
+    near = np.abs(u[None, :] - joints[:, None]) <= reach[:, None]  # (joints, samples)
+    inside = (u[None, :] >= brk[span, None]) & (u[None, :] <= brk[span + 1, None])
+    at = np.where(near, err[None, :], 0.0).max(axis=1, initial=0.0)
+    away = np.where(inside & ~near, err[None, :], 0.0).max(axis=1, initial=0.0)
+    hot = (at > tol) & (at > JOINT_FACTOR * away)
+    rest = ~near[hot].any(axis=0)
+    return joints[hot], float(err[rest].max(initial=0.0))
+
+
+def compact_forms(chains, tol):
+    """A :class:`CompactSpline` within ``tol`` of each chain's true curve, or None where the
+    chain's own B-spline is as small (see the module docstring)."""
     out = [None] * len(chains)
     own = np.array([len(c.to_bspline()["poles"]) for c in chains], int)
     state = {}
     for k, c in enumerate(chains):
-        if DEGREE + 1 < own[k] and c.spans <= MAX_SPANS and tols[k] > 0:
+        if DEGREE + 1 < own[k] and c.spans <= MAX_SPANS and c.qcp is not None and np.isfinite(c.qcp).all():
             x, u, at = _samples(c, PER_CHAIN_SPAN)
             state[k] = {"x": x, "u": u, "at": at, "per": PER_CHAIN_SPAN, "spans": max(1, c.spans // FIRST_RATIO),
                         "joints": _joints(c, at), "used": np.zeros(0)}
@@ -118,27 +134,19 @@ def compact_forms(chains, tols):
         first = np.concatenate([[0], np.cumsum(counts)[:-1]])
         poles = lsq_spline.solve(knots, N, fp, x, x[first], x[first + counts - 1])
         gspan = knots.first_span[local] + knots.span_of(local, u)
+        sample_err = np.linalg.norm(lsq_spline.values(poles, N, fp) - x, axis=1)
         err = np.zeros(int(knots.spans.sum()))
-        np.maximum.at(err, gspan, np.linalg.norm(lsq_spline.values(poles, N, fp) - x, axis=1))
+        np.maximum.at(err, gspan, sample_err)
         forms = knots.as_dicts(poles)
         keep_going = []
         for j, k in enumerate(pending):
             st = state[k]
-            tol = tols[k]
             e = err[knots.first_span[j]:knots.first_span[j] + knots.spans[j]]
             if e.max() <= tol:
                 out[k] = CompactSpline(forms[j], e.max())
                 continue
-            # joints inside spans above tol become C2 knots; the other spans set the new count
-            brk = breaks[j]
-            js = np.setdiff1d(st["joints"], st["used"])
-            span = np.clip(np.searchsorted(brk, js, side="right") - 1, 0, len(e) - 1)
-            rest = np.ones(len(e), bool)
-            rest[span] = False
-            worst = e[rest].max() if rest.any() else 0.0
-            hot = (e[span] > tol) & (e[span] > JOINT_FACTOR * worst)
-            fresh = js[hot]
-            worst = max(worst, e[span[~hot]].max() if (~hot).any() else 0.0)
+            fresh, worst = _hot_joints(breaks[j], np.setdiff1d(st["joints"], st["used"]), st["u"],
+                                       sample_err[first[j]:first[j] + counts[j]], tol)
             st["used"] = np.sort(np.concatenate([st["used"], fresh]))
             if worst > tol:
                 grow = min(MAX_GROWTH, 1.1 * (worst / tol) ** (1.0 / (DEGREE + 1)))
@@ -154,21 +162,15 @@ def compact_forms(chains, tols):
     return out
 
 
-def margins(chains, tol):
-    """What is left of ``tol`` for each chain's written form: ``tol`` minus the error the
-    chain was checked to (``check["max_error"]``)."""
-    return [tol - c.check.get("max_error", tol) for c in chains]
-
-
 def written_forms(chains, tol):
     """What a sketch at tolerance ``tol`` writes for each branch chain: a ``primitives.Line``
     or ``Arc`` within ``tol / 2`` of its true points, else its :class:`CompactSpline` within
-    :func:`margins` of the chain, else the chain itself (cached on the chain as ``written``,
-    keyed by ``tol``)."""
+    ``CHAIN_SHARE tol`` of its true curve (as the chain itself), else the chain itself
+    (cached on the chain as ``written``, keyed by ``tol``)."""
     fresh = [c for c in chains if c.written[0] != tol]
     shapes = [recognise(c, 0.5 * tol) for c in fresh]
     rest = [c for c, s in zip(fresh, shapes) if s is None]
-    compact = dict(zip(map(id, rest), compact_forms(rest, margins(rest, tol))))
+    compact = dict(zip(map(id, rest), compact_forms(rest, CHAIN_SHARE * tol)))
     for c, s in zip(fresh, shapes):
         c.written = (tol, s if s is not None else (compact[id(c)] or c))
     return [c.written[1] for c in chains]
