@@ -53,8 +53,7 @@ class SpanChain:
         if self._truth is None:
             if self.qcp is None or not self.carriers:
                 return np.zeros((0, self.cp.shape[2]))
-            self._truth = self.true_plane_points(np.repeat(np.arange(self.spans), TRUTH_PER_SPAN),
-                                                 np.tile(np.arange(TRUTH_PER_SPAN) / TRUTH_PER_SPAN, self.spans))
+            fill_truth([self])
         return self._truth
 
     @property
@@ -189,20 +188,14 @@ class SpanChain:
     def true_params(self, idx, w):
         """Carrier parameters of span ``idx`` at local ``w``, projected onto the true curve, per
         carrier (two Newton steps from the span's parameter image, as the chain's own check)."""
-        q = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(3, w), self.qcp[idx])
-        for c, carrier in enumerate(self.carriers):
-            rows = np.nonzero(self.span_carrier[idx] == c)[0]
-            if rows.size:
-                ids = self.curve_ids[idx[rows]]
-                yield carrier, rows, ids, carrier.project(q[rows], ids, iterations=2)
+        for carrier, parts, ids, q in projected([self], [idx], [w]):
+            (_, rows), = parts
+            yield carrier, rows, ids, q
 
     def true_plane_points(self, idx, w):
         """Sketch-plane points ON the true curve at span ``idx``, local ``w`` (parameter images
         projected onto the carrier's curve)."""
-        out = np.empty((len(idx), self.cp.shape[2]))
-        for carrier, rows, ids, q in self.true_params(idx, w):
-            out[rows] = carrier.points(q, ids)
-        return out
+        return true_plane_points_of([self], [idx], [w])[0]
 
     def true_points(self, chord_tol):
         """3-D points ON the true curve at the chain's chord samples for ``chord_tol``: each
@@ -214,3 +207,45 @@ class SpanChain:
         for carrier, rows, ids, q in self.true_params(idx, w):
             out[rows] = carrier.space_points(q, ids)
         return out
+
+
+def projected(chains, idx_list, w_list):
+    """Parameter images of spans ``idx_list[k]`` at local ``w_list[k]`` of ``chains[k]``
+    projected onto their true curves, one projection per carrier for all chains: yields
+    ``(carrier, [(k, rows)], ids, q)`` (rows of chain ``k``'s request, in ``q``'s order)."""
+    groups = {}
+    for k, (chain, idx, w) in enumerate(zip(chains, idx_list, w_list)):
+        q = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(3, w), chain.qcp[idx])
+        for c, carrier in enumerate(chain.carriers):
+            rows = np.nonzero(chain.span_carrier[idx] == c)[0]
+            if rows.size:
+                entry = groups.setdefault(id(carrier), (carrier, [], [], []))
+                entry[1].append((k, rows))
+                entry[2].append(chain.curve_ids[idx[rows]])
+                entry[3].append(q[rows])
+    for carrier, parts, ids, qs in groups.values():
+        ids = np.concatenate(ids)
+        yield carrier, parts, ids, carrier.project(np.vstack(qs), ids, iterations=2)
+
+
+def true_plane_points_of(chains, idx_list, w_list):
+    """Sketch-plane points ON the true curves (:func:`projected`), one array per chain."""
+    out = [np.empty((len(idx), chain.cp.shape[2])) for chain, idx in zip(chains, idx_list)]
+    for carrier, parts, ids, q in projected(chains, idx_list, w_list):
+        pts = carrier.points(q, ids)
+        at = 0
+        for k, rows in parts:
+            out[k][rows] = pts[at:at + len(rows)]
+            at += len(rows)
+    return out
+
+
+def fill_truth(chains):
+    """Give the chains without ``truth`` theirs (``TRUTH_PER_SPAN`` true points per span), all
+    projected together."""
+    todo = [c for c in chains if c._truth is None and c.qcp is not None and c.carriers]
+    w = np.arange(TRUTH_PER_SPAN) / TRUTH_PER_SPAN
+    pts = true_plane_points_of(todo, [np.repeat(np.arange(c.spans), TRUTH_PER_SPAN) for c in todo],
+                               [np.tile(w, c.spans) for c in todo])
+    for c, p in zip(todo, pts):
+        c._truth = p

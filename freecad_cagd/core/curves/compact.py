@@ -35,13 +35,14 @@ import numpy as np
 
 from . import lsq_spline
 from .build import CHAIN_SHARE
+from .chain import true_plane_points_of
 from .primitives import recognise
 
 DEGREE = 5
 JOINT_MULT = DEGREE - 2
 NEAR = 0.15  # share of its span's length around a joint that counts as near it
 JOINT_FACTOR = 4.0  # a joint's span this far above every span without a joint gets the joint
-PER_CHAIN_SPAN = 12
+PER_CHAIN_SPAN = 6
 MAX_PER_CHAIN_SPAN = 48
 SAMPLES_PER_FIT_SPAN = 2 * (DEGREE + 1)
 FIRST_RATIO = 4
@@ -62,15 +63,18 @@ class CompactSpline:
         return self.spline
 
 
-def _samples(chain, per):
-    """(TRUE points (R, dim), chord parameters (R,), parameters of the chain's breaks (m+1,)):
-    ``per`` points per chain span, each span's parameter image at equal steps projected onto
-    the true curve (``SpanChain.true_plane_points``), and the chain's end."""
-    idx = np.repeat(np.arange(chain.spans), per)
-    w = np.tile(np.arange(per) / per, chain.spans)
-    x = np.vstack([chain.true_plane_points(idx, w), chain.cp[-1, -1]])
-    u = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
-    return x, u, u[::per]
+def _samples(chains, per):
+    """Per chain (TRUE points (R, dim), chord parameters (R,), parameters of the chain's
+    breaks (m+1,)): ``per[k]`` points per span of chain ``k``, each span's parameter image at
+    equal steps projected onto the true curve (all chains together), and the chain's end."""
+    idx = [np.repeat(np.arange(c.spans), p) for c, p in zip(chains, per)]
+    w = [np.tile(np.arange(p) / p, c.spans) for c, p in zip(chains, per)]
+    out = []
+    for c, p, pts in zip(chains, per, true_plane_points_of(chains, idx, w)):
+        x = np.vstack([pts, c.cp[-1, -1]])
+        u = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
+        out.append((x, u, u[::p]))
+    return out
 
 
 def _joints(chain, at):
@@ -100,11 +104,11 @@ def compact_forms(chains, tol):
     out = [None] * len(chains)
     own = np.array([len(c.to_bspline()["poles"]) for c in chains], int)
     state = {}
-    for k, c in enumerate(chains):
-        if DEGREE + 1 < own[k] and c.spans <= MAX_SPANS and c.qcp is not None and np.isfinite(c.qcp).all():
-            x, u, at = _samples(c, PER_CHAIN_SPAN)
-            state[k] = {"x": x, "u": u, "at": at, "per": PER_CHAIN_SPAN, "spans": max(1, c.spans // FIRST_RATIO),
-                        "joints": _joints(c, at), "used": np.zeros(0)}
+    tried = [k for k, c in enumerate(chains)
+             if DEGREE + 1 < own[k] and c.spans <= MAX_SPANS and c.qcp is not None and np.isfinite(c.qcp).all()]
+    for k, (x, u, at) in zip(tried, _samples([chains[k] for k in tried], [PER_CHAIN_SPAN] * len(tried))):
+        state[k] = {"x": x, "u": u, "at": at, "per": PER_CHAIN_SPAN, "spans": max(1, chains[k].spans // FIRST_RATIO),
+                    "joints": _joints(chains[k], at), "used": np.zeros(0)}
     pending = list(state)
     for _ in range(ROUNDS):
         pending = [k for k in pending if DEGREE + state[k]["spans"] + JOINT_MULT * len(state[k]["used"]) < GAIN * own[k]]
@@ -138,7 +142,7 @@ def compact_forms(chains, tol):
         err = np.zeros(int(knots.spans.sum()))
         np.maximum.at(err, gspan, sample_err)
         forms = knots.as_dicts(poles)
-        keep_going = []
+        keep_going, denser = [], []
         for j, k in enumerate(pending):
             st = state[k]
             e = err[knots.first_span[j]:knots.first_span[j] + knots.spans[j]]
@@ -154,10 +158,12 @@ def compact_forms(chains, tol):
             if SAMPLES_PER_FIT_SPAN * (st["spans"] + len(st["used"])) > len(st["u"]):
                 if 2 * st["per"] > MAX_PER_CHAIN_SPAN:
                     continue  # too thinly sampled at the densest sampling: its own B-spline
-                x_k, u_k, at = _samples(chains[k], 2 * st["per"])
-                st["used"], st["joints"] = (np.interp(st[n], st["at"], at) for n in ("used", "joints"))
-                st.update(x=x_k, u=u_k, at=at, per=2 * st["per"])
+                denser.append(k)
             keep_going.append(k)
+        for k, (x_k, u_k, at) in zip(denser, _samples([chains[k] for k in denser], [2 * state[k]["per"] for k in denser])):
+            st = state[k]
+            st["used"], st["joints"] = (np.interp(st[n], st["at"], at) for n in ("used", "joints"))
+            st.update(x=x_k, u=u_k, at=at, per=2 * st["per"])
         pending = keep_going
     return out
 
