@@ -189,8 +189,7 @@ class SpanChain:
         """Carrier parameters of span ``idx`` at local ``w``, projected onto the true curve, per
         carrier (two Newton steps from the span's parameter image, as the chain's own check)."""
         for carrier, parts, ids, q in projected([self], [idx], [w]):
-            (_, rows), = parts
-            yield carrier, rows, ids, q
+            yield carrier, np.concatenate([rows for _, rows in parts]), ids, q
 
     def true_plane_points(self, idx, w):
         """Sketch-plane points ON the true curve at span ``idx``, local ``w`` (parameter images
