@@ -13,7 +13,9 @@ hammer_face17.brep``, a real freeform face, biquadratic, 7x9 poles). Printed: bo
 times, the ratio FreeCAD / ours (> 1: we are faster), the section's own compute time
 (``compute_sections``), sketch geometries, and poles per B-spline geometry beside what
 OCC's ``BSplineCurve.approximate`` (degree 3..5, C2, the same tolerance) needs for the
-same curves of the middle plane (fed with our sketch curve discretised at tol/10).
+same curves of the middle plane (fed with our sketch curve discretised at tol/10), and over
+every 10th plane the worst ratio ours / OCC among curves of at most 200 poles (OCC's
+approximation of longer ones takes minutes) and how many are above 1.5.
 
 ``real``: the whole ``hammer.brep`` (45 B-spline faces, ``tests/data/hammer.brep``),
 6 levels: compute time, end-to-end ``make_section`` time, and what writing adds.
@@ -101,19 +103,24 @@ def _occ_poles(edge, tol):
 
 
 def sketch_stats(sketches, tol, middle):
-    """(geometries, kinds, our poles per B-spline of the middle sketch, OCC's poles for them)."""
+    """(geometries, kinds, our poles per B-spline of the middle sketch, OCC's poles for them,
+    (ours, OCC's) of the B-splines of at most 200 poles on every 10th sketch)."""
     import Part
     geos, kinds = 0, {}
-    ours, occ = [], []
+    ours, occ, sampled = [], [], []
     for k, sk in enumerate(sketches):
         for g in sk.Geometry:
             geos += 1
             name = type(g).__name__
             kinds[name] = kinds.get(name, 0) + 1
-            if k == middle and isinstance(g, Part.BSplineCurve):
+            if not isinstance(g, Part.BSplineCurve):
+                continue
+            if k == middle:
                 ours.append(g.NbPoles)
                 occ.append(_occ_poles(g.toShape(), tol))
-    return geos, kinds, ours, occ
+            if k % 10 == 5 and g.NbPoles <= 200:
+                sampled.append((g.NbPoles, _occ_poles(g.toShape(), tol)))
+    return geos, kinds, ours, occ, [(a, b) for a, b in sampled if b]
 
 
 def run_face(case):
@@ -145,10 +152,11 @@ def run_face(case):
         return compound.Wires
 
     t_fc, c_fc, wires = _clock(freecad)
-    geos, kinds, ours_poles, occ_poles = sketch_stats(sketches, tol, len(sketches) // 2)
+    geos, kinds, ours_poles, occ_poles, sampled = sketch_stats(sketches, tol, len(sketches) // 2)
     return {"case": case, "planes": len(levels), "ours": t_ours, "ours_cpu": c_ours, "compute": t_comp,
             "compute_cpu": c_comp, "freecad": t_fc, "freecad_cpu": c_fc, "sketches": len(sketches),
             "geometries": geos, "kinds": kinds, "poles_ours": ours_poles, "poles_occ": occ_poles,
+            "poles_sampled": sampled,
             "wires_freecad": len(wires), "tol": tol}
 
 
@@ -267,9 +275,12 @@ def report(res):
     po, pc = res["poles_ours"], [p for p in res["poles_occ"] if p]
     print("%-12s %3d planes: ours %.3f s (compute %.3f s), FreeCAD %.3f s, ratio ours/FreeCAD %.2f "
           "(CPU %.2f; target <= 0.33); %d sketches, %d geometries %s; middle plane poles per "
-          "B-spline ours %s, OCC approximate %s"
+          "B-spline ours %s, OCC approximate %s; every 10th plane: %d curves of <= 200 poles, worst ours/OCC "
+          "%.2f, %d above 1.5"
           % (case, res["planes"], res["ours"], res["compute"], res["freecad"], res["ours"] / res["freecad"],
-             res["ours_cpu"] / res["freecad_cpu"], res["sketches"], res["geometries"], res["kinds"], po, pc))
+             res["ours_cpu"] / res["freecad_cpu"], res["sketches"], res["geometries"], res["kinds"], po, pc,
+             len(res["poles_sampled"]), max([a / b for a, b in res["poles_sampled"]] or [0.0]),
+             sum(a > 1.5 * b for a, b in res["poles_sampled"])))
 
 
 if __name__ == "__main__":

@@ -208,10 +208,11 @@ class SpanChain:
         return out
 
 
-def projected(chains, idx_list, w_list):
+def projected(chains, idx_list, w_list, iterations=2):
     """Parameter images of spans ``idx_list[k]`` at local ``w_list[k]`` of ``chains[k]``
-    projected onto their true curves, one projection per carrier for all chains: yields
-    ``(carrier, [(k, rows)], ids, q)`` (rows of chain ``k``'s request, in ``q``'s order)."""
+    projected onto their true curves (``iterations`` Newton steps), one projection per carrier
+    for all chains: yields ``(carrier, [(k, rows)], ids, q)`` (rows of chain ``k``'s request,
+    in ``q``'s order)."""
     groups = {}
     for k, (chain, idx, w) in enumerate(zip(chains, idx_list, w_list)):
         q = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(3, w), chain.qcp[idx])
@@ -224,13 +225,13 @@ def projected(chains, idx_list, w_list):
                 entry[3].append(q[rows])
     for carrier, parts, ids, qs in groups.values():
         ids = np.concatenate(ids)
-        yield carrier, parts, ids, carrier.project(np.vstack(qs), ids, iterations=2)
+        yield carrier, parts, ids, carrier.project(np.vstack(qs), ids, iterations=iterations)
 
 
-def true_plane_points_of(chains, idx_list, w_list):
+def true_plane_points_of(chains, idx_list, w_list, iterations=2):
     """Sketch-plane points ON the true curves (:func:`projected`), one array per chain."""
     out = [np.empty((len(idx), chain.cp.shape[2])) for chain, idx in zip(chains, idx_list)]
-    for carrier, parts, ids, q in projected(chains, idx_list, w_list):
+    for carrier, parts, ids, q in projected(chains, idx_list, w_list, iterations):
         pts = carrier.points(q, ids)
         at = 0
         for k, rows in parts:

@@ -12,25 +12,24 @@ few poles as the search below finds within ``tol`` of them:
 * *Fit.* The chain's end points are kept. The error is ``max_j |S(u_j) - x_j|`` over the
   samples: an upper bound of the distance of each true sample to the form and of each
   ``S(u_j)`` to the true curve.
-* *Knots.* ``K`` spans uniform in ``u`` with simple knots (C^(DEGREE-1)), first
-  ``K = m // FIRST_RATIO`` for a chain of ``m`` spans. At a joint of two pieces (two
+* *Knots.* First ``K = m // FIRST_RATIO`` spans uniform in ``u`` for a chain of ``m`` spans,
+  simple knots (C^(DEGREE-1)). At a joint of two pieces (two
   patches' carriers) the section of a C2 surface is C2 but its third derivative jumps,
   which a C^4 quintic follows only as ``h^3``: a joint where the error gathers (the samples
   within ``NEAR`` of its span's length are above ``tol`` and ``JOINT_FACTOR`` times above the
   rest of the span) gets a knot of multiplicity ``JOINT_MULT`` (C2).
-* *Search.* All chains together, at most ``ROUNDS`` fits. A chain above ``tol`` away from
-  its C2 joints gets ``K <- max(K + 1, ceil(min(MAX_GROWTH, 1.1 (e / tol)^(1 / (DEGREE + 1))) K))``
-  (the error of a degree-p fit falls as ``h^(p+1)``). A chain keeps its own lossless
-  B-spline where it has more than ``MAX_SPANS`` spans (the work stays bounded; a long chain
-  already has few poles per length), where the form would need more than ``GAIN`` of its
-  poles, where it is too thinly sampled at the densest sampling, or after ``ROUNDS`` fits.
+* *Refinement.* All chains together, at most ``ROUNDS`` fits. Every other span above
+  ``tol`` is cut into ``max(2, ceil(1.1 (e / tol)^(1 / (DEGREE + 1))))`` equal spans (the
+  error of a degree-p fit falls as ``h^(p+1)``). A chain keeps its own lossless B-spline
+  where it has more than ``MAX_SPANS`` spans (the work stays bounded; a long chain already
+  has few poles per length), where the form would need more than ``GAIN`` of its poles,
+  where a span would hold fewer than ``SAMPLES_PER_FIT_SPAN`` samples at the densest
+  sampling, or after ``ROUNDS`` fits.
 
 Checked at the samples only (``SAMPLES_PER_FIT_SPAN`` per span at least): sampled, not
 certified. A sketch asks for ``CHAIN_SHARE tol``, what its chains are built to
 (:mod:`.build`).
 """
-import math
-
 import numpy as np
 
 from . import lsq_spline
@@ -46,10 +45,9 @@ PER_CHAIN_SPAN = 6
 MAX_PER_CHAIN_SPAN = 48
 SAMPLES_PER_FIT_SPAN = 2 * (DEGREE + 1)
 FIRST_RATIO = 4
-GAIN = 0.6  # a form is sought while it would have at most this share of the chain's own poles
-MAX_GROWTH = 2.0  # span count growth per round at most (far from the h^(p+1) regime)
+GAIN = 0.85  # a form is sought while it would have at most this share of the chain's own poles
 ROUNDS = 8
-MAX_SPANS = 64  # longer chains are written as they are (bounded work)
+MAX_SPANS = 100  # longer chains are written as they are (bounded work)
 
 
 class CompactSpline:
@@ -63,14 +61,24 @@ class CompactSpline:
         return self.spline
 
 
-def _samples(chains, per):
+def _samples(chains, per, before=None):
     """Per chain (TRUE points (R, dim), chord parameters (R,), parameters of the chain's
     breaks (m+1,)): ``per[k]`` points per span of chain ``k``, each span's parameter image at
-    equal steps projected onto the true curve (all chains together), and the chain's end."""
-    idx = [np.repeat(np.arange(c.spans), p) for c, p in zip(chains, per)]
-    w = [np.tile(np.arange(p) / p, c.spans) for c, p in zip(chains, per)]
+    equal steps projected onto the true curve (all chains together; one Newton step from
+    the image, which is within the chain's tolerance of the curve), and the chain's end.
+    With ``before[k]`` the points at half that density, only the new half is projected."""
+    before = before or [None] * len(chains)
+    idx, w = [], []
+    for c, p, old in zip(chains, per, before):
+        step = 2 if old is not None else 1  # with the points at half density: the odd ones only
+        idx.append(np.repeat(np.arange(c.spans), p // step))
+        w.append(np.tile(np.arange(step - 1, p, step) / p, c.spans))
     out = []
-    for c, p, pts in zip(chains, per, true_plane_points_of(chains, idx, w)):
+    for c, p, old, pts in zip(chains, per, before, true_plane_points_of(chains, idx, w, iterations=1)):
+        if old is not None:
+            both = np.empty((c.spans * p, pts.shape[1]))
+            both[0::2], both[1::2] = old[:-1], pts
+            pts = both
         x = np.vstack([pts, c.cp[-1, -1]])
         u = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
         out.append((x, u, u[::p]))
@@ -84,7 +92,7 @@ def _joints(chain, at):
 
 
 def _hot_joints(brk, joints, u, err, tol):
-    """(joints that get a C2 knot, the largest error away from them): a joint is hot when
+    """The joints that get a C2 knot: a joint is hot when
     the samples within ``NEAR`` of its span's length around it are above ``tol`` and
     ``JOINT_FACTOR`` times above the rest of its span."""
     span = np.clip(np.searchsorted(brk, joints, side="right") - 1, 0, len(brk) - 2)
@@ -93,9 +101,25 @@ def _hot_joints(brk, joints, u, err, tol):
     inside = (u[None, :] >= brk[span, None]) & (u[None, :] <= brk[span + 1, None])
     at = np.where(near, err[None, :], 0.0).max(axis=1, initial=0.0)
     away = np.where(inside & ~near, err[None, :], 0.0).max(axis=1, initial=0.0)
-    hot = (at > tol) & (at > JOINT_FACTOR * away)
-    rest = ~near[hot].any(axis=0)
-    return joints[hot], float(err[rest].max(initial=0.0))
+    return joints[(at > tol) & (at > JOINT_FACTOR * away)]
+
+
+def _with_knots(brk, mult, new, new_mult, scale):
+    """Breaks and inner multiplicities with the knots ``new`` (multiplicity ``new_mult``)
+    added; a simple knot within rounding of a joint's is that joint's."""
+    inner = np.concatenate([brk[1:-1], new])
+    m = np.concatenate([mult, np.full(len(new), new_mult, int)])
+    order = np.lexsort((-m, inner))
+    inner, m = inner[order], m[order]
+    keep = np.ones(len(inner), bool)
+    keep[1:] = np.diff(inner) > 1e-9 * scale
+    return np.concatenate([[brk[0]], inner[keep], [brk[-1]]]), m[keep]
+
+
+def _split(brk, bad, parts):
+    """Knots cutting the spans ``bad`` of ``brk`` into ``parts`` equal pieces each."""
+    out = [brk[g] + (brk[g + 1] - brk[g]) * np.arange(1, n) / n for g, n in zip(bad, parts)]
+    return np.concatenate(out) if out else np.zeros(0)
 
 
 def compact_forms(chains, tol):
@@ -107,32 +131,18 @@ def compact_forms(chains, tol):
     tried = [k for k, c in enumerate(chains)
              if DEGREE + 1 < own[k] and c.spans <= MAX_SPANS and c.qcp is not None and np.isfinite(c.qcp).all()]
     for k, (x, u, at) in zip(tried, _samples([chains[k] for k in tried], [PER_CHAIN_SPAN] * len(tried))):
-        state[k] = {"x": x, "u": u, "at": at, "per": PER_CHAIN_SPAN, "spans": max(1, chains[k].spans // FIRST_RATIO),
-                    "joints": _joints(chains[k], at), "used": np.zeros(0)}
+        first_spans = max(1, chains[k].spans // FIRST_RATIO)
+        state[k] = {"x": x, "u": u, "at": at, "per": PER_CHAIN_SPAN, "joints": _joints(chains[k], at),
+                    "breaks": np.linspace(0.0, u[-1], first_spans + 1), "mults": np.ones(first_spans - 1, int)}
     pending = list(state)
     for _ in range(ROUNDS):
-        pending = [k for k in pending if DEGREE + state[k]["spans"] + JOINT_MULT * len(state[k]["used"]) < GAIN * own[k]]
+        pending = [k for k in pending if DEGREE + 1 + int(state[k]["mults"].sum()) < GAIN * own[k]]
         if not pending:
             break
-        breaks, mults = [], []
-        for k in pending:
-            st = state[k]
-            uniform = np.linspace(0.0, st["u"][-1], st["spans"] + 1)
-            inner = np.concatenate([uniform[1:-1], st["used"]])
-            order = np.argsort(inner, kind="stable")
-            inner = inner[order]
-            mult = np.concatenate([np.ones(st["spans"] - 1, int), np.full(len(st["used"]), JOINT_MULT)])[order]
-            # a uniform knot within rounding of a joint is that joint
-            close = np.nonzero(np.diff(inner) <= 1e-9 * st["u"][-1])[0]
-            keep = np.ones(len(inner), bool)
-            keep[close[mult[close] == 1]] = False
-            keep[close[mult[close] != 1] + 1] = False
-            breaks.append(np.concatenate([[0.0], inner[keep], [st["u"][-1]]]))
-            mults.append(mult[keep])
         x = np.vstack([state[k]["x"] for k in pending])
         u = np.concatenate([state[k]["u"] for k in pending])
         local = np.repeat(np.arange(len(pending)), [len(state[k]["u"]) for k in pending])
-        knots = lsq_spline.Knots(breaks, DEGREE, mults)
+        knots = lsq_spline.Knots([state[k]["breaks"] for k in pending], DEGREE, [state[k]["mults"] for k in pending])
         N, fp = knots.basis(local, u)
         counts = np.bincount(local)
         first = np.concatenate([[0], np.cumsum(counts)[:-1]])
@@ -149,20 +159,26 @@ def compact_forms(chains, tol):
             if e.max() <= tol:
                 out[k] = CompactSpline(forms[j], e.max())
                 continue
-            fresh, worst = _hot_joints(breaks[j], np.setdiff1d(st["joints"], st["used"]), st["u"],
-                                       sample_err[first[j]:first[j] + counts[j]], tol)
-            st["used"] = np.sort(np.concatenate([st["used"], fresh]))
-            if worst > tol:
-                grow = min(MAX_GROWTH, 1.1 * (worst / tol) ** (1.0 / (DEGREE + 1)))
-                st["spans"] = max(st["spans"] + 1, int(math.ceil(grow * st["spans"])))
-            if SAMPLES_PER_FIT_SPAN * (st["spans"] + len(st["used"])) > len(st["u"]):
+            brk = st["breaks"]
+            fresh = _hot_joints(brk, np.setdiff1d(st["joints"], brk), st["u"],
+                                sample_err[first[j]:first[j] + counts[j]], tol)
+            at_joint = np.zeros(len(e), bool)
+            at_joint[np.clip(np.searchsorted(brk, fresh, side="right") - 1, 0, len(e) - 1)] = True
+            bad = np.nonzero((e > tol) & ~at_joint)[0]
+            parts = np.maximum(2, np.ceil(1.1 * (e[bad] / tol) ** (1.0 / (DEGREE + 1)))).astype(int)
+            brk, mult = _with_knots(brk, st["mults"], fresh, JOINT_MULT, st["u"][-1])
+            brk, mult = _with_knots(brk, mult, _split(st["breaks"], bad, parts), 1, st["u"][-1])
+            st["breaks"], st["mults"] = brk, mult
+            if np.bincount(np.clip(np.searchsorted(brk, st["u"], side="right") - 1, 0, len(brk) - 2),
+                           minlength=len(brk) - 1).min() < SAMPLES_PER_FIT_SPAN:
                 if 2 * st["per"] > MAX_PER_CHAIN_SPAN:
                     continue  # too thinly sampled at the densest sampling: its own B-spline
                 denser.append(k)
             keep_going.append(k)
-        for k, (x_k, u_k, at) in zip(denser, _samples([chains[k] for k in denser], [2 * state[k]["per"] for k in denser])):
+        for k, (x_k, u_k, at) in zip(denser, _samples([chains[k] for k in denser], [2 * state[k]["per"] for k in denser],
+                                                        [state[k]["x"] for k in denser])):
             st = state[k]
-            st["used"], st["joints"] = (np.interp(st[n], st["at"], at) for n in ("used", "joints"))
+            st["breaks"], st["joints"] = (np.interp(st[n], st["at"], at) for n in ("breaks", "joints"))
             st.update(x=x_k, u=u_k, at=at, per=2 * st["per"])
         pending = keep_going
     return out
