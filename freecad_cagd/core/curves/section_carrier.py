@@ -18,6 +18,8 @@ import numpy as np
 
 from freecad_cagd.core.sections.patch import newton_correction
 
+GATHER_ROWS = 256  # up to this many rows, each row's patch is gathered (fewer calls than a loop over patches)
+
 
 def plane_frame(normal):
     """(n, e1, e2): the unit normal, the world axis with the smallest ``|n_i|`` (first on ties)
@@ -53,26 +55,31 @@ class SectionCarrier:
         self.normal, e1, e2 = plane_frame(normal)
         self.axes = np.stack([e1, e2], axis=1)  # (3, 2)
 
-    def _values(self, q, ids, grad=True):
-        """Values (and first partials) of the five power forms: (k, 5) arrays (rows grouped
-        by patch, one tensor contraction per patch)."""
-        k = len(ids)
-        P, Q = self.stacks.shape[2:]
-        S, dS = _rows(q[:, 0], P)
-        T, dT = _rows(q[:, 1], Q)
-        v = np.empty((k, 5))
-        vs, vt = (np.empty((k, 5)), np.empty((k, 5))) if grad else (None, None)
+    def _forms(self, pairs, ids):
+        """``sum_pq S[p] stack[c, :, p, q] T[q]`` for each (S rows, T rows) of ``pairs``: (k, 5)
+        arrays. Few rows: each row's patch gathered, one contraction; many: rows grouped by
+        patch, one tensor contraction per patch."""
         patch = self.patch_of[ids]
+        if len(ids) <= GATHER_ROWS:
+            G = self.stacks[patch]  # (k, 5, P, Q)
+            return [np.einsum("kcq,kq->kc", np.einsum("kp,kcpq->kcq", S, G), T) for S, T in pairs]
+        out = [np.empty((len(ids), 5)) for _ in pairs]
         order = np.argsort(patch, kind="stable")
         bounds = np.searchsorted(patch[order], np.arange(len(self.stacks) + 1))
         for c in np.nonzero(np.diff(bounds))[0]:
             rows = order[bounds[c]:bounds[c + 1]]
-            M = np.tensordot(S[rows], self.stacks[c], axes=(1, 1))  # (r, 5, Q)
-            v[rows] = np.einsum("rcq,rq->rc", M, T[rows])
-            if grad:
-                vs[rows] = np.einsum("rcq,rq->rc", np.tensordot(dS[rows], self.stacks[c], axes=(1, 1)), T[rows])
-                vt[rows] = np.einsum("rcq,rq->rc", M, dT[rows])
-        return (v, vs, vt) if grad else v
+            for slot, (S, T) in enumerate(pairs):
+                out[slot][rows] = np.einsum("rcq,rq->rc", np.tensordot(S[rows], self.stacks[c], axes=(1, 1)), T[rows])
+        return out
+
+    def _values(self, q, ids, grad=True):
+        """Values (and first partials) of the five power forms: (k, 5) arrays."""
+        P, Q = self.stacks.shape[2:]
+        S, dS = _rows(q[:, 0], P)
+        T, dT = _rows(q[:, 1], Q)
+        if not grad:
+            return self._forms([(S, T)], ids)[0]
+        return tuple(self._forms([(S, T), (dS, T), (S, dT)], ids))
 
     def _second(self, q, ids):
         """Values, first and second partials of the five power forms: six (k, 5) arrays
@@ -80,14 +87,7 @@ class SectionCarrier:
         P, Q = self.stacks.shape[2:]
         S = _rows(q[:, 0], P, second=True)
         T = _rows(q[:, 1], Q, second=True)
-        out = [np.empty((len(ids), 5)) for _ in range(6)]
-        patch = self.patch_of[ids]
-        for c in np.unique(patch):
-            rows = np.nonzero(patch == c)[0]
-            for slot, (i, j) in enumerate(((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2))):
-                M = np.tensordot(S[i][rows], self.stacks[c], axes=(1, 1))  # (r, 5, Q)
-                out[slot][rows] = np.einsum("rcq,rq->rc", M, T[j][rows])
-        return out
+        return self._forms([(S[i], T[j]) for i, j in ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2))], ids)
 
     def curvature_frames(self, q, ids):
         """(plane points, unit tangents, signed curvatures) at parameters ``q`` ON the curves,
