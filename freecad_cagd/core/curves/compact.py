@@ -32,6 +32,8 @@ certified. A sketch asks for ``CHAIN_SHARE tol``, what its chains are built to
 """
 import numpy as np
 
+from freecad_cagd.core import budget
+
 from . import lsq_spline
 from .build import CHAIN_SHARE
 from .chain import true_plane_points_of
@@ -136,6 +138,7 @@ def compact_forms(chains, tol):
                     "breaks": np.linspace(0.0, u[-1], first_spans + 1), "mults": np.ones(first_spans - 1, int)}
     pending = list(state)
     for _ in range(ROUNDS):
+        budget.check("fitting the sketch curves")
         pending = [k for k in pending if DEGREE + 1 + int(state[k]["mults"].sum()) < GAIN * own[k]]
         if not pending:
             break
