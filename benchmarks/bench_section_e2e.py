@@ -3,7 +3,8 @@
 Same process, same planes. For each face, 100 parallel oblique planes across it:
 
 * ours: ``make_section`` on a ``Part::Feature`` holding the face, until the sketches
-  exist and the document is recomputed (``make_section`` recomputes);
+  exist and the document is recomputed (``make_section`` recomputes), timed first in its
+  process (only the modules are imported before);
 * FreeCAD: ``face.slices(n, levels)`` plus one ``Part::Feature`` holding a compound
   of the wires, recomputed.
 
@@ -137,7 +138,9 @@ def run_face(case):
     src = doc.addObject("Part::Feature", "Face")
     src.Shape = face
     doc.recompute()
-    t_comp, c_comp, _ = _clock(lambda: compute_sections(face, NORMAL, levels))
+    # ours first, so nothing of ours is warmed by another timing; FreeCAD and the compute
+    # alone get their own copies of the face (no shared OCC state)
+    fc_face, comp_face = face.copy(), face.copy()
 
     def ours():
         return owned_sketches(make_section(src, NORMAL, levels, doc=doc))
@@ -145,13 +148,14 @@ def run_face(case):
     t_ours, c_ours, sketches = _clock(ours)
 
     def freecad():
-        compound = face.slices(n, levels)
+        compound = fc_face.slices(n, levels)
         obj = doc.addObject("Part::Feature", "Slices")
         obj.Shape = compound
         doc.recompute()
         return compound.Wires
 
     t_fc, c_fc, wires = _clock(freecad)
+    t_comp, c_comp, _ = _clock(lambda: compute_sections(comp_face, NORMAL, levels))
     geos, kinds, ours_poles, occ_poles, sampled = sketch_stats(sketches, tol, len(sketches) // 2)
     return {"case": case, "planes": len(levels), "ours": t_ours, "ours_cpu": c_ours, "compute": t_comp,
             "compute_cpu": c_comp, "freecad": t_fc, "freecad_cpu": c_fc, "sketches": len(sketches),
@@ -174,9 +178,11 @@ def run_real(_case):
     src = doc.addObject("Part::Feature", "Hammer")
     src.Shape = shape
     doc.recompute()
-    t_comp, _, _ = _clock(lambda: compute_sections(shape, normal, levels))
+    comp_shape, fc_shape = shape.copy(), shape.copy()
+    # make_section first (cold), so what writing adds is not flattered by a warmed compute
     t_ours, _, _ = _clock(lambda: make_section(src, normal, levels, doc=doc))
-    t_fc, _, _ = _clock(lambda: shape.slices(FreeCAD.Vector(*normal), levels))
+    t_comp, _, _ = _clock(lambda: compute_sections(comp_shape, normal, levels))
+    t_fc, _, _ = _clock(lambda: fc_shape.slices(FreeCAD.Vector(*normal), levels))
     return {"case": "real", "faces": len(shape.Faces), "planes": len(levels), "compute": t_comp,
             "ours": t_ours, "writing": t_ours - t_comp, "freecad_slices": t_fc}
 

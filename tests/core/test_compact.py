@@ -19,11 +19,12 @@ def test_circle_arc_form_is_a_few_pole_quintic_within_tol_of_the_true_circle():
     form = compact.compact_forms([chain], CHAIN_SHARE * tol)[0]
     spline = form.to_bspline()
     assert spline["degree"] == compact.DEGREE and len(spline["poles"]) < own / 2, (len(spline["poles"]), own)
-    pts = _dense(spline)
+    deviation = np.abs(np.linalg.norm(_dense(spline, 20001), axis=1) - 0.8).max()
     # within tol of the true circle x^2 + y^2 = 0.8^2 everywhere, not only at the samples
-    assert np.abs(np.linalg.norm(pts, axis=1) - 0.8).max() <= tol
+    assert deviation <= tol
     assert np.allclose(spline["poles"][0], chain.start, atol=0) and np.allclose(spline["poles"][-1], chain.end, atol=0)
-    assert form.error <= CHAIN_SHARE * tol
+    # the sampled error it reports is the true one (the samples do not miss the largest deviation)
+    assert abs(deviation - form.error) <= 0.05 * deviation
 
 
 def test_circle_across_five_pieces_is_one_form_over_the_joints():

@@ -63,6 +63,7 @@ def test_bspline_is_the_chain_exactly():
     chain = build_chains(paraboloid_carrier([0.25]), [arc_nodes(0.5, 6)], 1e-9)[0]
     spline = chain.to_bspline()
     assert len(spline["poles"]) == 2 * chain.spans + 2  # C1 cubic: double inner knots
+    assert chain.pole_count() == len(spline["poles"])
     u = np.linspace(chain.breaks[0], chain.breaks[-1], 301)
     assert np.abs(kernel_points(spline, u) - chain.evaluate(u)).max() <= 1e-12
 
@@ -77,6 +78,7 @@ def test_corner_splits_branches_and_bspline_stays_exact():
     whole = concatenate(parts)
     spline = whole.to_bspline()
     assert spline["mults"].count(3) == 1  # the corner keeps full multiplicity
+    assert whole.pole_count() == len(spline["poles"])
     u = np.linspace(whole.breaks[0], whole.breaks[-1], 401)
     assert np.abs(kernel_points(spline, u) - whole.evaluate(u)).max() <= 1e-12
 

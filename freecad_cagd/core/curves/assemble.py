@@ -61,16 +61,3 @@ def branches(chains, closed):
         if smooth_seam:
             groups[0] = groups.pop() + groups[0]
     return [concatenate(g) for g in groups]
-
-
-def elevate_to(chain, degree):
-    """The same chain with spans of ``degree`` (exact degree elevation, NURBS Book eq. 5.36)."""
-    n = chain.degree
-    cp = chain.cp
-    while n < degree:
-        k = np.arange(1, n + 1)[None, :, None] / (n + 1.0)
-        inner = k * cp[:, :-1] + (1 - k) * cp[:, 1:]
-        cp = np.concatenate([cp[:, :1], inner, cp[:, -1:]], axis=1)
-        n += 1
-    return SpanChain(cp, chain.breaks, chain.closed, chain.carriers, chain.span_carrier, chain.curve_ids, chain.qcp,
-                     chain.check, chain.truth)

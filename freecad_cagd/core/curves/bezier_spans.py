@@ -4,11 +4,9 @@ A chain stores its spans as control points ``cp`` of shape (m, n+1, dim): span i
 ``B_i(w) = sum_k C(n,k) w^k (1-w)^(n-k) cp[i, k]`` for ``w`` in [0, 1]. Derivatives
 are Bezier spans of degree ``n - 1`` with control points ``n (cp[k+1] - cp[k])``.
 
-Hermite data fixes a span: with end points ``p0, p1``, first derivatives ``d0, d1``
-(with respect to ``w``) and, for quintics, second derivatives ``a0, a1``, the control
-points are (cubic) ``p0, p0 + d0/3, p1 - d1/3, p1`` and (quintic) ``p0, p0 + d0/5,
-p0 + 2 d0/5 + a0/20, p1 - 2 d1/5 + a1/20, p1 - d1/5, p1`` (The NURBS Book, eq. 1.8
-read backwards: ``B'(0) = n (b1 - b0)``, ``B''(0) = n (n-1) (b2 - 2 b1 + b0)``).
+Hermite data fixes a cubic span: with end points ``p0, p1`` and first derivatives
+``d0, d1`` (with respect to ``w``) the control points are ``p0, p0 + d0/3, p1 - d1/3, p1``
+(The NURBS Book, eq. 1.8 read backwards: ``B'(0) = n (b1 - b0)``).
 """
 from math import comb
 
@@ -56,12 +54,6 @@ def segments(cp, wa, wb):
 def hermite_cubic(p0, d0, p1, d1):
     """Cubic spans (m, 4, dim) from end points and end derivatives (rows)."""
     return np.stack([p0, p0 + d0 / 3.0, p1 - d1 / 3.0, p1], axis=1)
-
-
-def hermite_quintic(p0, d0, a0, p1, d1, a1):
-    """Quintic spans (m, 6, dim) from end points, first and second derivatives (rows)."""
-    return np.stack([p0, p0 + d0 / 5.0, p0 + 0.4 * d0 + a0 / 20.0,
-                     p1 - 0.4 * d1 + a1 / 20.0, p1 - d1 / 5.0, p1], axis=1)
 
 
 def power_coefficients(cp):

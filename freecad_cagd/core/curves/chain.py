@@ -53,7 +53,9 @@ class SpanChain:
         if self._truth is None:
             if self.qcp is None or not self.carriers:
                 return np.zeros((0, self.cp.shape[2]))
-            fill_truth([self])
+            w = np.arange(TRUTH_PER_SPAN) / TRUTH_PER_SPAN
+            self._truth = self.true_plane_points(np.repeat(np.arange(self.spans), TRUTH_PER_SPAN),
+                                                 np.tile(w, self.spans))
         return self._truth
 
     @property
@@ -123,6 +125,12 @@ class SpanChain:
         right = (self.cp[1:, 1] - self.cp[1:, 0]) / h[1:, None]
         scale = np.maximum(np.linalg.norm(left, axis=1), np.linalg.norm(right, axis=1))
         return np.linalg.norm(left - right, axis=1) <= C1_RELATIVE * np.maximum(scale, 1e-300)
+
+    def pole_count(self):
+        """The number of poles of :meth:`to_bspline` (each C1 inner break saves one)."""
+        if self.degree < 2:
+            return self.degree * self.spans + 1
+        return self.degree * self.spans + 1 - int(self.c1_breaks().sum())
 
     def to_bspline(self):
         """The chain as one B-spline: {"degree", "knots", "mults", "poles", "weights"} (lossless)."""
@@ -239,13 +247,3 @@ def true_plane_points_of(chains, idx_list, w_list, iterations=2):
             at += len(rows)
     return out
 
-
-def fill_truth(chains):
-    """Give the chains without ``truth`` theirs (``TRUTH_PER_SPAN`` true points per span), all
-    projected together."""
-    todo = [c for c in chains if c._truth is None and c.qcp is not None and c.carriers]
-    w = np.arange(TRUTH_PER_SPAN) / TRUTH_PER_SPAN
-    pts = true_plane_points_of(todo, [np.repeat(np.arange(c.spans), TRUTH_PER_SPAN) for c in todo],
-                               [np.tile(w, c.spans) for c in todo])
-    for c, p in zip(todo, pts):
-        c._truth = p

@@ -128,7 +128,7 @@ def compact_forms(chains, tol):
     """A :class:`CompactSpline` within ``tol`` of each chain's true curve, or None where the
     chain's own B-spline is as small (see the module docstring)."""
     out = [None] * len(chains)
-    own = np.array([len(c.to_bspline()["poles"]) for c in chains], int)
+    own = np.array([c.pole_count() for c in chains], int)
     state = {}
     tried = [k for k, c in enumerate(chains)
              if DEGREE + 1 < own[k] and c.spans <= MAX_SPANS and c.qcp is not None and np.isfinite(c.qcp).all()]
@@ -154,13 +154,12 @@ def compact_forms(chains, tol):
         sample_err = np.linalg.norm(lsq_spline.values(poles, N, fp) - x, axis=1)
         err = np.zeros(int(knots.spans.sum()))
         np.maximum.at(err, gspan, sample_err)
-        forms = knots.as_dicts(poles)
         keep_going, denser = [], []
         for j, k in enumerate(pending):
             st = state[k]
             e = err[knots.first_span[j]:knots.first_span[j] + knots.spans[j]]
             if e.max() <= tol:
-                out[k] = CompactSpline(forms[j], e.max())
+                out[k] = CompactSpline(knots.as_dict(j, poles), e.max())
                 continue
             brk = st["breaks"]
             fresh = _hot_joints(brk, np.setdiff1d(st["joints"], brk), st["u"],

@@ -72,15 +72,12 @@ class Knots:
             N = new
         return N, self.span_pole[g]
 
-    def as_dicts(self, poles):
-        """Each curve as {"degree", "knots", "mults", "poles", "weights"}."""
-        out = []
-        for b, m, f, n in zip(self.breaks, self.mults, self.first_pole, self.poles):
-            mults = [self.degree + 1] + m.tolist() + [self.degree + 1]
-            out.append({"degree": self.degree, "knots": b.tolist(), "mults": mults,
-                        "poles": poles[f:f + n].tolist(), "weights": [1.0] * int(n)})
-        return out
-
+    def as_dict(self, c, poles):
+        """Curve ``c`` as {"degree", "knots", "mults", "poles", "weights"} (``poles``: all curves')."""
+        f, n = self.first_pole[c], int(self.poles[c])
+        return {"degree": self.degree, "knots": self.breaks[c].tolist(),
+                "mults": [self.degree + 1] + self.mults[c].tolist() + [self.degree + 1],
+                "poles": poles[f:f + n].tolist(), "weights": [1.0] * n}
 
 def solve(knots, N, first, x, start, end):
     """Least-squares poles (all curves, flattened) for samples ``x`` (R, D) with basis rows
