@@ -12,12 +12,14 @@ few poles as the search below finds within ``tol`` of them:
 * *Fit.* The chain's end points are kept. The error is ``max_j |S(u_j) - x_j|`` over the
   samples: an upper bound of the distance of each true sample to the form and of each
   ``S(u_j)`` to the true curve.
-* *Knots.* First ``K = m // FIRST_RATIO`` spans uniform in ``u`` for a chain of ``m`` spans,
-  simple knots (C^(DEGREE-1)). At a joint of two pieces (two
-  patches' carriers) the section of a C2 surface is C2 but its third derivative jumps,
-  which a C^4 quintic follows only as ``h^3``: a joint where the error gathers (the samples
-  within ``NEAR`` of its span's length are above ``tol`` and ``JOINT_FACTOR`` times above the
-  rest of the span) gets a knot of multiplicity ``JOINT_MULT`` (C2).
+* *Knots.* First ``K = m // FIRST_RATIO`` spans for a chain of ``m`` spans, their knots at
+  every ``m / K``-th break of the chain (whose spans are short where the curve is hard to
+  follow, so the first knots crowd there too), simple knots (C^(DEGREE-1)). At a joint of
+  two pieces (two patches' carriers) the section of a C2 surface is C2 but its third
+  derivative jumps, which a C^4 quintic follows only as ``h^3``: a joint where the error
+  gathers (the samples within ``NEAR`` of its span's length are above ``tol`` and
+  ``JOINT_FACTOR`` times above the rest of the span) gets a knot of multiplicity
+  ``JOINT_MULT`` (C2).
 * *Refinement.* All chains together, at most ``ROUNDS`` fits. Every other span above
   ``tol`` is cut into ``max(2, ceil(1.1 (e / tol)^(1 / (DEGREE + 1))))`` equal spans (the
   error of a degree-p fit falls as ``h^(p+1)``). A chain keeps its own lossless B-spline
@@ -43,10 +45,10 @@ DEGREE = 5
 JOINT_MULT = DEGREE - 2
 NEAR = 0.15  # share of its span's length around a joint that counts as near it
 JOINT_FACTOR = 4.0  # a joint's span this far above every span without a joint gets the joint
-PER_CHAIN_SPAN = 6
+PER_CHAIN_SPAN = 4
 MAX_PER_CHAIN_SPAN = 48
-SAMPLES_PER_FIT_SPAN = 2 * (DEGREE + 1)
-FIRST_RATIO = 4
+SAMPLES_PER_FIT_SPAN = DEGREE + 3
+FIRST_RATIO = 3
 GAIN = 0.85  # a form is sought while it would have at most this share of the chain's own poles
 ROUNDS = 8
 MAX_SPANS = 100  # longer chains are written as they are (bounded work)
@@ -134,8 +136,9 @@ def compact_forms(chains, tol):
              if DEGREE + 1 < own[k] and c.spans <= MAX_SPANS and c.qcp is not None and np.isfinite(c.qcp).all()]
     for k, (x, u, at) in zip(tried, _samples([chains[k] for k in tried], [PER_CHAIN_SPAN] * len(tried))):
         first_spans = max(1, chains[k].spans // FIRST_RATIO)
+        brk = at[np.round(np.linspace(0, chains[k].spans, first_spans + 1)).astype(int)]
         state[k] = {"x": x, "u": u, "at": at, "per": PER_CHAIN_SPAN, "joints": _joints(chains[k], at),
-                    "breaks": np.linspace(0.0, u[-1], first_spans + 1), "mults": np.ones(first_spans - 1, int)}
+                    "breaks": brk, "mults": np.ones(first_spans - 1, int)}
     pending = list(state)
     for _ in range(ROUNDS):
         budget.check("fitting the sketch curves")

@@ -18,7 +18,7 @@ import numpy as np
 
 from freecad_cagd.core.sections.patch import newton_correction
 
-GATHER_ROWS = 256  # up to this many rows, each row's patch is gathered (fewer calls than a loop over patches)
+GATHER_ROWS = 8192  # rows whose patches are gathered at once (a copy of 8192 x 5 x P x Q floats at most)
 
 
 def plane_frame(normal):
@@ -57,19 +57,17 @@ class SectionCarrier:
 
     def _forms(self, pairs, ids):
         """``sum_pq S[p] stack[c, :, p, q] T[q]`` for each (S rows, T rows) of ``pairs``: (k, 5)
-        arrays. Few rows: each row's patch gathered, one contraction; many: rows grouped by
-        patch, one tensor contraction per patch."""
-        patch = self.patch_of[ids]
-        if len(ids) <= GATHER_ROWS:
-            G = self.stacks[patch]  # (k, 5, P, Q)
-            return [np.einsum("kcq,kq->kc", np.einsum("kp,kcpq->kcq", S, G), T) for S, T in pairs]
-        out = [np.empty((len(ids), 5)) for _ in pairs]
-        order = np.argsort(patch, kind="stable")
-        bounds = np.searchsorted(patch[order], np.arange(len(self.stacks) + 1))
-        for c in np.nonzero(np.diff(bounds))[0]:
-            rows = order[bounds[c]:bounds[c + 1]]
+        arrays, each row's patch gathered as a (5, P Q) matrix applied to the row's outer product
+        ``S T^T`` (in blocks of ``GATHER_ROWS`` rows, which bounds the gathered copy)."""
+        c, five, P, Q = self.stacks.shape
+        flat = self.stacks.reshape(c, five, P * Q)
+        out = [np.empty((len(ids), five)) for _ in pairs]
+        for lo in range(0, len(ids), GATHER_ROWS):
+            rows = slice(lo, lo + GATHER_ROWS)
+            G = flat[self.patch_of[ids[rows]]]  # (r, 5, P Q)
             for slot, (S, T) in enumerate(pairs):
-                out[slot][rows] = np.einsum("rcq,rq->rc", np.tensordot(S[rows], self.stacks[c], axes=(1, 1)), T[rows])
+                outer = (S[rows, :, None] * T[rows, None, :]).reshape(-1, P * Q)
+                out[slot][rows] = np.einsum("rcn,rn->rc", G, outer)
         return out
 
     def _values(self, q, ids, grad=True):
