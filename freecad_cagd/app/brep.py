@@ -37,8 +37,9 @@ import numpy as np
 
 import Part
 
+from freecad_cagd.core import budget
 from freecad_cagd.core.sections.analytic import trig_roots
-from freecad_cagd.core.poly.dense import bernstein_to_power_matrix, real_roots
+from freecad_cagd.core.poly.dense import batch_real_roots, bernstein_to_power_matrix
 from freecad_cagd.core.sections.trim import Crossing
 
 from .convert import curve_from_part
@@ -171,22 +172,27 @@ class _Spline:
         self.dim = curve.dimension
 
     def roots(self, n, d, tol):
-        out, flat = [], True
+        return self.roots_at(n, [d], tol)[0]
+
+    def roots_at(self, n, levels, tol):
+        """``roots(n, d, tol)`` for every ``d`` of ``levels``: per span the Bernstein rows
+        ``n . P w - d w`` of all levels together, the rows with a sign change solved in one
+        batch (``batch_real_roots``); roots in span order."""
+        ds = np.asarray(levels, float)
+        out = [[] for _ in ds]
+        flat = np.ones(len(ds), bool)
         for Pw in self.spans:
             w = Pw[:, -1]
             hb = Pw[:, :3] @ n
-            fb = hb - d * w
-            if np.any(np.abs(hb / w - d) > tol):
-                flat = False
-            if np.all(fb > 0) or np.all(fb < 0):
+            fb = hb[None, :] - ds[:, None] * w[None, :]
+            flat &= ~np.any(np.abs(hb[None, :] / w[None, :] - ds[:, None]) > tol, axis=1)
+            rows = np.nonzero(~(np.all(fb > 0, axis=1) | np.all(fb < 0, axis=1)))[0]
+            if not len(rows):
                 continue
-            coeffs = bernstein_to_power_matrix(len(fb) - 1) @ fb
-            rts = real_roots(coeffs)
-            if rts is None:
-                continue
-            for s in rts:
-                out.append(_bezier_point(Pw, s))
-        return None if flat else out
+            power = fb[rows] @ bernstein_to_power_matrix(len(hb) - 1).T
+            for i, rts in zip(rows, batch_real_roots(power)):
+                out[i].extend(_bezier_point(Pw, r) for r in (() if rts is None else rts))
+        return [None if f else o for f, o in zip(flat, out)]
 
 
 def _bezier_point(Pw, s):
@@ -245,13 +251,30 @@ class EdgeCrossings:
 
     def __init__(self, index, normal, tol):
         self.index, self.n, self.tol = index, np.asarray(normal, float), tol
-        self._forms, self._cache, self._range = {}, {}, {}
+        self._forms, self._cache, self._range, self._roots = {}, {}, {}, {}
 
     def height_range(self, k):
         """Bounds of ``n . x`` over edge k (its bounding box)."""
         if k not in self._range:
             self._range[k] = box_heights(self.index.edges[k].BoundBox, self.n)
         return self._range[k]
+
+    def _form(self, k):
+        if k not in self._forms:
+            self._forms[k] = _edge_height_form(self.index.edges[k])
+        return self._forms[k]
+
+    def prefetch(self, levels):
+        """Solve every B-spline edge for all of ``levels`` within its height range at once
+        (``_Spline.roots_at``); ``at`` then takes those roots instead of solving each level."""
+        for k in range(len(self.index.edges)):
+            budget.check("crossing the edges with the planes")
+            lo, hi = self.height_range(k)
+            etol = max(self.tol, self.index.edge_tol[k])
+            ds = [d for d in levels if lo - etol <= d <= hi + etol and (k, d) not in self._cache]
+            form = self._form(k) if ds else None
+            if hasattr(form, "roots_at"):
+                self._roots.update(((k, d), r) for d, r in zip(ds, form.roots_at(self.n, ds, etol)))
 
     def at(self, k, d):
         key = (k, d)
@@ -273,9 +296,7 @@ class EdgeCrossings:
                 vtol = max(self.tol, idx.vertex_tol[vi])
                 if abs(g) <= vtol:
                     out.append(Crossing(("v", vi), V - g * self.n, max(10 * self.tol, 4 * vtol)))
-        if k not in self._forms:
-            self._forms[k] = _edge_height_form(idx.edges[k])
-        roots = self._forms[k].roots(self.n, d, etol)
+        roots = self._roots.pop((k, d)) if (k, d) in self._roots else self._form(k).roots(self.n, d, etol)
         if roots is None:
             return out, True
         radius = max(10 * self.tol, 4 * idx.edge_tol[k])

@@ -239,6 +239,7 @@ def compute_sections(shape, normal, levels=None, tol=None, progress=None, method
 
 def _compute(faces, n, ds, tol, method, step, shape):
     ctx = SectionContext(faces, n, tol, shape)
+    ctx.edges.prefetch(ds)
     ranges = [box_heights(f.BoundBox, n) for f in faces]
     lo, hi = min(ds) - tol, max(ds) + tol
     patches, elementary, regions = [], {}, []
