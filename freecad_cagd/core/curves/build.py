@@ -29,6 +29,9 @@ the distance of that true point to the span is found by Newton foot points
 2. *Coarsen*: in passes over alternating node parities, a node is removed when the
    span that replaces its two spans is still within ``tol`` at its check points and
    at every true point absorbed so far (greedy; stops when two passes remove nothing).
+   A span's error grows as ``h^4``, so the two spans' errors ``e_l``, ``e_r`` predict the
+   merged one as ``(e_l^(1/4) + e_r^(1/4))^4``; only the nodes where that is at most
+   ``PREDICT_SLACK tol`` are checked (the others would almost never pass).
 
 Every check is kept by the labels of the span's two nodes (``_Checked``): the final
 spans take their errors and true check points from their latest check, not from a
@@ -48,6 +51,7 @@ CHAIN_SHARE = 0.75  # share of a sketch's tolerance a section chain may use (the
 CHECKS = 5  # interior check points per span (odd: the middle one is the split point)
 MAX_LEVELS = 40
 MAX_PASSES = 24
+PREDICT_SLACK = 2.0  # a removal is tried where (e_left^(1/4) + e_right^(1/4))^4 <= PREDICT_SLACK tol
 
 
 def _param_hermite(q0, g0, q1, g1, w):
@@ -213,6 +217,12 @@ def _coarsen(nodes, tol, checked):
         triples = list(zip(nodes.label[cand - 1].tolist(), nodes.label[cand].tolist(), nodes.label[cand + 1].tolist()))
         fresh = np.array([t not in refused for t in triples], bool)
         cand, triples = cand[fresh], [t for t, f in zip(triples, fresh) if f]
+        if cand.size:  # only removals the h^4 law expects within PREDICT_SLACK tol are checked
+            e_left = checked.get(checked.key(nodes, cand - 1, cand))[0]
+            e_right = checked.get(checked.key(nodes, cand, cand + 1))[0]
+            with np.errstate(invalid="ignore"):
+                likely = (np.sqrt(np.sqrt(e_left)) + np.sqrt(np.sqrt(e_right))) ** 4 <= PREDICT_SLACK * tol
+            cand, triples = cand[likely], [t for t, f in zip(triples, likely) if f]
         accepted = np.zeros(0, int)
         if cand.size:
             slot = {int(lab): k for k, lab in enumerate(nodes.label[cand - 1])}
