@@ -173,7 +173,7 @@ def regular_sections(tasks):
     for a task that needs the exact path."""
     results = [[] for _ in tasks]
     failed = [False] * len(tasks)
-    starts, rows, boxes, p0, inward, targets = [], [], [], [], [], []
+    starts, rows, boxes, p0, inward, targets, candidates = [], [], [], [], [], [], []
     task_crossings = _all_crossings(tasks)
     for ti, (geo, hf, d, xs, ys) in enumerate(tasks):
         Fc = hf.N - d * hf.W
@@ -194,7 +194,9 @@ def regular_sections(tasks):
                 else:
                     dirn = (0.0, -1.0)
                 starts.append(_Start(ti, cell, ci))
-                targets.append([q for cj, (q, cc) in enumerate(cr) if cj != ci and cell in cc])
+                others = [cj for cj, (_q, cc) in enumerate(cr) if cj != ci and cell in cc]
+                candidates.append(others)
+                targets.append([cr[cj][0] for cj in others])
                 rows.append(Fc)
                 boxes.append(box)
                 p0.append(pt)
@@ -212,26 +214,21 @@ def regular_sections(tasks):
                 tarr[k, :len(t)] = t
         paths, exits, ok = _trace_batch(Fcs, np.array(boxes, float), np.array(p0, float), np.array(inward),
                                         tarr)
+        # the crossing each arc ends at: the one of its cell nearest its last step's chord
+        last = np.array([p[-1] for p in paths])
+        reach = segment_distances(tarr, last[:, None, :], exits[:, None, :])  # (k, width), NaN: padding
+        reach = np.where(np.isnan(reach), np.inf, reach)
+        nearest = np.argmin(reach, axis=1)
+        gap = reach[np.arange(len(starts)), nearest]
+        step = np.linalg.norm(exits - last, axis=1)
         partner = {}
         for k, st in enumerate(starts):
             if failed[st.task]:
                 continue
-            if not ok[k]:
+            if not ok[k] or not candidates[k] or gap[k] > max(1e-6, 0.5 * step[k]):
                 failed[st.task] = True
                 continue
-            cr = task_crossings[st.task]
-            cands = [ci for ci, (_, cells) in enumerate(cr) if st.cell in cells and ci != st.crossing]
-            if not cands:
-                failed[st.task] = True
-                continue
-            last = paths[k][-1]
-            dist = [segment_distances(np.array([cr[ci][0]]), last, exits[k])[0] for ci in cands]
-            j = int(np.argmin(dist))
-            step = np.linalg.norm(exits[k] - last)
-            if dist[j] > max(1e-6, 0.5 * step):
-                failed[st.task] = True
-                continue
-            partner[(st.task, st.cell, st.crossing)] = (cands[j], k)
+            partner[(st.task, st.cell, st.crossing)] = (candidates[k][nearest[k]], k)
         for (ti, cell, ci), (cj, k) in partner.items():
             if failed[ti]:
                 continue
