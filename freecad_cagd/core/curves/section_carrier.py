@@ -14,6 +14,8 @@ parameter velocity per unit arc length ``dq/du = tau / |dP/dtau|``.
 Sketch-plane coordinates: the plane ``n . x = d`` with the frame of
 :func:`plane_frame` (origin ``d n``, axes ``e1``, ``e2``).
 """
+import functools
+
 import numpy as np
 
 from freecad_cagd.core.sections.patch import newton_correction
@@ -23,14 +25,23 @@ GATHER_ROWS = 8192  # rows whose patches are gathered at once (a copy of 8192 x 
 
 def plane_frame(normal):
     """(n, e1, e2): the unit normal, the world axis with the smallest ``|n_i|`` (first on ties)
-    projected into the plane, and ``n x e1`` (the sketch placement rule of the workbench)."""
-    n = np.asarray(normal, float)
+    projected into the plane, and ``n x e1`` (the sketch placement rule of the workbench).
+    Read-only arrays, computed once per normal (every piece of a family asks for it)."""
+    return _frame(tuple(float(c) for c in np.asarray(normal, float).reshape(3)))
+
+
+@functools.lru_cache(maxsize=64)
+def _frame(normal):
+    n = np.array(normal)
     n = n / np.linalg.norm(n)
     ref = np.zeros(3)
     ref[int(np.argmin(np.abs(n)))] = 1.0
     e1 = ref - (ref @ n) * n
     e1 /= np.linalg.norm(e1)
-    return n, e1, np.cross(n, e1)
+    frame = (n, e1, np.cross(n, e1))
+    for v in frame:
+        v.setflags(write=False)
+    return frame
 
 
 def _rows(x, n, second=False):
