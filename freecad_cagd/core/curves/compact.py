@@ -7,8 +7,9 @@ few poles as the search below finds within ``tol`` of them:
 
 * *Samples.* ``PER_CHAIN_SPAN`` points per chain span: its parameter image at equal steps
   projected onto the true curve (so they crowd where the chain's spans do: where the curve
-  is hard to follow); their parameter ``u`` is the cumulative chord. A chain too thinly
-  sampled for the spans it needs is sampled twice as densely (up to ``MAX_PER_CHAIN_SPAN``).
+  is hard to follow); their parameter ``u`` is the cumulative chord. Where a fit span
+  holds fewer than ``SAMPLES_PER_FIT_SPAN`` samples, the chain spans it meets get twice as
+  many (up to ``MAX_PER_CHAIN_SPAN`` per chain span).
 * *Fit.* The chain's end points are kept. The error is ``max_j |S(u_j) - x_j|`` over the
   samples: an upper bound of the distance of each true sample to the form and of each
   ``S(u_j)`` to the true curve.
@@ -65,27 +66,43 @@ class CompactSpline:
         return self.spline
 
 
-def _samples(chains, per, before=None):
-    """Per chain (TRUE points (R, dim), chord parameters (R,), parameters of the chain's
-    breaks (m+1,)): ``per[k]`` points per span of chain ``k``, each span's parameter image at
-    equal steps projected onto the true curve (all chains together; one Newton step from
+def _layout(count):
+    """(span index, local w) of ``count[i]`` equal steps in each chain span ``i``, in order."""
+    idx = np.repeat(np.arange(len(count)), count)
+    return idx, (np.arange(idx.size) - np.repeat(np.cumsum(count) - count, count)) / count[idx]
+
+
+def _samples(chains, counts, before=None):
+    """Per chain (TRUE points (R+1, dim), chord parameters (R+1,), parameters of the chain's
+    breaks (m+1,)): ``counts[k][i]`` points in span ``i`` of chain ``k``, its parameter image
+    at equal steps projected onto the true curve (all chains together; one Newton step from
     the image, which is within the chain's tolerance of the curve), and the chain's end.
-    With ``before[k]`` the points at half that density, only the new half is projected."""
+    ``before[k]`` = (counts, points) of an earlier sampling whose counts divide these: its
+    points are kept and only the new ones projected."""
     before = before or [None] * len(chains)
-    idx, w = [], []
-    for c, p, old in zip(chains, per, before):
-        step = 2 if old is not None else 1  # with the points at half density: the odd ones only
-        idx.append(np.repeat(np.arange(c.spans), p // step))
-        w.append(np.tile(np.arange(step - 1, p, step) / p, c.spans))
+    layouts, fresh = [], []
+    for count, old in zip(counts, before):
+        idx, w = _layout(count)
+        known = np.zeros(len(idx), bool)
+        if old is not None:  # keys idx + j / count: j / count and 2j / 2count round to the same float
+            old_key = np.add(*_layout(old[0]))
+            pos = np.minimum(np.searchsorted(old_key, idx + w), len(old_key) - 1)
+            known = old_key[pos] == idx + w
+            layouts.append((idx, w, known, pos))
+        else:
+            layouts.append((idx, w, known, None))
+        fresh.append(~known)
+    projected = true_plane_points_of(chains, [l[0][f] for l, f in zip(layouts, fresh)],
+                                     [l[1][f] for l, f in zip(layouts, fresh)], iterations=1)
     out = []
-    for c, p, old, pts in zip(chains, per, before, true_plane_points_of(chains, idx, w, iterations=1)):
+    for c, (idx, w, known, pos), old, new in zip(chains, layouts, before, projected):
+        pts = np.empty((len(idx), c.cp.shape[2]))
+        pts[~known] = new
         if old is not None:
-            both = np.empty((c.spans * p, pts.shape[1]))
-            both[0::2], both[1::2] = old[:-1], pts
-            pts = both
+            pts[known] = old[1][pos[known]]
         x = np.vstack([pts, c.cp[-1, -1]])
         u = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
-        out.append((x, u, u[::p]))
+        out.append((x, u, np.append(u[:-1][w == 0], u[-1])))
     return out
 
 
@@ -106,6 +123,17 @@ def _hot_joints(brk, joints, u, err, tol):
     at = np.where(near, err[None, :], 0.0).max(axis=1, initial=0.0)
     away = np.where(inside & ~near, err[None, :], 0.0).max(axis=1, initial=0.0)
     return joints[(at > tol) & (at > JOINT_FACTOR * away)]
+
+
+def _thin_chain_spans(brk, u, at):
+    """The chain spans (breaks ``at`` in ``u``) that meet a fit span (breaks ``brk``) holding
+    fewer than ``SAMPLES_PER_FIT_SPAN`` samples: they get twice as many samples."""
+    held = np.bincount(np.clip(np.searchsorted(brk, u, side="right") - 1, 0, len(brk) - 2), minlength=len(brk) - 1)
+    g = np.nonzero(held < SAMPLES_PER_FIT_SPAN)[0]
+    if not len(g):
+        return np.zeros(len(at) - 1, bool)
+    meets = (at[None, :-1] < brk[g + 1, None]) & (at[None, 1:] > brk[g, None])  # (thin fit spans, chain spans)
+    return meets.any(axis=0)
 
 
 def _with_knots(brk, mult, new, new_mult, scale):
@@ -134,10 +162,11 @@ def compact_forms(chains, tol):
     state = {}
     tried = [k for k, c in enumerate(chains)
              if DEGREE + 1 < own[k] and c.spans <= MAX_SPANS and c.qcp is not None and np.isfinite(c.qcp).all()]
-    for k, (x, u, at) in zip(tried, _samples([chains[k] for k in tried], [PER_CHAIN_SPAN] * len(tried))):
+    first_counts = [np.full(chains[k].spans, PER_CHAIN_SPAN) for k in tried]
+    for k, count, (x, u, at) in zip(tried, first_counts, _samples([chains[k] for k in tried], first_counts)):
         first_spans = max(1, chains[k].spans // FIRST_RATIO)
         brk = at[np.round(np.linspace(0, chains[k].spans, first_spans + 1)).astype(int)]
-        state[k] = {"x": x, "u": u, "at": at, "per": PER_CHAIN_SPAN, "joints": _joints(chains[k], at),
+        state[k] = {"x": x, "u": u, "at": at, "count": count, "joints": _joints(chains[k], at),
                     "breaks": brk, "mults": np.ones(first_spans - 1, int)}
     pending = list(state)
     for _ in range(ROUNDS):
@@ -174,17 +203,19 @@ def compact_forms(chains, tol):
             brk, mult = _with_knots(brk, st["mults"], fresh, JOINT_MULT, st["u"][-1])
             brk, mult = _with_knots(brk, mult, _split(st["breaks"], bad, parts), 1, st["u"][-1])
             st["breaks"], st["mults"] = brk, mult
-            if np.bincount(np.clip(np.searchsorted(brk, st["u"], side="right") - 1, 0, len(brk) - 2),
-                           minlength=len(brk) - 1).min() < SAMPLES_PER_FIT_SPAN:
-                if 2 * st["per"] > MAX_PER_CHAIN_SPAN:
+            thin = _thin_chain_spans(brk, st["u"], st["at"])
+            if thin.any():
+                count = np.where(thin, 2 * st["count"], st["count"])
+                if count.max() > MAX_PER_CHAIN_SPAN:
                     continue  # too thinly sampled at the densest sampling: its own B-spline
-                denser.append(k)
+                denser.append((k, count))
             keep_going.append(k)
-        for k, (x_k, u_k, at) in zip(denser, _samples([chains[k] for k in denser], [2 * state[k]["per"] for k in denser],
-                                                        [state[k]["x"] for k in denser])):
+        resampled = _samples([chains[k] for k, _ in denser], [count for _, count in denser],
+                             [(state[k]["count"], state[k]["x"]) for k, _ in denser])
+        for (k, count), (x_k, u_k, at) in zip(denser, resampled):
             st = state[k]
             st["breaks"], st["joints"] = (np.interp(st[n], st["at"], at) for n in ("breaks", "joints"))
-            st.update(x=x_k, u=u_k, at=at, per=2 * st["per"])
+            st.update(x=x_k, u=u_k, at=at, count=count)
         pending = keep_going
     return out
 
