@@ -16,8 +16,12 @@ every level:
   curve topology of the notes' section 4) or, with ``method="implicit"``,
   through ``implicit.section``;
 * each piece becomes a chain of cubic Hermite spans built from the tracer's true
-  points and exact tangents and checked against the true curve within ``tol / 2``
-  (``core.curves``); its chord samples within ``tol / 2`` are the piece's points;
+  points and exact tangents and checked against the true curve within ``CHAIN_SHARE tol``
+  (``core.curves``); its chord samples within ``TRIM_CHORD tol`` are the piece's points,
+  which the trimming and joining below use (a crossing located on such a chord lies on the
+  normal through the chord point nearest it, as does the chain point at the chord's
+  parameter, so the chain is cut at the crossing up to second order; the points
+  written are made later from the chains);
   the pieces are joined per surface into the untrimmed section's curves, trimmed exactly to the face (``sections.trim``: split
   where the plane crosses the face's edges, each piece classified by one interior
   point) and joined across faces by the B-rep's keys (``sections.join``).
@@ -53,6 +57,7 @@ from freecad_cagd.core.validate import finite, tolerance, unit_normal
 METHODS = ("parametric", "implicit")
 MAX_LEVELS = 10_000  # planes of one family, checked before any work
 _CHUNK = 10  # levels per batch (progress granularity)
+TRIM_CHORD = 2.0  # chord tolerance of the pieces' points for trimming and joining, relative to tol
 
 
 class PlaneSection:
@@ -252,7 +257,7 @@ def _section_chunk(patches, n, chunk, tol, method):
     for (k, p), d, chain, pl in zip(owners, line_d, chains, lines):
         if chain is None:
             continue
-        u, pts, q = chain.samples(0.5 * tol)
+        u, pts, q = chain.samples(TRIM_CHORD * tol)
         xyz = lift(pts, d, n)
         if _is_loop(pl):
             true = p.geo.lift(np.asarray(pl, float))  # the tracer's nodes: true points
