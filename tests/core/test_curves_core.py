@@ -6,6 +6,7 @@ import pytest
 from freecad_cagd.core import BSplineCurve
 from freecad_cagd.core.curves.assemble import branches, concatenate
 from freecad_cagd.core.curves.build import build_chains
+from freecad_cagd.core.curves.chain import samples_of
 from freecad_cagd.core.curves.primitives import recognise
 from freecad_cagd.core.curves.section_carrier import SectionCarrier
 
@@ -108,3 +109,22 @@ def test_chord_samples_are_within_the_chord_tolerance():
         sag = 0.8 - np.linalg.norm(mid, axis=1)  # chord midpoints lie inside the circle
         assert sag.max() <= chord + 1e-10
     assert sag.max() >= chord / 20  # at a chord finer than the spans: not absurdly dense
+
+
+def test_chord_samples_of_many_chains_together():
+    """``samples_of`` evaluates chains of two circles (radius 0.8 and 0.5, one run backwards)
+    together: each chain's samples run from its start to its end along its own circle, with
+    their chords within the chord tolerance and their parameter images on the same circle."""
+    carrier = paraboloid_carrier([0.64, 0.25])
+    big, small = build_chains(carrier, [arc_nodes(0.8, 5), arc_nodes(0.5, 4, 0.3, 2.5)], 1e-10)
+    chains = [big, small.reversed(), big.piece(big.breaks[0] + 0.1, big.breaks[-1] - 0.2)]
+    radii = [0.8, 0.5, 0.8]
+    chord = 1e-5
+    for chain, r, (u, pts, q) in zip(chains, radii, samples_of(chains, chord)):
+        assert np.allclose(pts[0], chain.start, atol=1e-15) and np.allclose(pts[-1], chain.end, atol=1e-12)
+        assert np.all(np.diff(u) > 0) and u[0] == pytest.approx(chain.breaks[0]) and u[-1] == pytest.approx(chain.breaks[-1])
+        assert np.abs(np.linalg.norm(pts, axis=1) - r).max() <= 1e-9
+        mid = 0.5 * (pts[:-1] + pts[1:])
+        assert (r - np.linalg.norm(mid, axis=1)).max() <= chord + 1e-9
+        true = carrier.points(q, np.full(len(q), 0 if r == 0.8 else 1))
+        assert np.abs(np.linalg.norm(true, axis=1) - r).max() <= 1e-7

@@ -186,12 +186,7 @@ class SpanChain:
     def samples(self, chord_tol):
         """(global parameters (k,), points (k, dim), carrier parameters (k, 2) or None) of the
         chord samples of :meth:`sample`, the start point first."""
-        idx, w = self._sample_params(chord_tol)
-        idx = np.concatenate([[0], idx])
-        w = np.concatenate([[0.0], w])
-        pts = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(self.degree, w), self.cp[idx])
-        q = None if self.qcp is None else np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(3, w), self.qcp[idx])
-        return self.breaks[idx] + w * np.diff(self.breaks)[idx], pts, q
+        return samples_of([self], chord_tol)[0]
 
     def true_params(self, idx, w):
         """Carrier parameters of span ``idx`` at local ``w``, projected onto the true curve, per
@@ -234,6 +229,30 @@ def projected(chains, idx_list, w_list, iterations=2):
     for carrier, parts, ids, qs in groups.values():
         ids = np.concatenate(ids)
         yield carrier, parts, ids, carrier.project(np.vstack(qs), ids, iterations=iterations)
+
+
+def samples_of(chains, chord_tol):
+    """``chain.samples(chord_tol)`` of every chain, the chains of one degree (and with or
+    without parameter images) evaluated together."""
+    out = [None] * len(chains)
+    groups = {}
+    for k, c in enumerate(chains):
+        groups.setdefault((c.degree, c.qcp is None, c.cp.shape[2]), []).append(k)
+    for (degree, bare, _dim), members in groups.items():
+        parts = [chains[k]._sample_params(chord_tol) for k in members]
+        first = np.cumsum([0] + [chains[k].spans for k in members[:-1]])
+        idx = np.concatenate([np.concatenate([[0], i]) + f for (i, _), f in zip(parts, first)])
+        w = np.concatenate([np.concatenate([[0.0], wk]) for _, wk in parts])
+        cp = np.concatenate([chains[k].cp for k in members])[idx]
+        pts = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(degree, w), cp)
+        q = None if bare else np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(3, w),
+                                         np.concatenate([chains[k].qcp for k in members])[idx])
+        ends = np.cumsum([len(i) + 1 for i, _ in parts])
+        for k, f, lo, hi in zip(members, first, np.r_[0, ends[:-1]], ends):
+            c, local = chains[k], idx[lo:hi] - f
+            out[k] = (c.breaks[local] + w[lo:hi] * np.diff(c.breaks)[local], pts[lo:hi],
+                      None if q is None else q[lo:hi])
+    return out
 
 
 def true_plane_points_of(chains, idx_list, w_list, iterations=2):

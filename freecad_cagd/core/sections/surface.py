@@ -45,6 +45,7 @@ from freecad_cagd.core import precision
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.sections.height import HeightFunction
 from freecad_cagd.core.curves.assemble import concatenate
+from freecad_cagd.core.curves.chain import samples_of
 from freecad_cagd.core.curves.section_chains import attach_chains, lift, piece_chains
 from freecad_cagd.core.sections.carrier import PolylineCarrier
 from freecad_cagd.core.sections.join import join_pieces, join_tagged
@@ -254,10 +255,11 @@ def _section_chunk(patches, n, chunk, tol, method):
                 raw.singular.append(p.geo.lift(np.array([st]))[0])
     budget.check("building section chains")
     chains = piece_chains([(d, p.stack, pl) for (_, p), d, pl in zip(owners, line_d, lines)], n, tol)
+    sampled = iter(samples_of([c for c in chains if c is not None], TRIM_CHORD * tol))
     for (k, p), d, chain, pl in zip(owners, line_d, chains, lines):
         if chain is None:
             continue
-        u, pts, q = chain.samples(TRIM_CHORD * tol)
+        u, pts, q = next(sampled)
         xyz = lift(pts, d, n)
         if _is_loop(pl):
             true = p.geo.lift(np.asarray(pl, float))  # the tracer's nodes: true points
