@@ -14,11 +14,22 @@ import numpy as np
 
 
 def bernstein_rows(n, w):
-    """Bernstein basis values (…, n+1) of degree ``n`` at parameters ``w`` (any shape)."""
-    w = np.asarray(w, float)[..., None]
-    k = np.arange(n + 1)
-    binom = np.array([comb(n, i) for i in k], float)
-    return binom * w ** k * (1.0 - w) ** (n - k)
+    """Bernstein basis values (…, n+1) of degree ``n`` at parameters ``w`` (any shape): the
+    powers ``w^k`` and ``(1 - w)^(n - k)`` as running products."""
+    w = np.asarray(w, float)
+    up = np.empty(w.shape + (n + 1,))
+    down = np.empty_like(up)
+    up[..., 0] = down[..., n] = 1.0
+    v = 1.0 - w
+    for k in range(1, n + 1):
+        np.multiply(up[..., k - 1], w, out=up[..., k])
+        np.multiply(down[..., n - k + 1], v, out=down[..., n - k])
+    up *= down
+    up *= _BINOMIALS[n] if n < len(_BINOMIALS) else [comb(n, i) for i in range(n + 1)]
+    return up
+
+
+_BINOMIALS = [np.array([comb(n, i) for i in range(n + 1)], float) for n in range(12)]
 
 
 def evaluate(cp, w):

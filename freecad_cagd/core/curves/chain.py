@@ -173,10 +173,7 @@ class SpanChain:
 
     def _sample_params(self, chord_tol):
         """(span index, w) of the chord samples after the start point."""
-        counts = bezier_spans.chord_counts(self.cp, chord_tol)
-        idx = np.repeat(np.arange(self.spans), counts)
-        w = (np.arange(idx.size) - np.repeat(np.cumsum(counts) - counts, counts) + 1) / np.repeat(counts, counts)
-        return idx, w
+        return _chord_steps(bezier_spans.chord_counts(self.cp, chord_tol))
 
     def sample(self, chord_tol):
         """Points (k, dim) along the chain whose chords stay within ``chord_tol`` of it
@@ -231,6 +228,12 @@ def projected(chains, idx_list, w_list, iterations=2):
         yield carrier, parts, ids, carrier.project(np.vstack(qs), ids, iterations=iterations)
 
 
+def _chord_steps(counts):
+    """(span index, w): ``counts[i]`` equal steps in span ``i`` after its start, in order."""
+    idx = np.repeat(np.arange(len(counts)), counts)
+    return idx, (np.arange(idx.size) - np.repeat(np.cumsum(counts) - counts, counts) + 1) / counts[idx]
+
+
 def samples_of(chains, chord_tol):
     """``chain.samples(chord_tol)`` of every chain, the chains of one degree (and with or
     without parameter images) evaluated together."""
@@ -239,19 +242,22 @@ def samples_of(chains, chord_tol):
     for k, c in enumerate(chains):
         groups.setdefault((c.degree, c.qcp is None, c.cp.shape[2]), []).append(k)
     for (degree, bare, _dim), members in groups.items():
-        parts = [chains[k]._sample_params(chord_tol) for k in members]
-        first = np.cumsum([0] + [chains[k].spans for k in members[:-1]])
-        idx = np.concatenate([np.concatenate([[0], i]) + f for (i, _), f in zip(parts, first)])
-        w = np.concatenate([np.concatenate([[0.0], wk]) for _, wk in parts])
-        cp = np.concatenate([chains[k].cp for k in members])[idx]
-        pts = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(degree, w), cp)
+        cp = np.concatenate([chains[k].cp for k in members])
+        spans = np.array([chains[k].spans for k in members])
+        first = np.concatenate([[0], np.cumsum(spans)[:-1]])  # each chain's first span
+        counts = bezier_spans.chord_counts(cp, chord_tol)
+        idx, w = _chord_steps(counts)
+        at = np.concatenate([[0], np.cumsum(counts)])[first]  # where each chain's steps begin
+        idx, w = np.insert(idx, at, first), np.insert(w, at, 0.0)  # each chain's start point first
+        pts = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(degree, w), cp[idx])
         q = None if bare else np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(3, w),
                                          np.concatenate([chains[k].qcp for k in members])[idx])
-        ends = np.cumsum([len(i) + 1 for i, _ in parts])
-        for k, f, lo, hi in zip(members, first, np.r_[0, ends[:-1]], ends):
-            c, local = chains[k], idx[lo:hi] - f
-            out[k] = (c.breaks[local] + w[lo:hi] * np.diff(c.breaks)[local], pts[lo:hi],
-                      None if q is None else q[lo:hi])
+        start = np.concatenate([chains[k].breaks[:-1] for k in members])
+        width = np.concatenate([np.diff(chains[k].breaks) for k in members])
+        u = start[idx] + w * width[idx]
+        ends = np.cumsum(np.add.reduceat(counts, first) + 1)
+        for k, lo, hi in zip(members, np.r_[0, ends[:-1]], ends):
+            out[k] = (u[lo:hi], pts[lo:hi], None if q is None else q[lo:hi])
     return out
 
 
