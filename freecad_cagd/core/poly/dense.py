@@ -132,9 +132,10 @@ def line_polynomials(c, xs, ys):
     """Restrictions of ``c`` (power [i, j]) to the lines s = x (x in xs) and t = y (y in ys):
     an array of univariate power coefficients per line (in t for s-lines, in s for
     t-lines), each of its natural length (no padded leading zeros)."""
-    rows = [np.array([poly_eval_1d(c[:, j], x) for j in range(c.shape[1])]) for x in xs]
-    rows += [np.array([poly_eval_1d(c[i, :], y) for i in range(c.shape[0])]) for y in ys]
-    return rows
+    c = np.asarray(c, float)
+    along_t = power_rows(np.asarray(xs, float).reshape(-1), c.shape[0]) @ c  # sum_i c[i, j] x^i
+    along_s = power_rows(np.asarray(ys, float).reshape(-1), c.shape[1]) @ c.T  # sum_j c[i, j] y^j
+    return list(along_t) + list(along_s)
 
 
 def multiply2(a, b):
