@@ -127,7 +127,7 @@ def _trace_batch(Fc, boxes, p0, inward, targets, hmax=0.15, max_iter=4000):
             break
         sub = Fc[idx]
         pred = pos[idx] + h[idx, None] * tau[idx]
-        q = _project(sub, pred, iterations=4)
+        q = _project(sub, pred, iterations=3)
         corr = np.linalg.norm(q - pred, axis=1)
         f, fs, ft = _eval_rows(sub, q)
         gn = np.hypot(fs, ft)
