@@ -151,8 +151,8 @@ def join_tagged(pieces, isolated=(), singular=(), join_tol=1e-7, aliases=()):
     where a wire stops (one piece end only)."""
     open_idx = [i for i, (p, keys, closed) in enumerate(pieces) if not closed and len(p) >= 2]
     open_pieces = [(np.asarray(pieces[i][0], float), pieces[i][1]) for i in open_idx]
-    long = [np.sum(np.linalg.norm(np.diff(p[:, :3], axis=0), axis=1)) > join_tol
-            or (k[0] is not None and k[1] is not None and k[0] != k[1]) for p, k in open_pieces]
+    long = [_longer_than(p, join_tol) or (k[0] is not None and k[1] is not None and k[0] != k[1])
+            for p, k in open_pieces]
     open_idx = [i for i, ok in zip(open_idx, long) if ok]
     open_pieces = [e for e, ok in zip(open_pieces, long) if ok]
     closed_idx = [i for i, (p, _keys, closed) in enumerate(pieces) if closed and len(p) >= 3]
@@ -205,9 +205,15 @@ def _key_classes(aliases):
     return lambda k: None if k is None else find(k)
 
 
+def _longer_than(p, length):
+    """Whether the polyline ``p`` is longer than ``length`` (its chord first: no longer than it)."""
+    return bool(np.linalg.norm(p[-1, :3] - p[0, :3]) > length
+                or np.sum(np.linalg.norm(np.diff(p[:, :3], axis=0), axis=1)) > length)
+
+
 def _long_enough(open_pieces, join_tol):
     """Per piece, whether it is longer than the tolerance (a trimming cut at a face corner is no curve)."""
-    return [np.sum(np.linalg.norm(np.diff(p[:, :3], axis=0), axis=1)) > join_tol for p in open_pieces]
+    return [_longer_than(p, join_tol) for p in open_pieces]
 
 
 def _distance_nodes(open_pieces, join_tol):
