@@ -36,6 +36,7 @@ gives further split lines; any other common factor marks the patch *degenerate*
 
 import numpy as np
 
+from freecad_cagd.core import budget
 from freecad_cagd.core.poly import exact
 from freecad_cagd.core.poly.dense import (batch_real_roots, diff_s, diff_t, eval2, line_polynomials, multiply2,
                                            power_coefficients, subtract2)
@@ -89,9 +90,9 @@ class HeightFunction:
         return g1, g2
 
     def critical(self):
-        """The :class:`CriticalData` of this patch (computed once)."""
+        """The :class:`CriticalData` of this patch (computed once; :func:`critical_data_of`)."""
         if self._critical is None:
-            self._critical = _critical_data(self)
+            critical_data_of([self])
         return self._critical
 
 
@@ -137,17 +138,21 @@ def _gcd_lines(g, ctx):
     return [], exact.unit_interval_roots(swapped), False
 
 
-def _line_critical_values(hf, xs, ys):
-    """Critical values of h along the grid lines s = x (x in xs), t = y (y in ys) and at the
-    nodes: h(x, t) is critical where G2(x, t) = 0, h(s, y) where G1(s, y) = 0 (batched
-    roots); a line along which h is constant contributes its value."""
+def _line_tasks(hf, xs, ys):
+    """The grid-line restrictions whose roots are critical points of h on the lines: per line
+    s = x the polynomial ``G2(x, t)`` in t, per line t = y ``G1(s, y)`` in s, as
+    (rows, fixed values, vertical)."""
     g1, g2 = hf.gradient_numerators()
+    return [(line_polynomials(g2, xs, []), xs, True), (line_polynomials(g1, [], ys), ys, False)]
+
+
+def _line_critical_values(hf, xs, ys, tasks, roots):
+    """Critical values of h along the grid lines s = x (x in xs), t = y (y in ys) and at the
+    nodes, from the roots of the rows of ``tasks`` (:func:`_line_tasks`; ``roots[k][i]`` of
+    row i of task k, None: a line along which h is constant gives its value at 1/2)."""
     S, T = [], []
-    for rows, fixed, vertical in ((line_polynomials(g2, xs, []), xs, True),
-                                  (line_polynomials(g1, [], ys), ys, False)):
-        if not rows:
-            continue
-        for value, r in zip(fixed, batch_real_roots(np.array(rows))):
+    for (_rows, fixed, vertical), task_roots in zip(tasks, roots):
+        for value, r in zip(fixed, task_roots):
             r = np.array([0.5]) if r is None else r
             S.extend(np.full(r.size, value) if vertical else r)
             T.extend(r if vertical else np.full(r.size, value))
@@ -158,18 +163,48 @@ def _line_critical_values(hf, xs, ys):
     return [float(v) for v in hf.value(np.array(S, float), np.array(T, float))]
 
 
-def _critical_data(hf):
+def critical_data_of(hfs):
+    """Compute the :class:`CriticalData` of every height function of ``hfs`` that has none yet:
+    each patch's own interior analysis, then the grid-line roots of all of them together, in
+    one ``batch_real_roots`` call per row length."""
+    grids = []
+    for hf in hfs:
+        if hf._critical is not None:
+            continue
+        budget.check("critical values of the patches")
+        grid = _critical_grid(hf)
+        if isinstance(grid, CriticalData):
+            hf._critical = grid
+        else:
+            grids.append((hf, grid, _line_tasks(hf, grid[0], grid[1])))
+    groups = {}  # row length -> [(grid, task, row index, row)]
+    for g, (_hf, _grid, tasks) in enumerate(grids):
+        for k, (rows, _fixed, _vertical) in enumerate(tasks):
+            for i, row in enumerate(rows):
+                groups.setdefault(len(row), []).append((g, k, i, row))
+    roots = [[[None] * len(rows) for rows, _f, _v in tasks] for _hf, _grid, tasks in grids]
+    for members in groups.values():
+        for (g, k, i, _row), r in zip(members, batch_real_roots(np.array([m[3] for m in members]))):
+            roots[g][k][i] = r
+    for (hf, (xs, ys, points, degenerate, intervals), tasks), r in zip(grids, roots):
+        values = [p[2] for p in points] + _line_critical_values(hf, xs, ys, tasks, r)
+        hf._critical = CriticalData(np.array(xs), np.array(ys), points, values, degenerate, intervals)
+
+
+def _critical_grid(hf):
+    """(xs, ys, interior critical points, degenerate, intervals) of one patch, or its final
+    :class:`CriticalData` when h is constant on it."""
     g1, g2 = hf.gradient_numerators()
     ctx = exact.context(("s", "t"))
     xs, ys, points, degenerate, intervals = [0.0, 1.0], [0.0, 1.0], [], False, []
     if one_signed(g1) or one_signed(g2):  # no interior critical point (convex hull)
-        return CriticalData(np.array(xs), np.array(ys), [], _line_critical_values(hf, xs, ys), False)
+        return xs, ys, [], False, []
     f1 = exact.from_float_grid(exact.round_relative(g1), ctx)
     f2 = exact.from_float_grid(exact.round_relative(g2), ctx)
     if f1.is_zero() or f2.is_zero():
         g = f2 if f1.is_zero() else f1
         if g.is_zero():  # h constant on the patch
-            return CriticalData(xs, ys, [], [hf.value(0.5, 0.5)], True)
+            return CriticalData(np.array(xs), np.array(ys), [], [hf.value(0.5, 0.5)], True)
         lx, ly, degenerate = _gcd_lines(g, ctx)
         xs += lx
         ys += ly
@@ -196,5 +231,4 @@ def _critical_data(hf):
     ys = sorted(set(ys))
     xs = [x for k, x in enumerate(xs) if k == 0 or x - xs[k - 1] > 1e-9]
     ys = [y for k, y in enumerate(ys) if k == 0 or y - ys[k - 1] > 1e-9]
-    values = [p[2] for p in points] + _line_critical_values(hf, xs, ys)
-    return CriticalData(np.array(xs), np.array(ys), points, values, degenerate, intervals)
+    return xs, ys, points, degenerate, intervals

@@ -43,7 +43,7 @@ import numpy as np
 from freecad_cagd.core import budget
 from freecad_cagd.core import precision
 from freecad_cagd.core.errors import InputError
-from freecad_cagd.core.sections.height import HeightFunction
+from freecad_cagd.core.sections.height import HeightFunction, critical_data_of
 from freecad_cagd.core.curves.assemble import concatenate
 from freecad_cagd.core.curves.chain import samples_of
 from freecad_cagd.core.curves.section_chains import attach_chains, lift, piece_chains
@@ -191,6 +191,9 @@ def patch_sections(patches, normal, levels, tol, method="parametric", step=None)
     """The :class:`RawSection` of each level (patch work only: no trimming, no joining)."""
     if method not in METHODS:
         raise InputError("unknown section method %r (parametric or implicit)" % (method,))
+    if method == "parametric" and len(levels):  # the regular path reads every hit patch's critical values
+        lo, hi = min(levels), max(levels)
+        critical_data_of([p.hf for p in patches if p.hf.hmin <= hi and p.hf.hmax >= lo])
     out = []
     for c0 in range(0, len(levels), _CHUNK):
         chunk = levels[c0:c0 + _CHUNK]
