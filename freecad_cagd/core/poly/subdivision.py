@@ -11,6 +11,7 @@ import numpy as np
 from freecad_cagd.core.poly.dense import bernstein_to_power_matrix, diff_s, diff_t, eval2
 
 _INVERSES = {}
+MAX_BOXES = 4096  # a pair with more boxes left than this stops refining them
 
 
 def _power_to_bernstein_matrix(n):
@@ -48,25 +49,55 @@ def common_zeros(g1, g2, min_box=1.0 / 1024):
     then Newton from each remaining box centre (the box centre itself when Newton
     does not settle in the box), duplicates merged. Returns [(s, t, converged,
     box size)]."""
-    def bern(c):
-        return _power_to_bernstein_matrix(c.shape[0] - 1) @ c @ _power_to_bernstein_matrix(c.shape[1] - 1).T
-    b1, b2 = bern(g1)[None], bern(g2)[None]
-    lo = np.zeros((1, 2))
-    size = 1.0
-    while True:
-        keep = _keep(b1) & _keep(b2)
-        b1, b2, lo = b1[keep], b2[keep], lo[keep]
-        if not len(lo) or size <= min_box or len(lo) > 4096:
-            break
-        half = 0.5 * size
-        for axis, col in ((1, 0), (2, 1)):
-            l1, r1 = _split_batch(b1, axis)
-            l2, r2 = _split_batch(b2, axis)
-            shift = np.zeros(2)
-            shift[col] = half
-            b1, b2 = np.concatenate([l1, r1]), np.concatenate([l2, r2])
-            lo = np.concatenate([lo, lo + shift])
-        size = half
+    return common_zeros_of([(g1, g2)], min_box)[0]
+
+
+def _bernstein(c):
+    return _power_to_bernstein_matrix(c.shape[0] - 1) @ c @ _power_to_bernstein_matrix(c.shape[1] - 1).T
+
+
+def common_zeros_of(pairs, min_box=1.0 / 1024):
+    """:func:`common_zeros` of every pair ``(g1, g2)``: the pairs of one pair of shapes are
+    subdivided together (each box keeps its pair's index; a pair with more than
+    ``MAX_BOXES`` boxes left stops refining at that size, as it would alone)."""
+    out = [None] * len(pairs)
+    groups = {}
+    for k, (g1, g2) in enumerate(pairs):
+        groups.setdefault((g1.shape, g2.shape), []).append(k)
+    for members in groups.values():
+        b1 = np.stack([_bernstein(pairs[k][0]) for k in members])
+        b2 = np.stack([_bernstein(pairs[k][1]) for k in members])
+        owner, lo, size = np.arange(len(members)), np.zeros((len(members), 2)), 1.0
+        final = []  # (owner, lo, size) of the boxes Newton starts from
+        while True:
+            keep = _keep(b1) & _keep(b2)
+            b1, b2, lo, owner = b1[keep], b2[keep], lo[keep], owner[keep]
+            stop = np.bincount(owner, minlength=len(members)) > MAX_BOXES
+            if size <= min_box:
+                stop[:] = True
+            done = stop[owner]
+            final.append((owner[done], lo[done], size))
+            b1, b2, lo, owner = b1[~done], b2[~done], lo[~done], owner[~done]
+            if not len(lo):
+                break
+            half = 0.5 * size
+            for axis, col in ((1, 0), (2, 1)):
+                l1, r1 = _split_batch(b1, axis)
+                l2, r2 = _split_batch(b2, axis)
+                shift = np.zeros(2)
+                shift[col] = half
+                b1, b2 = np.concatenate([l1, r1]), np.concatenate([l2, r2])
+                lo = np.concatenate([lo, lo + shift])
+                owner = np.concatenate([owner, owner])
+            size = half
+        for j, k in enumerate(members):
+            boxes = [(lo_[own == j], sz) for own, lo_, sz in final if np.any(own == j)]
+            out[k] = _polished(pairs[k][0], pairs[k][1], *boxes[0]) if boxes else []
+    return out
+
+
+def _polished(g1, g2, lo, size):
+    """Newton from the centres of the boxes ``lo`` (k, 2) of side ``size`` (see common_zeros)."""
     scale = np.abs(g1).max() + np.abs(g2).max()
     c = lo + 0.5 * size
     s, t = newton_polish(g1, g2, c[:, 0], c[:, 1])
@@ -82,7 +113,7 @@ def common_zeros(g1, g2, min_box=1.0 / 1024):
 
 def one_signed(c):
     """True when the power form ``c`` has Bernstein coefficients of one strict sign on [0,1]^2."""
-    b = _power_to_bernstein_matrix(c.shape[0] - 1) @ c @ _power_to_bernstein_matrix(c.shape[1] - 1).T
+    b = _bernstein(c)
     return bool(np.all(b > 0) or np.all(b < 0))
 
 

@@ -40,7 +40,7 @@ from freecad_cagd.core import budget
 from freecad_cagd.core.poly import exact
 from freecad_cagd.core.poly.dense import (batch_real_roots, diff_s, diff_t, eval2, line_polynomials, multiply2,
                                            power_coefficients, subtract2)
-from freecad_cagd.core.poly.subdivision import common_zeros, one_signed
+from freecad_cagd.core.poly.subdivision import common_zeros_of, one_signed
 
 class HeightFunction:
     """``h = N / W`` of one patch for a direction ``n``: power coefficients and critical data.
@@ -165,18 +165,25 @@ def _line_critical_values(hf, xs, ys, tasks, roots):
 
 def critical_data_of(hfs):
     """Compute the :class:`CriticalData` of every height function of ``hfs`` that has none yet:
-    each patch's own interior analysis, then the grid-line roots of all of them together, in
-    one ``batch_real_roots`` call per row length."""
-    grids = []
+    each patch's gcd analysis, then the interior critical points of all of them
+    (``common_zeros_of``: the patches of one degree subdivided together) and the grid-line
+    roots of all of them (one ``batch_real_roots`` call per row length)."""
+    setups = []
     for hf in hfs:
         if hf._critical is not None:
             continue
         budget.check("critical values of the patches")
-        grid = _critical_grid(hf)
-        if isinstance(grid, CriticalData):
-            hf._critical = grid
+        setup = _critical_setup(hf)
+        if isinstance(setup, CriticalData):
+            hf._critical = setup
         else:
-            grids.append((hf, grid, _line_tasks(hf, grid[0], grid[1])))
+            setups.append((hf, setup))
+    searched = [k for k, (_hf, st) in enumerate(setups) if st[3] is not None]
+    zeros = dict(zip(searched, common_zeros_of([setups[k][1][3] for k in searched])))
+    grids = []
+    for k, (hf, (xs, ys, degenerate, _pair)) in enumerate(setups):
+        xs, ys, points, intervals = _critical_points(hf, xs, ys, zeros.get(k, ()))
+        grids.append((hf, (xs, ys, points, degenerate, intervals), _line_tasks(hf, xs, ys)))
     groups = {}  # row length -> [(grid, task, row index, row)]
     for g, (_hf, _grid, tasks) in enumerate(grids):
         for k, (rows, _fixed, _vertical) in enumerate(tasks):
@@ -191,14 +198,15 @@ def critical_data_of(hfs):
         hf._critical = CriticalData(np.array(xs), np.array(ys), points, values, degenerate, intervals)
 
 
-def _critical_grid(hf):
-    """(xs, ys, interior critical points, degenerate, intervals) of one patch, or its final
-    :class:`CriticalData` when h is constant on it."""
+def _critical_setup(hf):
+    """(split lines xs, ys, degenerate, (G1, G2) with their gcd removed or None when no
+    interior critical point can exist) of one patch, or its final :class:`CriticalData`
+    when h is constant on it."""
     g1, g2 = hf.gradient_numerators()
     ctx = exact.context(("s", "t"))
-    xs, ys, points, degenerate, intervals = [0.0, 1.0], [0.0, 1.0], [], False, []
+    xs, ys, degenerate = [0.0, 1.0], [0.0, 1.0], False
     if one_signed(g1) or one_signed(g2):  # no interior critical point (convex hull)
-        return xs, ys, [], False, []
+        return xs, ys, False, None
     f1 = exact.from_float_grid(exact.round_relative(g1), ctx)
     f2 = exact.from_float_grid(exact.round_relative(g2), ctx)
     if f1.is_zero() or f2.is_zero():
@@ -206,29 +214,34 @@ def _critical_grid(hf):
         if g.is_zero():  # h constant on the patch
             return CriticalData(np.array(xs), np.array(ys), [], [hf.value(0.5, 0.5)], True)
         lx, ly, degenerate = _gcd_lines(g, ctx)
-        xs += lx
-        ys += ly
-    else:
-        g = f1.gcd(f2)
-        if not g.is_constant():
-            lx, ly, degenerate = _gcd_lines(g, ctx)
-            xs += lx
-            ys += ly
-            f1, f2 = f1 / g, f2 / g
-            g1 = exact.to_float_grid(f1, tuple(d + 1 for d in f1.degrees()))
-            g2 = exact.to_float_grid(f2, tuple(d + 1 for d in f2.degrees()))
-        if g1.shape[0] > 1 or g1.shape[1] > 1:
-            for s_p, t_p, converged, size in common_zeros(g1, g2):
-                if 1e-12 < s_p < 1 - 1e-12 and 1e-12 < t_p < 1 - 1e-12:
-                    points.append((s_p, t_p, float(hf.value(s_p, t_p))))
-                    if not converged:  # h over the box, widened: all of it counts as critical
-                        grid = np.linspace(-size, size, 5)
-                        S, T = np.meshgrid(np.clip(s_p + grid, 0, 1), np.clip(t_p + grid, 0, 1))
-                        vals = hf.value(S, T)
-                        spread = float(vals.max() - vals.min())
-                        intervals.append((float(vals.min()) - spread, float(vals.max()) + spread))
+        return xs + lx, ys + ly, degenerate, None
+    g = f1.gcd(f2)
+    if not g.is_constant():
+        lx, ly, degenerate = _gcd_lines(g, ctx)
+        xs, ys = xs + lx, ys + ly
+        f1, f2 = f1 / g, f2 / g
+        g1 = exact.to_float_grid(f1, tuple(d + 1 for d in f1.degrees()))
+        g2 = exact.to_float_grid(f2, tuple(d + 1 for d in f2.degrees()))
+    return xs, ys, degenerate, ((g1, g2) if g1.shape[0] > 1 or g1.shape[1] > 1 else None)
+
+
+def _critical_points(hf, xs, ys, zeros):
+    """(xs, ys, interior critical points [(s, t, h)], intervals) from the common zeros found:
+    the points strictly inside the patch, their s-lines added to the grid; a point Newton
+    did not settle gives the range of h over its box, widened, as an interval of critical
+    values."""
+    points, intervals = [], []
+    for s_p, t_p, converged, size in zeros:
+        if 1e-12 < s_p < 1 - 1e-12 and 1e-12 < t_p < 1 - 1e-12:
+            points.append((s_p, t_p, float(hf.value(s_p, t_p))))
+            if not converged:  # h over the box, widened: all of it counts as critical
+                grid = np.linspace(-size, size, 5)
+                S, T = np.meshgrid(np.clip(s_p + grid, 0, 1), np.clip(t_p + grid, 0, 1))
+                vals = hf.value(S, T)
+                spread = float(vals.max() - vals.min())
+                intervals.append((float(vals.min()) - spread, float(vals.max()) + spread))
     xs = sorted(set(xs + [p[0] for p in points]))
     ys = sorted(set(ys))
     xs = [x for k, x in enumerate(xs) if k == 0 or x - xs[k - 1] > 1e-9]
     ys = [y for k, y in enumerate(ys) if k == 0 or y - ys[k - 1] > 1e-9]
-    return xs, ys, points, degenerate, intervals
+    return xs, ys, points, intervals
