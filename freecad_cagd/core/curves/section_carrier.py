@@ -18,6 +18,7 @@ import functools
 
 import numpy as np
 
+from freecad_cagd.core.poly.dense import power_rows
 from freecad_cagd.core.sections.patch import newton_correction
 
 GATHER_ROWS = 8192  # rows whose patches are gathered at once (a copy of 8192 x 5 x P x Q floats at most)
@@ -46,7 +47,7 @@ def _frame(normal):
 
 def _rows(x, n, second=False):
     """x^0..x^(n-1) and their derivatives (and second derivatives), (k, n) each."""
-    p = np.cumprod(np.hstack([np.ones((x.size, 1)), np.repeat(x[:, None], n - 1, axis=1)]), axis=1)
+    p = power_rows(x, n)
     dp = np.zeros_like(p)
     dp[:, 1:] = p[:, :-1] * np.arange(1, n)
     if not second:

@@ -4,8 +4,9 @@ A carrier is a parametrised curve ``t -> (u(t), v(t))`` in the surface's paramet
 lifted to 3-D, on ``[t0, t1]`` (``closed``: periodic in ``t``). Trimming
 (:mod:`freecad_cagd.core.sections.trim`) only needs four things of it:
 
-* ``locate(x)``: the parameter of the carrier point nearest to a 3-D point ``x`` and
-  the distance (the points where the face's edges cross the plane are located on it);
+* ``locate(x, within=None)``: the parameter of the carrier point nearest to a 3-D point
+  ``x`` and the distance (the points where the face's edges cross the plane are located on
+  it); with ``within``, a point surely farther than that may get ``(None, inf)`` unsearched;
 * ``uv_at(t)``, ``point_at(t)``: surface parameters (to classify one interior point of
   a piece) and the 3-D point;
 * ``points(ta, tb, tol)``: the piece ``[ta, tb]`` as 3-D points within ``tol``
@@ -77,7 +78,7 @@ class FunctionCarrier:
     def _wrap(self, t):
         return self.t0 + (t - self.t0) % self.period if self.closed else min(max(t, self.t0), self.t1)
 
-    def locate(self, x):
+    def locate(self, x, within=None):
         x = np.asarray(x, float)
         if self.locator is not None:
             t = self._wrap(float(self.locator(x)))
@@ -123,13 +124,20 @@ class PolylineCarrier:
         self.closed = closed
         self.t0, self.t1 = 0.0, float(len(self.pts) - 1)
         self.start_key, self.end_key = start_key, end_key
+        self._box = None
 
     @property
     def period(self):
         return self.t1
 
-    def locate(self, x):
-        return nearest_on_polyline(self.pts, np.asarray(x, float))
+    def locate(self, x, within=None):
+        x = np.asarray(x, float)
+        if within is not None:  # the distance to the bounding box is a lower bound of the distance
+            if self._box is None:
+                self._box = (self.pts.min(axis=0), self.pts.max(axis=0))
+            if np.linalg.norm(np.maximum(0.0, np.maximum(self._box[0] - x, x - self._box[1]))) > within:
+                return None, np.inf
+        return nearest_on_polyline(self.pts, x)
 
     def _interp(self, arr, t):
         t = self.t0 + (t - self.t0) % self.period if self.closed else min(max(t, self.t0), self.t1)

@@ -55,7 +55,7 @@ def _located(carrier, crossings, min_step):
     than ``min_step`` in parameter are one (the first key wins)."""
     found = []
     for c in crossings:
-        t, dist = carrier.locate(c.point)
+        t, dist = carrier.locate(c.point, within=c.radius)
         if dist <= c.radius:
             found.append((t, c, dist))
     found.sort(key=lambda item: item[0])
