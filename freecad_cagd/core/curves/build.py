@@ -9,7 +9,7 @@ of each row (all curves are processed together, vectorised):
   tangents (any sign) and the parameter velocity per unit arc length;
 * ``project(q, ids, iterations) -> q``: the foot of ``q`` on the true curve (Newton; two
   steps from the check's guesses: further steps move the points by less than 1e-5 tol on
-  the benchmark faces);
+  the benchmark faces), and ``project_points(q, ids, iterations) -> (q, points)``;
 * ``points(q, ids) -> points``;
 * optionally ``monotone = True``: the parameter runs monotonically along each curve, so
   the parameter guesses of a span are clamped between its end parameters.
@@ -160,10 +160,10 @@ def _check(nodes, a, b, extra=None, extra_span=None):
     if getattr(nodes.carrier, "monotone", False):  # the parameter runs monotonically along each span
         guess = np.clip(guess, np.minimum(nodes.q[a], nodes.q[b])[:, None], np.maximum(nodes.q[a], nodes.q[b])[:, None])
     ids = np.repeat(nodes.ids[a], CHECKS)
-    qt = nodes.carrier.project(guess.reshape(-1, 2), ids, iterations=2).reshape(guess.shape)
+    qt, truth = nodes.carrier.project_points(guess.reshape(-1, 2), ids, iterations=2)
+    qt, truth = qt.reshape(guess.shape), truth.reshape(len(a), CHECKS, -1)
     moved = np.linalg.norm(qt - guess, axis=-1)
     reach = np.linalg.norm(nodes.q[b] - nodes.q[a], axis=1)[:, None]
-    truth = nodes.carrier.points(qt.reshape(-1, 2), ids).reshape(len(a), CHECKS, -1)
     # from the span's own parameters two Newton steps settle the check points (against 8 steps:
     # within 4e-12 on the benchmark faces, whose tolerances are 1e-6 and more)
     _, dist = bezier_spans.foot_points(cp, truth, np.broadcast_to(w, truth.shape[:2]), iterations=2)

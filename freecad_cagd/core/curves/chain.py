@@ -188,8 +188,8 @@ class SpanChain:
     def true_params(self, idx, w):
         """Carrier parameters of span ``idx`` at local ``w``, projected onto the true curve, per
         carrier (two Newton steps from the span's parameter image, as the chain's own check)."""
-        for carrier, parts, ids, q in projected([self], [idx], [w]):
-            yield carrier, np.concatenate([rows for _, rows in parts]), ids, q
+        for carrier, parts, ids, q in _by_carrier([self], [idx], [w]):
+            yield carrier, np.concatenate([rows for _, rows in parts]), ids, carrier.project(q, ids, iterations=2)
 
     def true_plane_points(self, idx, w):
         """Sketch-plane points ON the true curve at span ``idx``, local ``w`` (parameter images
@@ -208,11 +208,10 @@ class SpanChain:
         return out
 
 
-def projected(chains, idx_list, w_list, iterations=2):
-    """Parameter images of spans ``idx_list[k]`` at local ``w_list[k]`` of ``chains[k]``
-    projected onto their true curves (``iterations`` Newton steps), one projection per carrier
-    for all chains: yields ``(carrier, [(k, rows)], ids, q)`` (rows of chain ``k``'s request,
-    in ``q``'s order)."""
+def _by_carrier(chains, idx_list, w_list):
+    """Parameter images of spans ``idx_list[k]`` at local ``w_list[k]`` of ``chains[k]``, grouped
+    by carrier for all chains: yields ``(carrier, [(k, rows)], ids, q)`` (rows of chain ``k``'s
+    request, in ``q``'s order)."""
     groups = {}
     for k, (chain, idx, w) in enumerate(zip(chains, idx_list, w_list)):
         q = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(3, w), chain.qcp[idx])
@@ -224,8 +223,7 @@ def projected(chains, idx_list, w_list, iterations=2):
                 entry[2].append(chain.curve_ids[idx[rows]])
                 entry[3].append(q[rows])
     for carrier, parts, ids, qs in groups.values():
-        ids = np.concatenate(ids)
-        yield carrier, parts, ids, carrier.project(np.vstack(qs), ids, iterations=iterations)
+        yield carrier, parts, np.concatenate(ids), np.vstack(qs)
 
 
 def _chord_steps(counts):
@@ -262,10 +260,12 @@ def samples_of(chains, chord_tol):
 
 
 def true_plane_points_of(chains, idx_list, w_list, iterations=2):
-    """Sketch-plane points ON the true curves (:func:`projected`), one array per chain."""
+    """Sketch-plane points ON the true curves, one array per chain: the spans' parameter images
+    projected by ``iterations`` Newton steps (``carrier.project_points``), one projection per
+    carrier for all chains."""
     out = [np.empty((len(idx), chain.cp.shape[2])) for chain, idx in zip(chains, idx_list)]
-    for carrier, parts, ids, q in projected(chains, idx_list, w_list, iterations):
-        pts = carrier.points(q, ids)
+    for carrier, parts, ids, q in _by_carrier(chains, idx_list, w_list):
+        pts = carrier.project_points(q, ids, iterations=iterations)[1]
         at = 0
         for k, rows in parts:
             out[k][rows] = pts[at:at + len(rows)]

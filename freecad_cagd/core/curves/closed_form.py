@@ -52,6 +52,9 @@ class ClosedFormCarrier:
         """The parameters themselves: every ``t`` is a point of the closed-form curve."""
         return np.array(q, float)
 
+    def project_points(self, q, ids, iterations=None):
+        return self.project(q, ids), self.points(q, ids)
+
     def jet(self, q, ids):
         """(plane points, unit tangents, dq/du) at ``q``."""
         def one(i, t):

@@ -66,6 +66,9 @@ class OffsetCarrier:
     def project(self, q, ids, iterations=None):
         return np.array(q, float)  # every parameter is a point of the offset
 
+    def project_points(self, q, ids, iterations=None):
+        return self.project(q, ids), self.points(q, ids)
+
 
 def _guess_params(path, run, pos):
     """Piece parameters at path positions ``pos`` of a stretch of ``run``: interpolated

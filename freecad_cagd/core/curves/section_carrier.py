@@ -163,14 +163,32 @@ class SectionCarrier:
         speed = np.maximum(np.linalg.norm(dP, axis=1), 1e-300)[:, None]
         return self._to_plane(P, ids), (dP / speed) @ self.axes, tau / speed
 
-    def project(self, q, ids, iterations=3):
-        """Newton projection of ``q`` onto ``F = 0`` along ``grad F``."""
+    def _newton(self, q, ids, iterations):
+        """(q after ``iterations`` Newton steps onto ``F = 0`` along ``grad F``, the five forms'
+        values and partials at the last point evaluated, the last step taken from it)."""
         q = np.array(q, float)
         d = self.levels[ids]
+        step = np.zeros_like(q)
+        v = vs = vt = None
         for _ in range(iterations):
             v, vs, vt = self._values(q, ids)
-            f = v[:, 4] - d * v[:, 3]
-            fs = vs[:, 4] - d * vs[:, 3]
-            ft = vt[:, 4] - d * vt[:, 3]
-            q -= newton_correction(f, fs, ft)
-        return q
+            step = newton_correction(v[:, 4] - d * v[:, 3], vs[:, 4] - d * vs[:, 3], vt[:, 4] - d * vt[:, 3])
+            q -= step
+        return q, (v, vs, vt), step
+
+    def project(self, q, ids, iterations=3):
+        """Newton projection of ``q`` onto ``F = 0`` along ``grad F``."""
+        return self._newton(q, ids, iterations)[0]
+
+    def project_points(self, q, ids, iterations=3):
+        """(:meth:`project`, the sketch-plane points there): the points from the last Newton
+        evaluation moved by its step to first order, ``P - P_s ds - P_t dt`` (the error is
+        second order in that last step, which is itself second order in the one before)."""
+        if iterations < 1:
+            return np.array(q, float), self.points(q, ids)
+        q, (v, vs, vt), step = self._newton(q, ids, iterations)
+        W = v[:, 3:4]
+        P = v[:, :3] / W
+        Ps = (vs[:, :3] - P * vs[:, 3:4]) / W
+        Pt = (vt[:, :3] - P * vt[:, 3:4]) / W
+        return q, self._to_plane(P - Ps * step[:, :1] - Pt * step[:, 1:], ids)
