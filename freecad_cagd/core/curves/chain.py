@@ -155,7 +155,8 @@ class SpanChain:
     def piece(self, u0, u1):
         """The sub-chain over the global parameters ``[u0, u1]`` (inside ``[breaks[0], breaks[-1]]``,
         ``u0 < u1``): the spans it crosses, the end ones cut by de Casteljau (exact; the
-        parameter images ``qcp`` cut the same way; its ``truth`` made on demand)."""
+        parameter images ``qcp`` cut the same way; its ``truth`` made on demand). A piece within
+        rounding of the whole chain is the chain's own spans (and truth) on ``[u0, u1]``."""
         i, w = self.locate([u0, u1])
         (i0, i1), (w0, w1) = i.tolist(), w.tolist()
         # an end within rounding of a break ends there: no sliver span of zero length
@@ -163,11 +164,14 @@ class SpanChain:
             i1, w1 = i1 - 1, 1.0
         if w0 >= 1.0 - SLIVER and i0 < i1:
             i0, w0 = i0 + 1, 0.0
+        breaks = np.concatenate([[u0], self.breaks[i0 + 1:i1 + 1], [u1]])
+        if i0 == 0 and i1 == self.spans - 1 and w0 <= SLIVER and w1 >= 1.0 - SLIVER:  # all of it
+            return SpanChain(self.cp, breaks, False, self.carriers, self.span_carrier, self.curve_ids, self.qcp,
+                             self.check, self._truth)
         idx = np.arange(i0, i1 + 1)
         wa, wb = np.zeros(idx.size), np.ones(idx.size)
         wa[0], wb[-1] = w0, w1
         qcp = None if self.qcp is None else bezier_spans.segments(self.qcp[idx], wa, wb)
-        breaks = np.concatenate([[u0], self.breaks[i0 + 1:i1 + 1], [u1]])
         return SpanChain(bezier_spans.segments(self.cp[idx], wa, wb), breaks, False, self.carriers,
                          self.span_carrier[idx], self.curve_ids[idx], qcp, self.check)
 
