@@ -133,22 +133,16 @@ class SpanChain:
         return self.degree * self.spans + 1 - int(self.c1_breaks().sum())
 
     def to_bspline(self):
-        """The chain as one B-spline: {"degree", "knots", "mults", "poles", "weights"} (lossless)."""
+        """The chain as one B-spline: {"degree", "knots", "mults", "poles", "weights"} (lossless):
+        each span's inner control points and, at an inner break where the chain is not C1,
+        its end point (multiplicity n there; n - 1 where it is C1)."""
         n = self.degree
-        c1 = self.c1_breaks()
-        poles = [self.cp[0, 0]]
-        mults = [n + 1]
-        for i in range(self.spans):
-            poles.extend(self.cp[i, 1:n])
-            if i < self.spans - 1:
-                if c1[i] and n >= 2:
-                    mults.append(n - 1)
-                else:
-                    poles.append(self.cp[i, n])
-                    mults.append(n)
-        poles.append(self.cp[-1, n])
-        mults.append(n + 1)
-        poles = np.array(poles)
+        joined = self.c1_breaks() & (n >= 2)
+        block = self.cp[:, 1:]  # (m, n, dim): inner points, then the span's end
+        keep = np.ones(block.shape[:2], bool)
+        keep[:-1, n - 1] = ~joined
+        poles = np.vstack([self.cp[:1, 0], block[keep]])
+        mults = [n + 1] + np.where(joined, n - 1, n).tolist() + [n + 1]
         return {"degree": n, "knots": self.breaks.tolist(), "mults": mults, "poles": poles.tolist(),
                 "weights": [1.0] * len(poles)}
 
