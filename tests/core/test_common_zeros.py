@@ -40,10 +40,13 @@ def test_each_pair_gets_its_own_zeros_when_solved_together():
         for (s, t), (se, te) in zip(got, inside):
             assert s == pytest.approx(se, abs=1e-10) and t == pytest.approx(te, abs=1e-10)
         assert all(ok for *_x, ok, _size in found)
-        assert found == common_zeros(g1, g2)  # solved alone: no box of another pair leaks in
+        for s, t, _ok, _size in found:  # genuine zeros of this pair (numpy's own evaluation)
+            assert abs(np.polynomial.polynomial.polyval2d(s, t, g1)) <= 1e-12
+            assert abs(np.polynomial.polynomial.polyval2d(s, t, g2)) <= 1e-12
 
 
 def test_a_pair_without_common_zeros_gets_none():
     g1 = _lin(-0.5, 1.0, 0.0)  # s = 0.5
     g2 = _lin(-2.0, 0.0, 1.0)  # t = 2: outside the square
     assert common_zeros_of([(g1, g2), _pair([(0.3, 0.6)])])[0] == []
+    assert common_zeros(g1, g2) == []

@@ -8,6 +8,7 @@ Hermite data fixes a cubic span: with end points ``p0, p1`` and first derivative
 ``d0, d1`` (with respect to ``w``) the control points are ``p0, p0 + d0/3, p1 - d1/3, p1``
 (The NURBS Book, eq. 1.8 read backwards: ``B'(0) = n (b1 - b0)``).
 """
+import functools
 from math import comb
 
 import numpy as np
@@ -25,11 +26,15 @@ def bernstein_rows(n, w):
         np.multiply(up[..., k - 1], w, out=up[..., k])
         np.multiply(down[..., n - k + 1], v, out=down[..., n - k])
     up *= down
-    up *= _BINOMIALS[n] if n < len(_BINOMIALS) else [comb(n, i) for i in range(n + 1)]
+    up *= _binomials(n)
     return up
 
 
-_BINOMIALS = [np.array([comb(n, i) for i in range(n + 1)], float) for n in range(12)]
+@functools.lru_cache(maxsize=None)
+def _binomials(n):
+    out = np.array([comb(n, i) for i in range(n + 1)], float)
+    out.setflags(write=False)
+    return out
 
 
 def evaluate(cp, w):

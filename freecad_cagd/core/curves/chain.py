@@ -171,7 +171,7 @@ class SpanChain:
 
     def _sample_params(self, chord_tol):
         """(span index, w) of the chord samples after the start point."""
-        return _chord_steps(bezier_spans.chord_counts(self.cp, chord_tol))
+        return span_steps(bezier_spans.chord_counts(self.cp, chord_tol))
 
     def sample(self, chord_tol):
         """Points (k, dim) along the chain whose chords stay within ``chord_tol`` of it
@@ -224,10 +224,11 @@ def _by_carrier(chains, idx_list, w_list):
         yield carrier, parts, np.concatenate(ids), np.vstack(qs)
 
 
-def _chord_steps(counts):
-    """(span index, w): ``counts[i]`` equal steps in span ``i`` after its start, in order."""
+def span_steps(counts, first=1):
+    """(span index, w) of ``counts[i]`` equal steps in each span ``i``, in order: ``w = (j + first)
+    / counts[i]`` for ``j < counts[i]`` (``first = 1``: the steps after the span's start; 0: from it)."""
     idx = np.repeat(np.arange(len(counts)), counts)
-    return idx, (np.arange(idx.size) - np.repeat(np.cumsum(counts) - counts, counts) + 1) / counts[idx]
+    return idx, (np.arange(idx.size) - np.repeat(np.cumsum(counts) - counts, counts) + first) / counts[idx]
 
 
 def samples_of(chains, chord_tol):
@@ -242,7 +243,7 @@ def samples_of(chains, chord_tol):
         spans = np.array([chains[k].spans for k in members])
         first = np.concatenate([[0], np.cumsum(spans)[:-1]])  # each chain's first span
         counts = bezier_spans.chord_counts(cp, chord_tol)
-        idx, w = _chord_steps(counts)
+        idx, w = span_steps(counts)
         at = np.concatenate([[0], np.cumsum(counts)])[first]  # where each chain's steps begin
         idx, w = np.insert(idx, at, first), np.insert(w, at, 0.0)  # each chain's start point first
         pts = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(degree, w), cp[idx])
@@ -269,4 +270,3 @@ def true_plane_points_of(chains, idx_list, w_list, iterations=2):
             out[k][rows] = pts[at:at + len(rows)]
             at += len(rows)
     return out
-

@@ -39,7 +39,7 @@ from freecad_cagd.core import budget
 
 from . import lsq_spline
 from .build import CHAIN_SHARE
-from .chain import true_plane_points_of
+from .chain import span_steps, true_plane_points_of
 from .primitives import recognise
 
 DEGREE = 5
@@ -66,12 +66,6 @@ class CompactSpline:
         return self.spline
 
 
-def _layout(count):
-    """(span index, local w) of ``count[i]`` equal steps in each chain span ``i``, in order."""
-    idx = np.repeat(np.arange(len(count)), count)
-    return idx, (np.arange(idx.size) - np.repeat(np.cumsum(count) - count, count)) / count[idx]
-
-
 def _samples(chains, counts, before=None):
     """Per chain (TRUE points (R+1, dim), chord parameters (R+1,), parameters of the chain's
     breaks (m+1,)): ``counts[k][i]`` points in span ``i`` of chain ``k``, its parameter image
@@ -82,15 +76,13 @@ def _samples(chains, counts, before=None):
     before = before or [None] * len(chains)
     layouts, fresh = [], []
     for count, old in zip(counts, before):
-        idx, w = _layout(count)
-        known = np.zeros(len(idx), bool)
+        idx, w = span_steps(count, 0)
+        known, pos = np.zeros(len(idx), bool), None
         if old is not None:  # keys idx + j / count: j / count and 2j / 2count round to the same float
-            old_key = np.add(*_layout(old[0]))
+            old_key = np.add(*span_steps(old[0], 0))
             pos = np.minimum(np.searchsorted(old_key, idx + w), len(old_key) - 1)
             known = old_key[pos] == idx + w
-            layouts.append((idx, w, known, pos))
-        else:
-            layouts.append((idx, w, known, None))
+        layouts.append((idx, w, known, pos))
         fresh.append(~known)
     projected = true_plane_points_of(chains, [l[0][f] for l, f in zip(layouts, fresh)],
                                      [l[1][f] for l, f in zip(layouts, fresh)], iterations=1)

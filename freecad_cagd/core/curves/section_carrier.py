@@ -57,6 +57,14 @@ def _rows(x, n, second=False):
     return p, dp, ddp
 
 
+def _point_partials(v, vs, vt):
+    """The surface point ``P = H / W`` and its partials ``P_s = (H_s - P W_s) / W``, ``P_t``
+    from the forms' values and first partials (k, 5) each."""
+    W = v[:, 3:4]
+    P = v[:, :3] / W
+    return P, (vs[:, :3] - P * vs[:, 3:4]) / W, (vt[:, :3] - P * vt[:, 3:4]) / W
+
+
 class SectionCarrier:
     """Sections of patches ``stacks`` (c, 5, P, Q) by ``normal . x = levels[i]``."""
 
@@ -113,9 +121,7 @@ class SectionCarrier:
         f_s, f_t = vs[:, 4] - d * vs[:, 3], vt[:, 4] - d * vt[:, 3]
         f_ss, f_st, f_tt = vss[:, 4] - d * vss[:, 3], vst[:, 4] - d * vst[:, 3], vtt[:, 4] - d * vtt[:, 3]
         W, Ws, Wt = v[:, 3:4], vs[:, 3:4], vt[:, 3:4]
-        P = v[:, :3] / W
-        Ps = (vs[:, :3] - P * Ws) / W
-        Pt = (vt[:, :3] - P * Wt) / W
+        P, Ps, Pt = _point_partials(v, vs, vt)
         Pss = (vss[:, :3] - 2 * Ps * Ws - P * vss[:, 3:4]) / W
         Pst = (vst[:, :3] - Ps * Wt - Pt * Ws - P * vst[:, 3:4]) / W
         Ptt = (vtt[:, :3] - 2 * Pt * Wt - P * vtt[:, 3:4]) / W
@@ -154,10 +160,7 @@ class SectionCarrier:
         d = self.levels[ids]
         fs = vs[:, 4] - d * vs[:, 3]
         ft = vt[:, 4] - d * vt[:, 3]
-        W = v[:, 3:4]
-        P = v[:, :3] / W
-        Ps = (vs[:, :3] - P * vs[:, 3:4]) / W
-        Pt = (vt[:, :3] - P * vt[:, 3:4]) / W
+        P, Ps, Pt = _point_partials(v, vs, vt)
         tau = np.stack([-ft, fs], axis=1)
         dP = Ps * tau[:, :1] + Pt * tau[:, 1:]
         speed = np.maximum(np.linalg.norm(dP, axis=1), 1e-300)[:, None]
@@ -186,9 +189,6 @@ class SectionCarrier:
         second order in that last step, which is itself second order in the one before)."""
         if iterations < 1:
             return np.array(q, float), self.points(q, ids)
-        q, (v, vs, vt), step = self._newton(q, ids, iterations)
-        W = v[:, 3:4]
-        P = v[:, :3] / W
-        Ps = (vs[:, :3] - P * vs[:, 3:4]) / W
-        Pt = (vt[:, :3] - P * vt[:, 3:4]) / W
+        q, values, step = self._newton(q, ids, iterations)
+        P, Ps, Pt = _point_partials(*values)
         return q, self._to_plane(P - Ps * step[:, :1] - Pt * step[:, 1:], ids)
