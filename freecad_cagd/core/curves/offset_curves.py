@@ -6,8 +6,9 @@ Each part of an ``offsets.assemble.OffsetChain`` is made of stretches of one raw
 * a stretch of a run offsetting a source piece lies on the true offset
   ``O(t) = P(t) + s d N(t)`` (``s`` the side): its points, within ``tol / 4`` of ``O``, are
   given parameters (interpolated from the run's samples); every ``NODE_STRIDE``-th of
-  them (and the last) is projected onto ``O`` (Gauss-Newton on ``|O(t) - X|``), and from
-  those nodes a chain of cubic Hermite spans is built on :class:`OffsetCarrier`
+  them (and the last) is a node: a sample of the run is a point of ``O`` at its own
+  parameter already, a cut between two samples is projected onto ``O`` (Gauss-Newton on
+  ``|O(t) - X|``); from those nodes a chain of cubic Hermite spans is built on :class:`OffsetCarrier`
   (``build.build_chains``: exact points and tangents of ``O``, checked against ``O``
   within ``tol / 2``; ``O' = P' (1 - s d k)``); a chain within ``tol / 2`` of a line or a
   circle is that line or arc (``primitives.recognise``);
@@ -124,7 +125,10 @@ def offset_curves(chains, distance, tol):
                     t = _guess_params(path, run, pos)
                     if t is not None:
                         keep = np.unique(np.r_[np.arange(0, len(t), NODE_STRIDE), len(t) - 1])
-                        t = _project(piece, side, distance, np.asarray(pts, float)[keep], t[keep])
+                        t = t[keep]
+                        cut = np.nonzero(np.asarray(pos, float)[keep] % 1.0 != 0.0)[0]  # between samples
+                        if cut.size:
+                            t[cut] = _project(piece, side, distance, np.asarray(pts, float)[keep][cut], t[cut])
                         pending.append((len(out), len(per_part), len(shapes), pts, chain.closed and
                                         len(chain.parts) == 1 and len(records) == 1))
                         curves.append((piece, side))

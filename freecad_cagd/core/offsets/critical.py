@@ -46,14 +46,14 @@ def cusp_distance(chains, side, tol):
     is rounding in the straight spans of a B-spline, not a radius of the curve."""
     best, where = 0.0, None
     for chain in chains:
-        length, found = 0.0, (0.0, None)
-        for piece in chain.pieces:
-            s = sample_offset(piece, side, 0.0, tol)
-            length += float(np.linalg.norm(np.diff(s.P, axis=0), axis=1).sum())
+        samples = [sample_offset(piece, side, 0.0, tol) for piece in chain.pieces]
+        length = sum(float(np.linalg.norm(np.diff(s.P, axis=0), axis=1).sum()) for s in samples)
+        found = (0.0, None)
+        for piece, s in zip(chain.pieces, samples):
             k = side * s.kappa
             i = int(np.argmax(k))
-            if k[i] <= max(best, found[0]):
-                continue
+            if k[i] <= max(best, found[0]) or k[i] * length ** 2 / 8.0 <= 0.5 * tol:
+                continue  # (a sampled bend below half the tolerance: straight, see above)
             lo, hi = s.t[max(i - 1, 0)], s.t[min(i + 1, len(s.t) - 1)]
             t, kmax = maximise(lambda u: side * curvatures(piece, u), lo, hi)
             if kmax < k[i]:
@@ -175,16 +175,19 @@ def _double_normal_cells(chains, tol):
     grid = _grid(chains, tol)
     pieces, chain_ids, P, T = grid[0], grid[3], grid[6], grid[7]
     dense = np.vstack([sample_offset(p, 1, 0.0, tol).P for p in pieces])
-    D = P[None, :, :] - P[:, None, :]                     # D[i, j] = P_j - P_i
-    g1 = np.einsum("ijk,ik->ij", D, T)
-    g2 = np.einsum("ijk,jk->ij", D, T)
+    # with M = T P^T: g1[i, j] = (P_j - P_i) . T_i = M_ij - P_i . T_i, g2[i, j] = P_j . T_j - M_ji
+    own = np.einsum("ik,ik->i", P, T)
+    M = T @ P.T
+    g1 = M - own[:, None]
+    g2 = own[None, :] - M.T
     step_ok = chain_ids[:-1] == chain_ids[1:]
 
     def changes(g):  # a cell whose corners have g <= 0 and g >= 0
         up, down = g >= 0, g <= 0
-        return ((up[:-1, :-1] | up[1:, :-1] | up[:-1, 1:] | up[1:, 1:])
-                & (down[:-1, :-1] | down[1:, :-1] | down[:-1, 1:] | down[1:, 1:]))
-    cells = changes(g1) & changes(g2) & step_ok[:, None] & step_ok[None, :]
+        up, down = up[:-1] | up[1:], down[:-1] | down[1:]
+        return (up[:, :-1] | up[:, 1:]) & (down[:, :-1] | down[:, 1:])
+    cells = changes(g1) & changes(g2)
+    cells &= step_ok[:, None] & step_ok[None, :]
     cells &= np.triu(np.ones_like(cells, dtype=bool), k=2)
     return grid, dense, g1, g2, np.nonzero(cells)
 

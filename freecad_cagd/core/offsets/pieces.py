@@ -32,6 +32,7 @@ from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.poly.exact import rational_to_sympy, read_polynomial, read_rational, to_dict
 
 MAX_LEVELS = 40
+KINK_TURN = 1e-3  # radians: a normal turn this small within one sample interval may be a kink
 
 
 class Piece:
@@ -208,6 +209,28 @@ def _frames(piece, ts):
     return P, N, speed, kappa
 
 
+def _kink_within(P, N, kappa, i, Pm, Nm, kappa_m, distance, tol):
+    """Which intervals ``[t_i, t_i+1]`` (midpoint frames ``Pm, Nm, kappa_m``) pass the direct
+    chord test although they fail the bound: the normal turns there by less than
+    ``KINK_TURN`` and neither offset has a cusp (``1 -+ d k`` keeps its sign at the three
+    samples), and the midpoints of the source and of both offsets at ``+-d`` lie within
+    ``tol / 4`` of their chords. That is a kink of the curve below the corner angle (two
+    patches meeting G1 only to some 1e-6 rad): the normal jumps there by a fixed ``delta``, so
+    the bound ``e_P + d e_N`` stays at ``d delta / 2`` however short the interval, while the
+    offsets only gain an arc of radius ``d`` and angle ``delta``, of sagitta ``d delta^2 / 8``,
+    along their chords. For ``|c| < d`` the midpoint's deviation ``(Pm - mean P) + c (Nm - mean
+    N)`` is affine in ``c``, and with so small a turn all the chords are within ``KINK_TURN`` of
+    parallel, so its components across them at ``c = 0, +-d`` bound the others to that order."""
+    turn = np.hypot(*(Nm - N[i]).T) + np.hypot(*(N[i + 1] - Nm).T)
+    ok = turn <= KINK_TURN
+    for s in (1.0, -1.0):
+        cusp = 1.0 - s * distance * np.column_stack([kappa[i], kappa_m, kappa[i + 1]])
+        ok &= (cusp > 0).all(axis=1) | (cusp < 0).all(axis=1)
+        ok &= _chord_error(P[i] + s * distance * N[i], Pm + s * distance * Nm,
+                           P[i + 1] + s * distance * N[i + 1]) <= 0.25 * tol
+    return ok & (_chord_error(P[i], Pm, P[i + 1]) <= 0.25 * tol)
+
+
 def sample_frames(piece, tol, distance):
     """``(t, P, N, speed, kappa)`` sampled so that the chords of ``P + c N`` are within
     ``tol / 4`` of the curve for every ``|c| <= distance`` (the source and both offsets).
@@ -215,7 +238,8 @@ def sample_frames(piece, tol, distance):
     The deviation of ``P + cN`` from its chord at an interval's midpoint is at most
     ``e_P + |c| e_N`` with ``e_P`` the distance of ``P_m`` to the chord of ``P`` and
     ``e_N = |N_m - (N_0 + N_1)/2|``; intervals where ``e_P + d e_N > tol/4`` are halved
-    (the first pass also probes the quarter points, which catch symmetric S-shapes).
+    (the first pass also probes the quarter points, which catch symmetric S-shapes), except
+    where the chords themselves pass at a kink of the normal (``_kink_within``).
     Starts from ``piece.min_samples`` equal steps between breaks; cached on the piece
     per tolerance (a larger distance refines the cached samples further). A straight
     piece needs only its two ends (``e_P = e_N = 0`` on every interval)."""
@@ -259,6 +283,9 @@ def sample_frames(piece, tol, distance):
             e_n = np.hypot(*(Nm[sl] - ((1 - f) * N[idx] + f * N[idx + 1])).T)
             err = np.maximum(err, e_p + distance * e_n)
         bad = (err > 0.25 * tol) & (t1 - t0 > min_step)
+        if distance > 0 and bad.any() and len(fractions) == 1:
+            bad[bad] = ~_kink_within(P, N, kappa, idx[bad], Pm[:n][bad], Nm[:n][bad], kappa_m[:n][bad],
+                                     distance, tol)
         if not bad.any():
             break
         pos = idx[bad] + 1
@@ -272,18 +299,47 @@ def sample_frames(piece, tol, distance):
     return data
 
 
-def maximise(f, lo, hi, points=17, rounds=12):
+def maximise(f, lo, hi, points=17, rounds=8):
     """The maximum of ``f`` (vectorised: an array of parameters to an array of values) on
-    ``[lo, hi]``, unimodal there: ``f`` at ``points`` equal steps, the bracket shrunk to the
-    two steps about the best, ``rounds`` times (each round shrinks it ``(points - 1) / 2``-fold:
-    12 rounds of 17 points leave 1.5e-11 of it, in 12 calls instead of one per step)."""
+    ``[lo, hi]``, unimodal there: ``f`` at ``points`` equal steps brackets the best to two steps;
+    then each round evaluates ``f`` at ``x - h, x, x + h`` (clipped to the bracket) and, where
+    the three are concave, takes Newton's step on ``f' = 0`` by divided differences (the vertex
+    of their parabola: with ``s_-, s_+`` the slopes from ``x`` to the outer points at offsets
+    ``e_-, e_+``, at ``x + (s_- e_+ - s_+ e_-) / (2 (s_- - s_+))``), the next ``h`` twice that step;
+    (at least ``1e-6`` of the bracket, below which rounding enters the differences); an outer
+    point that is better is taken instead, and a best point on an end of the bracket is the
+    maximum there. It stops once the step is below half that least spread (``f`` is then within
+    ``f'' (1e-6 bracket)^2`` of its maximum): about six calls, where a shrinking grid takes a dozen.
+    Returns ``(x, f(x))``, the best value seen."""
     a, b = float(lo), float(hi)
+    t = np.linspace(a, b, points)
+    v = np.asarray(f(t), dtype=float)
+    i = int(np.argmax(v))
+    best = (float(t[i]), float(v[i]))
+    a, b = float(t[max(i - 1, 0)]), float(t[min(i + 1, points - 1)])
+    x, h = best[0], 0.25 * (b - a)
+    h_min = 1e-6 * (b - a)  # a narrower spread would let rounding into the divided differences
     for _ in range(rounds):
-        t = np.linspace(a, b, points)
-        i = int(np.argmax(f(t)))
-        a, b = t[max(i - 1, 0)], t[min(i + 1, points - 1)]
-    t = 0.5 * (a + b)
-    return t, float(np.asarray(f(np.array([t])))[0])
+        u = np.array([max(x - h, a), x, min(x + h, b)])
+        y = np.asarray(f(u), dtype=float)
+        j = int(np.argmax(y))
+        if y[j] > best[1]:
+            best = (float(u[j]), float(y[j]))
+        if best[0] in (a, b):  # unimodal and largest on the bracket's end: the maximum is there
+            break
+        if j != 1:  # an outer point is better: go there
+            x = float(u[j])
+            continue
+        e0, e2 = u[0] - x, u[2] - x
+        s0, s2 = (y[0] - y[1]) / e0, (y[2] - y[1]) / e2
+        if not s0 > s2:  # flat to rounding
+            break
+        step = min(max(0.5 * (s0 * e2 - s2 * e0) / (s0 - s2), e0), e2)
+        x, h = x + step, max(2.0 * abs(step), h_min)
+        if abs(step) <= 0.5 * h_min:  # at the differences' resolution
+            break
+    y = float(np.asarray(f(np.array([x])), dtype=float)[0])
+    return (x, y) if y >= best[1] else best
 
 
 def curvatures(piece, ts):
@@ -293,16 +349,42 @@ def curvatures(piece, ts):
 
 
 def _bisect(f, lo, hi, iterations=60):
-    """A root of ``f`` in ``[lo, hi]`` where ``f(lo)``, ``f(hi)`` differ in sign."""
-    flo = f(lo)
-    for _ in range(iterations):
-        mid = 0.5 * (lo + hi)
-        fm = f(mid)
-        if (fm > 0) == (flo > 0):
-            lo, flo = mid, fm
+    """A root of ``f`` in ``[lo, hi]`` where ``f(lo)``, ``f(hi)`` differ in sign: regula falsi
+    with the Illinois rule (the value kept at an end that stays twice in a row is halved, so
+    that end moves too), which keeps the bracket and converges superlinearly, and a bisection
+    every second step unless the bracket has halved meanwhile (multiple roots); stops when the
+    bracket is below ``1e-15`` of its scale or ``f`` is zero (about ten calls for a simple root,
+    where bisection takes sixty)."""
+    a, b = float(lo), float(hi)
+    fa, fb = f(a), f(b)
+    if fa == 0 or fb == 0:
+        return a if fa == 0 else b
+    side, width = 0, b - a
+    scale = 1e-15 * (abs(a) + abs(b) + (b - a))
+    for n in range(iterations):
+        if b - a <= scale:
+            break
+        c = (a * fb - b * fa) / (fb - fa)
+        if n % 2 == 1:  # every second step: a bisection unless the bracket has halved since
+            if b - a > 0.5 * width:
+                c = 0.5 * (a + b)
+            width = b - a
+        if not a < c < b:
+            c = 0.5 * (a + b)
+        fc = f(c)
+        if fc == 0:
+            return c
+        if (fc > 0) == (fa > 0):
+            a, fa = c, fc
+            if side == -1:
+                fb *= 0.5
+            side = -1
         else:
-            hi = mid
-    return 0.5 * (lo + hi)
+            b, fb = c, fc
+            if side == 1:
+                fa *= 0.5
+            side = 1
+    return 0.5 * (a + b)
 
 
 def stationary_band(t, speed, distance, tol):

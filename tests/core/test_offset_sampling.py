@@ -1,0 +1,94 @@
+"""The offset sampler and its one-dimensional searches, against closed forms.
+
+* A curve with a kink far below the corner angle (two patches meeting G1 only to 2e-6 rad,
+  as on ``sample:die``) is sampled in a few levels, and the sampled offset is within the
+  tolerance of the true offset: the two offset lines and the arc of radius ``d`` between them.
+* ``maximise`` finds the ellipse's largest curvature ``a / b^2`` (radius ``b^2 / a``) to 1e-12
+  in a handful of calls; ``_bisect`` finds simple roots to rounding in about ten.
+"""
+import math
+
+import numpy as np
+
+from freecad_cagd.core.offsets import pieces as offset_pieces
+from freecad_cagd.core.offsets.pieces import Piece, maximise, sample_frames
+
+DELTA = 2e-6  # the kink's turn (rad)
+TOL = 1e-5
+D = 9.0
+
+
+def kinked_piece(calls):
+    """``(t, 0)`` for ``t < 1/2``, then the line turned by ``DELTA`` about ``(1/2, 0)``."""
+    c, s = math.cos(DELTA), math.sin(DELTA)
+
+    def batch(ts):
+        ts = np.asarray(ts, float).reshape(-1)
+        calls.append(len(ts))
+        out = np.zeros((len(ts), 3, 2))
+        after = ts >= 0.5
+        out[:, 0, 0] = np.where(after, 0.5 + (ts - 0.5) * c, ts)
+        out[:, 0, 1] = np.where(after, (ts - 0.5) * s, 0.0)
+        out[:, 1, 0] = np.where(after, c, 1.0)
+        out[:, 1, 1] = np.where(after, s, 0.0)
+        return out
+    return Piece(lambda t: batch([t])[0], (0.0, 1.0), batch=batch)
+
+
+def distance_to_polyline(q, V):
+    A, B = V[:-1], V[1:]
+    AB = B - A
+    u = np.clip(np.einsum("qij,ij->qi", q[:, None] - A[None], AB) / np.einsum("ij,ij->i", AB, AB), 0, 1)
+    foot = A[None] + u[..., None] * AB[None]
+    return np.hypot(*(q[:, None] - foot).transpose(2, 0, 1)).min(axis=1)
+
+
+def test_a_tiny_kink_is_sampled_in_few_levels_and_the_offset_stays_within_tol():
+    calls = []
+    piece = kinked_piece(calls)
+    t, P, N, _speed, _kappa = sample_frames(piece, TOL, D)
+    assert len(calls) <= 4, calls  # before: one level per halving, down to rounding (40 levels)
+    for side in (1.0, -1.0):
+        V = P + side * D * N
+        dense = np.linspace(0.0, 1.0, 4001)
+        before, after = dense[dense < 0.5], dense[dense >= 0.5]
+        c, s = math.cos(DELTA), math.sin(DELTA)
+        n0, n1 = np.array([0.0, 1.0]), np.array([-s, c])
+        true = np.vstack([np.column_stack([before, 0 * before]) + side * D * n0,
+                          np.column_stack([0.5 + (after - 0.5) * c, (after - 0.5) * s]) + side * D * n1])
+        ang = np.linspace(0.0, DELTA, 50)  # the arc about the kink joins the two offset lines
+        arc = np.array([0.5, 0.0]) + side * D * np.column_stack([-np.sin(ang), np.cos(ang)])
+        assert distance_to_polyline(np.vstack([true, arc]), V).max() <= TOL
+
+
+def test_maximise_finds_the_ellipse_curvature_maximum_in_few_calls():
+    a, b = 5.0, 3.0
+    calls = []
+
+    def kappa(t):
+        t = np.asarray(t, float)
+        calls.append(t.size)
+        return a * b / (a * a * np.sin(t) ** 2 + b * b * np.cos(t) ** 2) ** 1.5
+    for lo, hi in ((-0.2, 0.3), (-0.21, 0.37), (math.pi - 0.4, math.pi + 0.1)):
+        calls.clear()
+        t, k = maximise(kappa, lo, hi)
+        assert abs(1.0 / k - b * b / a) <= 1e-12 and len(calls) <= 8
+        assert abs(math.remainder(t, math.pi)) <= 1e-6
+
+
+def test_maximise_of_a_monotone_function_is_its_end():
+    t, v = maximise(lambda u: np.asarray(u, float) ** 3, 0.0, 2.0)
+    assert (t, v) == (2.0, 8.0)
+
+
+def test_bisect_finds_simple_roots_to_rounding_in_few_calls():
+    for f, root in ((lambda x: math.cos(x) - x, 0.7390851332151607),
+                    (lambda x: x * x - 0.5, math.sqrt(0.5)),
+                    (lambda x: math.exp(30 * x) - 2.0, math.log(2.0) / 30)):
+        calls = []
+
+        def counted(x, f=f):
+            calls.append(x)
+            return f(x)
+        x = offset_pieces._bisect(counted, 0.0, 1.0)
+        assert abs(x - root) <= 4e-16 and len(calls) <= 30
