@@ -99,7 +99,10 @@ class SpanChain:
 
     def evaluate(self, u, derivative=0):
         """Points (``derivative`` = 0) or derivatives (1, 2) with respect to the global parameter."""
-        i, w = self.locate(u)
+        return self.evaluate_at(*self.locate(u), derivative)
+
+    def evaluate_at(self, i, w, derivative=0):
+        """:meth:`evaluate` at span indices ``i`` and local parameters ``w`` (:meth:`locate`)."""
         cp = self.cp[i]
         h = (self.breaks[i + 1] - self.breaks[i])[:, None]
         for _ in range(derivative):
@@ -186,7 +189,7 @@ class SpanChain:
     def true_params(self, idx, w):
         """Carrier parameters of span ``idx`` at local ``w``, projected onto the true curve, per
         carrier (two Newton steps from the span's parameter image, as the chain's own check)."""
-        for carrier, parts, ids, q in _by_carrier([self], [idx], [w]):
+        for carrier, parts, ids, q in by_carrier([self], [idx], [w]):
             yield carrier, np.concatenate([rows for _, rows in parts]), ids, carrier.project(q, ids, iterations=2)
 
     def true_plane_points(self, idx, w):
@@ -206,7 +209,7 @@ class SpanChain:
         return out
 
 
-def _by_carrier(chains, idx_list, w_list):
+def by_carrier(chains, idx_list, w_list):
     """Parameter images of spans ``idx_list[k]`` at local ``w_list[k]`` of ``chains[k]``, grouped
     by carrier for all chains: yields ``(carrier, [(k, rows)], ids, q)`` (rows of chain ``k``'s
     request, in ``q``'s order)."""
@@ -263,7 +266,7 @@ def true_plane_points_of(chains, idx_list, w_list, iterations=2):
     projected by ``iterations`` Newton steps (``carrier.project_points``), one projection per
     carrier for all chains."""
     out = [np.empty((len(idx), chain.cp.shape[2])) for chain, idx in zip(chains, idx_list)]
-    for carrier, parts, ids, q in _by_carrier(chains, idx_list, w_list):
+    for carrier, parts, ids, q in by_carrier(chains, idx_list, w_list):
         pts = carrier.project_points(q, ids, iterations=iterations)[1]
         at = 0
         for k, rows in parts:

@@ -107,17 +107,24 @@ class SectionCarrier:
         T = _rows(q[:, 1], Q, second=True)
         return self._forms([(S[i], T[j]) for i, j in ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2))], ids)
 
-    def curvature_frames(self, q, ids):
-        """(plane points, unit tangents, signed curvatures) at parameters ``q`` ON the curves,
-        exactly by the chain rule to second order: with ``tau = (-F_t, F_s)`` the curve
-        ``q' = tau`` has ``q'' = (-F_st tau_s - F_tt tau_t, F_ss tau_s + F_st tau_t)``, and
+    def curvature_frames(self, q, ids, newton=2):
+        """(plane points, unit tangents, signed curvatures) ON the curves at the Newton
+        projections of parameters ``q``: ``newton - 1`` steps along ``grad F``, then one
+        evaluation to second order that gives both the last step and the frame, whose point is
+        moved by that step to first order (``P - P_s ds - P_t dt``; the step is second order in
+        the one before, so the tangent and curvature there differ from the foot's by rounding).
+
+        The frame, exactly by the chain rule to second order: with ``tau = (-F_t, F_s)`` the
+        curve ``q' = tau`` has ``q'' = (-F_st tau_s - F_tt tau_t, F_ss tau_s + F_st tau_t)``, and
         ``C = P(q)`` has ``C' = P_s tau_s + P_t tau_t`` and ``C'' = P_ss tau_s^2 +
         2 P_st tau_s tau_t + P_tt tau_t^2 + P_s q''_s + P_t q''_t``, where ``P = H / W`` gives
         ``P_s = (H_s - P W_s) / W``, ``P_ss = (H_ss - 2 P_s W_s - P W_ss) / W``,
         ``P_st = (H_st - P_s W_t - P_t W_s - P W_st) / W``; the curvature of the plane curve
         is ``(C' x C'') / |C'|^3`` in sketch coordinates (sign: the tangent's orientation)."""
+        q = self._newton(q, ids, newton - 1)[0] if newton > 1 else np.array(q, float)
         v, vs, vt, vss, vst, vtt = self._second(q, ids)
         d = self.levels[ids]
+        f = v[:, 4] - d * v[:, 3]
         f_s, f_t = vs[:, 4] - d * vs[:, 3], vt[:, 4] - d * vt[:, 3]
         f_ss, f_st, f_tt = vss[:, 4] - d * vss[:, 3], vst[:, 4] - d * vst[:, 3], vtt[:, 4] - d * vtt[:, 3]
         W, Ws, Wt = v[:, 3:4], vs[:, 3:4], vt[:, 3:4]
@@ -132,7 +139,8 @@ class SectionCarrier:
         C2 = (Pss * a * a + 2 * Pst * a * b + Ptt * b * b + Ps * qa + Pt * qb) @ self.axes
         speed = np.maximum(np.hypot(C1[:, 0], C1[:, 1]), 1e-300)
         kappa = (C1[:, 0] * C2[:, 1] - C1[:, 1] * C2[:, 0]) / speed ** 3
-        return self._to_plane(P, ids), C1 / speed[:, None], kappa
+        step = newton_correction(f, f_s, f_t) if newton > 0 else np.zeros_like(q)
+        return self._to_plane(P - Ps * step[:, :1] - Pt * step[:, 1:], ids), C1 / speed[:, None], kappa
 
     def _to_plane(self, P, ids):
         return P @ self.axes - (self.levels[ids, None] * self.normal) @ self.axes
