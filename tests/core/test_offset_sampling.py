@@ -92,3 +92,20 @@ def test_bisect_finds_simple_roots_to_rounding_in_few_calls():
             return f(x)
         x = offset_pieces._bisect(counted, 0.0, 1.0)
         assert abs(x - root) <= 4e-16 and len(calls) <= 30
+
+
+def test_a_few_sample_outline_gets_a_coarse_grid_that_still_finds_its_bottleneck():
+    """A thin 10 x 2 rectangle, turned by 0.3 rad: 8 adaptive samples, so the double-normal
+    grid has MIN_GRID_POINTS points; its inside collides at half the width, 1 (a family of
+    double normals between the long sides, found to the grid's spacing)."""
+    from freecad_cagd.core.offsets import critical
+    from freecad_cagd.core.offsets.pieces import chain_pieces, piece_from_segment
+    c, s = math.cos(0.3), math.sin(0.3)
+    corners = [np.array([c * x - s * y, s * x + c * y]) for x, y in ((0, 0), (10, 0), (10, 2), (0, 2))]
+    chains = chain_pieces([piece_from_segment(corners[k], corners[(k + 1) % 4]) for k in range(4)], 1e-9)
+    grid = critical._grid(chains, TOL)
+    assert len(grid[2]) <= critical.MIN_GRID_POINTS + 4
+    inside = critical.critical_distances(chains, "left", TOL)[0]
+    spacing = 24.0 / critical.MIN_GRID_POINTS
+    assert abs(inside["collision"] - 1.0) <= spacing and inside["cusp"] is None
+    assert critical.critical_distances(chains, "right", TOL)[0]["collision"] is None

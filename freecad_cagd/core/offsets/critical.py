@@ -31,6 +31,8 @@ from freecad_cagd.core.geom2d import turn_angle
 from freecad_cagd.core.offsets.raw import CORNER_ANGLE, SIDES
 
 GRID_POINTS = 700
+MIN_GRID_POINTS = 200
+GRID_SAMPLES = 4  # grid points per adaptive sample of the source, up to GRID_POINTS
 MAX_NEWTON = 500
 MAX_STALE = 40
 NEWTON_BLOCK = 32  # cells whose Newton iterations run together
@@ -68,8 +70,11 @@ def cusp_distance(chains, side, tol):
 
 
 def _grid(chains, tol):
-    """About GRID_POINTS samples spread by arc length over all chains: arrays of
-    (piece index, parameter), chain ids, points and unit tangents."""
+    """About ``GRID_SAMPLES`` times the adaptive samples (``sample_offset`` at ``d = 0``, whose
+    chords are within ``tol / 4``), between ``MIN_GRID_POINTS`` and ``GRID_POINTS``, spread by
+    arc length over all chains: arrays of (piece index, parameter), chain ids, points and unit
+    tangents. A curve that few chords follow turns little between grid points at that count
+    (a section of ``sample:die``: 21 samples, a grid of 200, 12 times fewer pairs than 700)."""
     pieces, rows = [], []
     lengths = []
     for c, ch in enumerate(chains):
@@ -78,7 +83,8 @@ def _grid(chains, tol):
             lengths.append((c, len(pieces), s))
             pieces.append(p)
     total = max(sum(float(np.hypot(*np.diff(s.P, axis=0).T).sum()) for _, _, s in lengths), 1e-300)
-    step = total / GRID_POINTS
+    count = min(GRID_POINTS, max(MIN_GRID_POINTS, GRID_SAMPLES * sum(len(s.t) for _, _, s in lengths)))
+    step = total / count
     run = 0.0
     chain_length = {}
     for n_piece, (c, k, s) in enumerate(lengths):
