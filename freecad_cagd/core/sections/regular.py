@@ -17,6 +17,9 @@ from freecad_cagd.core.geom2d import segment_distances
 from freecad_cagd.core.poly.dense import batch_real_roots
 from freecad_cagd.core.sections.patch import newton_correction, powers
 
+LAST_STEP = 1e-6  # a corrected point is accepted when its last Newton step was at most this (the
+# error after a step is quadratic in it: ~1e-12 in the parameters), its tangent taken before the step
+
 
 def _eval_rows(Fc, q, grad=True):
     """F, F_s, F_t for row-wise coefficient arrays ``Fc`` (k, P, Q) at points ``q`` (k, 2)."""
@@ -32,12 +35,13 @@ def _eval_rows(Fc, q, grad=True):
 
 
 def _project(Fc, q, iterations=3):
-    """Newton projection of ``q`` onto ``F = 0`` along the gradient (rows)."""
+    """Newton projection of ``q`` onto ``F = 0`` along the gradient (rows), and ``F, F_s, F_t``
+    at the point the last step was taken from."""
     q = q.copy()
     for _ in range(iterations):
-        f, fs, ft = _eval_rows(Fc, q)
-        q -= newton_correction(f, fs, ft)
-    return q
+        values = _eval_rows(Fc, q)
+        q -= newton_correction(*values)
+    return q, values
 
 
 class _Start:
@@ -119,7 +123,7 @@ def _trace_batch(Fc, boxes, p0, inward, targets, hmax=0.15, max_iter=4000):
     active = np.ones(K, bool)
     ok = np.ones(K, bool)
     exits = np.zeros((K, 2))
-    paths = [[p0[k].copy()] for k in range(K)]
+    rows, points = [np.arange(K)], [p0.copy()]  # the accepted inside points, step by step
     cos_max = np.cos(0.12)
     for _ in range(max_iter):
         idx = np.nonzero(active)[0]
@@ -127,16 +131,15 @@ def _trace_batch(Fc, boxes, p0, inward, targets, hmax=0.15, max_iter=4000):
             break
         sub = Fc[idx]
         pred = pos[idx] + h[idx, None] * tau[idx]
-        q = _project(sub, pred, iterations=3)
+        q, (f, fs, ft) = _project(sub, pred, iterations=3)
         corr = np.linalg.norm(q - pred, axis=1)
-        f, fs, ft = _eval_rows(sub, q)
-        gn = np.hypot(fs, ft)
+        gn = np.hypot(fs, ft)  # at the point before the last Newton step: that step is |f| / gn
         tn = np.stack([-ft, fs], axis=-1) / np.where(gn > 0, gn, 1.0)[:, None]
         dots = np.einsum("kc,kc->k", tn, tau[idx])
         tn[dots < 0] *= -1
         dots = np.abs(dots)
         dist = np.linalg.norm(q - pos[idx], axis=1)
-        good = ((np.abs(f) <= 1e-10 * gn) & (gn > 0) & (dots >= cos_max) & (corr <= 0.08 * h[idx])
+        good = ((np.abs(f) <= LAST_STEP * gn) & (gn > 0) & (dots >= cos_max) & (corr <= 0.08 * h[idx])
                 & (dist > 0.3 * h[idx]) & (dist < 1.7 * h[idx]))
         near = _near_targets(targets[idx], pos[idx], q)
         b = boxes[idx]
@@ -152,17 +155,17 @@ def _trace_batch(Fc, boxes, p0, inward, targets, hmax=0.15, max_iter=4000):
             qa = q[good]
             b = boxes[acc]
             outside = (qa[:, 0] < b[:, 0]) | (qa[:, 0] > b[:, 1]) | (qa[:, 1] < b[:, 2]) | (qa[:, 1] > b[:, 3])
-            for j, k in enumerate(acc):
-                if outside[j]:
-                    exits[k] = qa[j]
-                    active[k] = False
-                else:
-                    paths[k].append(qa[j].copy())
+            exits[acc[outside]] = qa[outside]
+            active[acc[outside]] = False
+            rows.append(acc[~outside])
+            points.append(qa[~outside])
             pos[acc] = qa
             tau[acc] = tn[good]
             h[acc] = np.minimum(h[acc] * 1.5, hmax)
     ok[active] = False
-    return [np.array(p) for p in paths], exits, ok
+    rows, points = np.concatenate(rows), np.vstack(points)
+    order = np.argsort(rows, kind="stable")  # per arc, in the order of the steps
+    return np.split(points[order], np.cumsum(np.bincount(rows, minlength=K))[:-1]), exits, ok
 
 
 def regular_sections(tasks):
