@@ -18,6 +18,7 @@ from freecad_cagd.core import budget
 from freecad_cagd.core.offsets.pieces import offset_point
 
 MAX_CHUNK_PAIRS = 20_000_000  # bounding-box pairs the intersection search may examine
+SIMPLE_TURN = 0.9 * math.pi  # a stretch of one path turning less than this (rounding margin) is simple
 
 
 def _chunks(paths, size):
@@ -56,6 +57,37 @@ def _overlapping_chunks(ch):
     return np.minimum(I, J), np.maximum(I, J)
 
 
+def _turning(path, scale):
+    """Cumulative absolute turning angle of a path at its vertices (0 at the first; a vertex next
+    to a zero-length segment turns by pi, as far as this bound is concerned), on coordinates
+    divided by ``scale`` (no overflow)."""
+    d = np.diff(path.V / scale, axis=0)
+    cross = d[:-1, 0] * d[1:, 1] - d[:-1, 1] * d[1:, 0]
+    dot = np.einsum("ij,ij->i", d[:-1], d[1:])
+    turn = np.where((cross == 0) & (dot <= 0), math.pi, np.abs(np.arctan2(cross, dot)))
+    return np.concatenate([[0.0], np.cumsum(turn), [0.0]])[:len(path.V)]
+
+
+def _drop_simple_runs(paths, ch, I, J):
+    """The chunk pairs without those of one path whose stretch from the first chunk to the
+    second turns by less than ``pi`` in all (``SIMPLE_TURN``): a polyline turning by less
+    than ``pi`` does not cross itself (a self-crossing closes a loop, which turns by ``2 pi``,
+    at most ``pi`` of that at the crossing), so its segments need no comparing."""
+    same = ch[I, 0] == ch[J, 0]
+    if not same.any():
+        return I, J
+    scale = _power_of_two_scale(paths)
+    cum = {int(k): _turning(paths[int(k)], scale) for k in np.unique(ch[I[same], 0])}
+    lo = np.minimum(ch[I, 1], ch[J, 1]).astype(int)  # the earlier chunk's first segment
+    hi = np.maximum(ch[I, 2], ch[J, 2]).astype(int)  # the later chunk's end vertex
+    turn = np.full(len(I), np.inf)
+    for k, c in cum.items():
+        sel = np.nonzero(same & (ch[I, 0] == k))[0]
+        turn[sel] = c[hi[sel] - 1] - c[lo[sel]]  # at the inner vertices lo + 1 .. hi - 1
+    keep = ~(same & (turn < SIMPLE_TURN))
+    return I[keep], J[keep]
+
+
 def segment_intersections(paths, size=4):
     """All crossings ``(k1, i1, a1, k2, i2, a2)`` of segments of the paths (``a``: fraction along
     the segment, in [0, 1)); neighbouring segments of one path are not compared."""
@@ -63,6 +95,7 @@ def segment_intersections(paths, size=4):
     if len(ch) == 0:
         return []
     I, J = _overlapping_chunks(ch)
+    I, J = _drop_simple_runs(paths, ch, I, J)
     # all segment pairs of the overlapping chunk pairs at once: (pairs, size, size) grids
     off = np.arange(size)
     ia = (ch[I, 1].astype(int)[:, None, None] + off[None, :, None]) + 0 * off[None, None, :]

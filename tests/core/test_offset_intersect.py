@@ -1,0 +1,66 @@
+"""Crossings of raw offset polylines (``offsets.intersect.segment_intersections``) against a
+brute-force comparison of every pair of segments.
+
+The search skips the chunk pairs of one path whose stretch turns by less than pi (such a
+stretch cannot cross itself); these cases turn a lot within a few segments (the loops of a
+prolate cycloid, like an offset's swallowtails), wander at random, or cross another path.
+"""
+import numpy as np
+
+from freecad_cagd.core.offsets.intersect import segment_intersections
+from freecad_cagd.core.offsets.raw import RawPath
+
+
+def path_of(points, closed=False):
+    path = RawPath(closed)
+    path.add_run("bridge", points)
+    return path.finish()
+
+
+def brute_force(paths):
+    """Every crossing (k1, i1, k2, i2) of two non-neighbouring segments, k1 <= k2."""
+    out = set()
+    for k1, p in enumerate(paths):
+        for k2 in range(k1, len(paths)):
+            q = paths[k2]
+            m1, m2 = len(p.V) - 1, len(q.V) - 1
+            for i in range(m1):
+                A0, r = p.V[i], p.V[i + 1] - p.V[i]
+                for j in range(i + 2 if k1 == k2 else 0, m2):
+                    if k1 == k2 and p.closed and i == 0 and j == m1 - 1:
+                        continue  # neighbours across the seam
+                    B0, s = q.V[j], q.V[j + 1] - q.V[j]
+                    den = r[0] * s[1] - r[1] * s[0]
+                    if den == 0:
+                        continue
+                    w = B0 - A0
+                    a = (w[0] * s[1] - w[1] * s[0]) / den
+                    b = (w[0] * r[1] - w[1] * r[0]) / den
+                    if 0 <= a < 1 and 0 <= b < 1:
+                        out.add((k1, i, k2, j))
+    return out
+
+
+def found(paths):
+    out = set()
+    for k1, i1, _a1, k2, i2, _a2 in segment_intersections(paths):
+        out.add((k1, i1, k2, i2) if (k1, i1) <= (k2, i2) else (k2, i2, k1, i1))
+    return out
+
+
+def test_the_loops_of_a_prolate_cycloid():
+    t = np.linspace(0.0, 6 * np.pi, 400)
+    paths = [path_of(np.column_stack([t - 1.5 * np.sin(t), 1 - 1.5 * np.cos(t)]))]
+    truth = brute_force(paths)
+    assert len(truth) == 2 and found(paths) == truth  # the loops about t = 2 pi and 4 pi
+
+
+def test_a_random_walk_and_a_closed_wobbly_loop_crossed_by_a_line():
+    rng = np.random.default_rng(11)
+    walk = np.cumsum(rng.normal(size=(150, 2)), axis=0)
+    th = np.linspace(0.0, 2 * np.pi, 241)
+    loop = np.column_stack([(5 + np.sin(7 * th)) * np.cos(th), (5 + np.sin(7 * th)) * np.sin(th)])
+    line = np.array([[-8.0, -1.0], [8.0, 1.5]])
+    paths = [path_of(walk), path_of(loop, closed=True), path_of(line)]
+    truth = brute_force(paths)
+    assert len(truth) > 20 and found(paths) == truth
