@@ -299,17 +299,19 @@ def sample_frames(piece, tol, distance):
     return data
 
 
-def maximise(f, lo, hi, points=17, rounds=8):
+def maximise(f, lo, hi, points=17, rounds=5):
     """The maximum of ``f`` (vectorised: an array of parameters to an array of values) on
     ``[lo, hi]``, unimodal there: ``f`` at ``points`` equal steps brackets the best to two steps;
     then each round evaluates ``f`` at ``x - h, x, x + h`` (clipped to the bracket) and, where
     the three are concave, takes Newton's step on ``f' = 0`` by divided differences (the vertex
     of their parabola: with ``s_-, s_+`` the slopes from ``x`` to the outer points at offsets
-    ``e_-, e_+``, at ``x + (s_- e_+ - s_+ e_-) / (2 (s_- - s_+))``), the next ``h`` twice that step;
+    ``e_-, e_+``, at ``x + (s_- e_+ - s_+ e_-) / (2 (s_- - s_+))``), the next ``h`` twice that step
     (at least ``1e-6`` of the bracket, below which rounding enters the differences); an outer
     point that is better is taken instead, and a best point on an end of the bracket is the
     maximum there. It stops once the step is below half that least spread (``f`` is then within
-    ``f'' (1e-6 bracket)^2`` of its maximum): about six calls, where a shrinking grid takes a dozen.
+    ``f'' (1e-6 bracket)^2`` of its maximum), after at most ``rounds`` rounds (a smooth maximum
+    takes three or four; a kink, where the parabolas converge only linearly, is then known to
+    the bracket over some 1e4): six calls or so, where a shrinking grid takes a dozen.
     Returns ``(x, f(x))``, the best value seen."""
     a, b = float(lo), float(hi)
     t = np.linspace(a, b, points)
