@@ -310,8 +310,8 @@ def maximise(f, lo, hi, points=17, rounds=5):
     point that is better is taken instead, and a best point on an end of the bracket is the
     maximum there. It stops once the step is below half that least spread (``f`` is then within
     ``f'' (1e-6 bracket)^2`` of its maximum), after at most ``rounds`` rounds (a smooth maximum
-    takes three or four; a kink, where the parabolas converge only linearly, is then known to
-    the bracket over some 1e4): six calls or so, where a shrinking grid takes a dozen.
+    takes three or four; a kink, where the parabolas converge only linearly, is then placed to
+    about 1e-4 of the bracket): six calls or so, where a shrinking grid takes a dozen.
     Returns ``(x, f(x))``, the best value seen."""
     a, b = float(lo), float(hi)
     t = np.linspace(a, b, points)
