@@ -6,16 +6,21 @@ For a side ``s`` (+1 left, -1 right) of a curve with signed curvature ``k``:
   radius of curvature on that side. For ``d`` beyond it ``O' = P'(1 - s d k)``
   vanishes twice and the offset grows two cusps and a swallowtail (for the
   parabola ``y = x^2`` on its concave side: ``1/2``, the notes' ``d > 1/2``).
-* **collision distance** ``min |P(a) - P(b)| / 2`` over the *double normals* facing
-  each other on that side: pairs with ``(P(b) - P(a)) . P'(a) = 0 = (P(b) - P(a)) . P'(b)``,
-  ``s (P(b) - P(a)) . N(a) > 0`` and ``s (P(a) - P(b)) . N(b) > 0``. The offsets of the
-  two parts first touch at the midpoint when ``d`` reaches half that width (the
-  "bottleneck"; its centre is on the medial axis) - provided that the disc on that
-  width is empty of other curve points (else other parts met earlier). Candidates are the cells of a
-  grid of sample pairs where both functions change sign, refined by Newton; a pair
-  on one chain must be joined by an arc longer than its width (the arc leaves and
-  reaches the normal segment perpendicularly), which rules out the neighbouring
-  samples of a polyline's kinks.
+* **collision distance** ``min |P(a) - P(b)| / 2`` over the *double normals* whose normal
+  on that side at one end or the other points at the other end: pairs with
+  ``(P(b) - P(a)) . P'(a) = 0 = (P(b) - P(a)) . P'(b)`` and ``s (P(b) - P(a)) . N(a) > 0`` or
+  ``s (P(a) - P(b)) . N(b) > 0``. When ``d`` passes half that width, the raw offset
+  ``P(a) + s d N(a)`` passes the midpoint and comes nearer than ``d`` to ``P(b)``, whichever
+  way ``b``'s normal points (the offset of a hole's outline outwards meets the outer
+  outline, whose own outward offset runs away: an annulus collides on both sides at half
+  its width) - provided that the disc on that width is empty of other curve points (else
+  other parts met earlier). Candidates are the cells of a grid of sample pairs where both
+  functions change sign, refined by Newton; a pair on one chain must be joined by an arc
+  longer than its width (the arc leaves and reaches the normal segment perpendicularly),
+  which rules out the neighbouring samples of a polyline's kinks. An *end* ``E`` of an open
+  chain has every direction for its normal (its offset is the circle about it): the pairs
+  ``(E, P(b))`` with ``(P(b) - E) . P'(b) = 0`` and ``s (E - P(b)) . N(b) > 0`` count too (an end
+  pointing at the middle of another stretch, which no double normal sees).
 * **concave corners**: a corner of the input that turns towards side ``s`` gets
   trimmed at every ``d > 0``.
 
@@ -205,11 +210,11 @@ def collision_distance(chains, side, tol, cells=None):
     pieces, ids, ts, chain_ids, arc, loop, P, T = grid
     size = float(np.ptp(P, axis=0).max()) or 1.0
     best, pair = math.inf, None
-    # facing each other on this side (sampled normals N = (-T_y, T_x)) before any Newton
+    # one end's normal on this side pointing at the other (sampled N = (-T_y, T_x)) before any Newton
     Dij = P[J] - P[I]
     face_i = side * (Dij[:, 1] * T[I, 0] - Dij[:, 0] * T[I, 1]) > 0
     face_j = side * (Dij[:, 0] * T[J, 1] - Dij[:, 1] * T[J, 0]) > 0
-    I, J = I[face_i & face_j], J[face_i & face_j]
+    I, J = I[face_i | face_j], J[face_i | face_j]
     approx = np.hypot(*(P[J] - P[I]).T)
     spacing = float(np.hypot(*np.diff(P, axis=0).T).max()) if len(P) > 1 else 0.0
     # narrowest first; stop when no cell can beat the best, after MAX_STALE cells without
@@ -251,18 +256,63 @@ def collision_distance(chains, side, tol, cells=None):
             continue  # a facing pair of one chain is joined by an arc longer than their distance
         Na = np.array([-Ta[1], Ta[0]])
         Nb = np.array([-Tb[1], Tb[0]])
-        if side * (Pb - Pa) @ Na > 0 and side * (Pa - Pb) @ Nb > 0:
-            # only a double normal whose ball is empty is where the offsets first meet
-            centre = 0.5 * (Pa + Pb)
+        if side * (Pb - Pa) @ Na > 0 or side * (Pa - Pb) @ Nb > 0:
             margin = max(10 * tol, 1e-9 * size) if sol is not None else 2 * spacing  # grid pairs
-            if np.hypot(*(dense - centre).T).min() < width / 2 - margin:
+            if not _empty_ball(dense, Pa, Pb, margin):
                 continue
             stale = 0 if width / 2 < best - tol else stale + 1
             if width / 2 < best:
                 best, pair = width / 2, (Pa, Pb)
+    for E, Q in _end_pairs(chains, grid, side, tol, size):
+        if np.linalg.norm(Q - E) / 2 < best and _empty_ball(dense, E, Q, max(10 * tol, 1e-9 * size)):
+            best, pair = float(np.linalg.norm(Q - E)) / 2, (E, Q)
     if pair is None:
         return None, None
     return best, pair
+
+
+def _empty_ball(dense, A, B, margin):
+    """Whether the disc on the diameter ``A B`` holds no source sample deeper than ``margin``:
+    only then do the offsets first meet at its centre (else other parts met earlier)."""
+    return np.hypot(*(dense - 0.5 * (A + B)).T).min() >= np.linalg.norm(B - A) / 2 - margin
+
+
+def _end_pairs(chains, grid, side, tol, size):
+    """``(E, Q)`` for each end ``E`` of an open chain and each foot ``Q = P(b)`` of a normal through
+    it, ``(Q - E) . P'(b) = 0``, whose normal on ``side`` points at ``E`` and which lies farther
+    from ``E`` along its own chain than from it in the plane: sign changes of ``(P_j - E) . T_j``
+    along the grid, refined by Newton on ``h(t) = (P(t) - E) . P'(t)``, ``h' = |P'|^2 + (P - E) . P''``."""
+    pieces, ids, ts, chain_ids, arc, loop, P, T = grid
+    out = []
+    for c, chain in enumerate(chains):
+        if chain.closed:
+            continue
+        rows = np.nonzero(chain_ids == c)[0]
+        for e in (rows[0], rows[-1]):
+            E = P[e]
+            h = np.einsum("jk,jk->j", P - E, T)
+            step = (ids[:-1] == ids[1:]) & (np.sign(h[:-1]) * np.sign(h[1:]) <= 0)
+            for j in np.nonzero(step)[0]:
+                piece = pieces[ids[j]]
+                t = 0.5 * (ts[j] + ts[j + 1])
+                for _ in range(12):
+                    Qt, D1, D2 = (v[0] for v in piece.frames([t]))
+                    dh = D1 @ D1 + (Qt - E) @ D2
+                    if dh == 0:
+                        break
+                    t_new = min(max(t - ((Qt - E) @ D1) / dh, ts[j]), ts[j + 1])
+                    if abs(t_new - t) <= 1e-14 * (1 + abs(t)):
+                        t = t_new
+                        break
+                    t = t_new
+                Q, D1, _ = (v[0] for v in piece.frames([t]))
+                width = float(np.linalg.norm(Q - E))
+                along = abs(arc[j] - arc[e]) if chain_ids[j] == c else np.inf
+                N = np.array([-D1[1], D1[0]])
+                if width > 1e-9 * size and along > width and side * (E - Q) @ N > 0 and \
+                        abs((Q - E) @ D1) <= 1e-8 * width * np.linalg.norm(D1):
+                    out.append((E, Q))
+    return out
 
 
 def corner_turns(chains):

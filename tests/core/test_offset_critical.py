@@ -1,0 +1,80 @@
+"""Collision distances where one side's normal faces the other part only from one end.
+
+Truth in closed form, and the trimming itself as the witness that the reported distance is
+where the offset stops being a faithful copy:
+
+* an eccentric annulus (circles of radii 5 about 0 and 2 about (1/2, 0)): the narrowest gap is
+  2.5 wide, between (5, 0) and (2.5, 0), so both sides collide at 1.25 - inwards the outer
+  circle's offset meets the hole, outwards the hole's offset meets the outer circle (whose own
+  outward offset runs away: the double normal faces that side at one end only);
+* a "J" without corners whose open end points at its own first segment from 1 away: the end's
+  offset is the circle about it, so the left side collides at 1/2 (no double normal there).
+"""
+import math
+
+import numpy as np
+import sympy as sp
+
+from freecad_cagd.core.offsets.critical import critical_distances
+from freecad_cagd.core.offsets.pieces import chain_pieces, piece_from_expressions, piece_from_segment
+from freecad_cagd.core.offsets.trim import offset_chains
+
+TOL = 1e-5
+T = sp.Symbol("t")
+
+
+def annulus():
+    outer = piece_from_expressions(5 * sp.cos(T), 5 * sp.sin(T), (0, 2 * math.pi))
+    hole = piece_from_expressions(sp.Rational(1, 2) + 2 * sp.cos(T), 2 * sp.sin(T), (0, 2 * math.pi))
+    return chain_pieces([outer, hole], 1e-9)
+
+
+def arc(cx, cy, r, a0, a1):
+    return piece_from_expressions(cx + r * sp.cos(T), cy + r * sp.sin(T), (a0, a1))
+
+
+def hook():
+    """(-10, 0) -> (0, 0), half circle of radius 2 up to (0, 4), -> (-6, 4), quarter circle of
+    radius 1 down to (-7, 3), -> (-7, 1): turning left throughout, G1 everywhere."""
+    pieces = [piece_from_segment(np.array([-10.0, 0.0]), np.array([0.0, 0.0])),
+              arc(0, 2, 2, -math.pi / 2, math.pi / 2),
+              piece_from_segment(np.array([0.0, 4.0]), np.array([-6.0, 4.0])),
+              arc(-6, 3, 1, math.pi / 2, math.pi),
+              piece_from_segment(np.array([-7.0, 3.0]), np.array([-7.0, 1.0]))]
+    return chain_pieces(pieces, 1e-9)
+
+
+def length(result):
+    return sum(float(np.hypot(*np.diff(pts, axis=0).T).sum()) for ch in result.chains for pts, _ in ch.parts)
+
+
+def test_an_eccentric_annulus_collides_on_both_sides_at_half_its_narrowest_gap():
+    chains = annulus()
+    for side in ("left", "right"):
+        crit = critical_distances(chains, side, TOL)[0]
+        assert abs(crit["collision"] - 1.25) <= 1e-9 and crit["first"] == crit["collision"]
+        assert np.allclose(sorted(map(tuple, crit["collision_between"])), [(2.5, 0.0), (5.0, 0.0)], atol=1e-6)
+    below = offset_chains(chains, 1.2, "right", "round", TOL)  # two whole circles, radii 6.2 and 3.2
+    assert len(below.chains) == 2 and all(ch.closed for ch in below.chains)
+    assert abs(length(below) - 2 * math.pi * (6.2 + 3.2)) <= 1e-3
+    above = offset_chains(chains, 1.3, "right", "round", TOL)  # the hole's offset is cut by the outline
+    assert length(above) < 2 * math.pi * (6.3 + 3.3) - 0.1
+
+
+def test_an_open_end_pointing_at_its_own_chain_collides_at_half_the_gap():
+    chains = hook()
+    assert len(chains) == 1 and not chains[0].closed
+    left, right = critical_distances(chains, "both", TOL)
+    assert abs(left["collision"] - 0.5) <= 1e-9 and not left["concave_corners"]
+    assert np.allclose(sorted(map(tuple, left["collision_between"])), [(-7.0, 0.0), (-7.0, 1.0)], atol=1e-6)
+    assert abs(left["cusp"] - 1.0) <= 1e-9 and left["first"] == left["collision"]
+    assert right["collision"] is None and right["cusp"] is None
+
+    def raw_length(d):  # the left offsets of the five pieces, joined end to end (all G1)
+        return 10 + math.pi * (2 - d) + 6 + 0.5 * math.pi * (1 - d) + 2
+    for d, faithful in ((0.45, True), (0.55, False)):
+        res = offset_chains(chains, d, "left", "sharp", TOL)
+        if faithful:
+            assert len(res.chains) == 1 and abs(length(res) - raw_length(d)) <= 1e-3
+        else:  # the first segment's offset passes within 1 - d < d of the end: cut there
+            assert length(res) < raw_length(d) - 0.1
