@@ -402,7 +402,7 @@ def stationary_band(t, speed, distance, tol):
 def cusp_parameters(piece, t, kappa, side, distance, band=0.0):
     """Parameters where the offset has a cusp: ``s k(t) = 1/d`` (``O' = P'(1 - s d k)`` vanishes).
 
-    Sign changes of ``s k - 1/d`` between samples are bisected; a local maximum of
+    Sign changes of ``s k - 1/d`` between samples are bracketed roots (``_bisect``); a local maximum of
     ``s k`` between samples that still stays below ``1/d`` there is maximised (``maximise``)
     and, if it exceeds ``1/d``, gives a cusp on each side of it (a swallowtail
     narrower than the sampling). Where ``|s k - 1/d| <= band`` at both ends of an interval
