@@ -36,6 +36,7 @@ import numpy as np
 import Part
 
 from freecad_cagd.core import budget
+from freecad_cagd.core.curves.certify import certify_chains
 from freecad_cagd.core.curves.closed_form import closed_form_chains
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.sections import surface as sections
@@ -213,12 +214,15 @@ def _messages(ctx, pieces, open_ends, tol):
 
 
 @accepts_timeout
-def compute_sections(shape, normal, levels=None, tol=None, progress=None, method="parametric", offsets=None):
+def compute_sections(shape, normal, levels=None, tol=None, progress=None, method="parametric", offsets=None,
+                     certify=False):
     """Sections of ``shape``'s faces by the planes ``normal . x = level`` for each level.
 
     Returns a list of ``core.sections.surface.PlaneSection``, one per level (in the
-    given order); ``offsets=`` is the former name of ``levels``. ``InputError`` for
-    bad input; ``SectionCancelled`` when cancelled."""
+    given order); ``offsets=`` is the former name of ``levels``. ``certify``: every curve
+    span's distance to the true curve bounded too (``core.curves.certify.certify_chains``:
+    its component chains' ``check``). ``InputError`` for bad input; ``SectionCancelled``
+    when cancelled."""
     if method not in sections.METHODS:
         raise InputError("unknown section method %r (parametric or implicit)" % (method,))
     n = unit_normal(normal)
@@ -230,6 +234,9 @@ def compute_sections(shape, normal, levels=None, tol=None, progress=None, method
                                  "section computation cancelled")
     try:
         result = _compute(faces, n, ds, tol, method, step, shape if isinstance(shape, Part.Shape) else None)
+        if certify:
+            budget.check("certifying the curves")
+            certify_chains([c.chain for s in result for c in s.components if c.chain is not None])
     finally:
         stop()
     for s in result:

@@ -71,6 +71,10 @@ class SectionFeature(FeatureProxy):
          tip("Datum plane or planar face: gives the normal; levels are distances from it")),
         ("App::PropertyLength", "Tolerance", "Section", tip("Tolerance (0: 1e-7 of the model size)")),
         ("App::PropertyEnumeration", "Method", "Section", tip("Per-patch section method")),
+        ("App::PropertyBool", "Certify", "Section",
+         tip("Bound each span's distance to the true curve (Bernstein bounds; slower): the report counts "
+             "the spans certified within the tolerance (the computed curves, as in the JSON; the sketch's "
+             "compact forms are checked at samples)")),
         ("App::PropertyVector", "PlaneNormal", "Output",
          tip("Unit normal of the planes used (the reference's if set)")),
         ("App::PropertyStringList", "Report", "Output",
@@ -108,7 +112,7 @@ class SectionFeature(FeatureProxy):
         faces = link_faces(obj.Source)
         normal, levels = self.planes(obj)
         tol = obj.Tolerance.Value or None
-        sections = compute_sections(faces, normal, levels, tol=tol, method=obj.Method)
+        sections = compute_sections(faces, normal, levels, tol=tol, method=obj.Method, certify=obj.Certify)
         obj.PlaneNormal = FreeCAD.Vector(*sections[0].normal)
         tol_used = tol if tol is not None else default_tolerance(faces)
         self.computed = (sections, tol_used)  # for offsets of the sketches (not saved)
@@ -165,9 +169,16 @@ def report_line(section):
     line = ("level = %.9g: %d curves (%d closed), %d isolated points, %d singular points"
             % (section.level, s["curves"], s["closed"], s["isolated_points"], s["singular_points"]))
     checks = [c.chain.check for c in section.components if c.chain is not None and c.chain.check]
-    if checks:
-        line += (", curves checked against the true curve at %d points per span (largest error %.2g; "
-                 "sampled, not certified)" % (max(c.get("points_per_span", 0) for c in checks),
+    certified = [c for c in checks if "certified_spans" in c]
+    if certified:
+        done, total = sum(c["certified_spans"] for c in certified), sum(c["spans"] for c in certified)
+        line += (", %d of %d spans of its curves certified within the tolerance by a Bernstein bound (the "
+                 "sketch's lines, arcs and compact B-splines are checked against the true curve at samples)"
+                 % (done, total))
+    if checks and not (certified and done == total):
+        line += (", %scurves checked against the true curve at %d points per span (largest error %.2g; "
+                 "sampled, not certified)" % ("the other " if certified else "",
+                                             max(c.get("points_per_span", 0) for c in checks),
                                              max(c.get("max_error", 0.0) for c in checks)))
     if section.messages:
         line += " [%s]" % "; ".join(section.messages)
@@ -233,14 +244,15 @@ def section_of_sketch(sketch):
 # ---------------------------------------------------------------- public API
 @accepts_timeout
 def make_section(source, normal=(0, 0, 1), levels=None, start=None, step=None, count=None,
-                 plane=None, tol=None, method="parametric", doc=None, offsets=None):
+                 plane=None, tol=None, method="parametric", doc=None, offsets=None, certify=False):
     """Create a "CAGD Section" of ``source`` by planes ``normal . x = level``; return the feature.
 
     Planes: ``levels`` (a number or a list; ``offsets`` is its old name, still
     accepted), or ``start``/``step``/``count``; with ``plane`` (datum plane,
     ``App::Plane`` or ``(object, "FaceN")`` planar face) the normal is the plane's and
     levels are distances from it (default 0). ``tol``: None = 1e-7 of the model size.
-    The sketches: ``freecad_cagd.app.owned_sketches(feature)``. Bad input raises
+    ``certify``: bound every curve span's distance to the true curve (``Certify``; the
+    report then counts the spans certified within the tolerance). The sketches: ``freecad_cagd.app.owned_sketches(feature)``. Bad input raises
     ``InputError`` and leaves the document unchanged."""
     levels = old_keyword(levels, offsets, "levels", "offsets")
     links = resolve_source(source, doc)
@@ -276,6 +288,7 @@ def make_section(source, normal=(0, 0, 1), levels=None, start=None, step=None, c
         obj.Normal = FreeCAD.Vector(*n)
         obj.Method = method
         obj.Tolerance = tol or 0.0
+        obj.Certify = bool(certify)
         if levels is None:
             obj.LevelMode = "Range"
             obj.Start = float(start or 0.0)

@@ -1,4 +1,4 @@
-"""``section SOURCE --normal NX NY NZ --level D [D ...] [--tol T] [--out FILE.FCStd] [--svg FILE.svg]``.
+"""``section SOURCE --normal NX NY NZ --level D [D ...] [--tol T] [--certify] [--out FILE.FCStd] [--svg FILE.svg]``.
 
 Plane sections ``n . x = D`` (``n`` normalised) of every face of SOURCE, computed by
 ``app.section_compute.compute_sections``; ``--offset`` is a hidden alias of ``--level``.
@@ -7,7 +7,9 @@ JSON (DESIGN.md): ``{"planes": [{"level", "offset" (the same value, its old name
 plus per-plane counts and messages; ``bspline`` ({"degree", "knots", "mults", "poles",
 "weights"}) is the component's curve (its chain, lossless), ``points`` its samples at the
 chord tolerance ``--points-tol`` (default 1e-4 of the model size; 0: the points within
-``--tol`` of the true curve). ``--out`` writes a FreeCAD document holding
+``--tol`` of the true curve). ``--certify`` bounds every curve span's distance to the true
+curve (``core.curves.certify``): each component's ``check`` then gives ``certified_spans``,
+``spans`` and ``bound``. ``--out`` writes a FreeCAD document holding
 the source shape and a "CAGD Section" feature with one sketch per plane;
 ``--svg`` a picture of the sections seen along the normal.
 """
@@ -28,6 +30,8 @@ def add_arguments(parser):
     parser.add_argument("--tol", help="tolerance (default 1e-7 of the model size)")
     parser.add_argument("--points-tol", help="chord tolerance of the JSON/SVG points (default 1e-4 of the model "
                         "size; 0: points within --tol of the true curve)")
+    parser.add_argument("--certify", action="store_true",
+                        help="bound each curve span's distance to the true curve (Bernstein bounds; slower)")
     parser.add_argument("--out", metavar="FILE.FCStd", help="write a FreeCAD document with the sketches")
     parser.add_argument("--svg", metavar="FILE.svg", help="write a picture of the sections")
 
@@ -42,7 +46,7 @@ def run(args):
     from freecad_cagd.app.sources import load_shape
     shape = load_shape(args.source)
     started = time.perf_counter()
-    sections = compute_sections(shape, normal, ds, tol=tol)
+    sections = compute_sections(shape, normal, ds, tol=tol, certify=args.certify)
     seconds = time.perf_counter() - started
     points_tol = _points_tol(args.points_tol, shape)
     result = {"planes": [s.to_dict(points_tol) for s in sections], "seconds": seconds,
@@ -53,7 +57,7 @@ def run(args):
         write_atomic(svg, lambda tmp: write_svg(tmp, sections, points_tol=points_tol), "--svg")
         result["svg"] = svg
     if out:
-        result["out"] = _write_document(out, args.source, shape, normal, ds, tol)
+        result["out"] = _write_document(out, args.source, shape, normal, ds, tol, args.certify)
     return result
 
 
@@ -67,12 +71,12 @@ def _points_tol(text, shape):
     return value
 
 
-def _write_document(path, source, shape, normal, ds, tol):
+def _write_document(path, source, shape, normal, ds, tol, certify=False):
     from freecad_cagd.app.ownership import owned_sketches
     from freecad_cagd.app.section_feature import make_section
 
     def build(doc, src):
-        feature = make_section(src, normal=normal, levels=ds, tol=tol, doc=doc)
+        feature = make_section(src, normal=normal, levels=ds, tol=tol, doc=doc, certify=certify)
         return {"feature": feature.Name, "sketches": [s.Name for s in owned_sketches(feature)]}
     return write_document(path, "CAGDSection", source, shape, build)
 
@@ -81,8 +85,11 @@ def summary(result):
     lines = []
     for p in result["planes"]:
         c = p["counts"]
-        lines.append("level = %.9g: %d curves (%d closed), %d isolated points, %d singular points%s"
-                     % (p["level"], c["curves"], c["closed"], c["isolated_points"], c["singular_points"],
+        checks = [comp["check"] for comp in p["components"] if "certified_spans" in comp.get("check", {})]
+        certified = (", %d of %d curve spans certified" % (sum(k["certified_spans"] for k in checks),
+                                                            sum(k["spans"] for k in checks))) if checks else ""
+        lines.append("level = %.9g: %d curves (%d closed), %d isolated points, %d singular points%s%s"
+                     % (p["level"], c["curves"], c["closed"], c["isolated_points"], c["singular_points"], certified,
                         (" [%s]" % "; ".join(p["messages"])) if p.get("messages") else ""))
     lines.append("%.3f s" % result["seconds"])
     if result.get("out"):

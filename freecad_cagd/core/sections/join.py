@@ -90,9 +90,12 @@ class Component:
 
 
 def check_summary(check):
-    """How a chain was checked against its true curve, for reports: ``{"certified": False,
-    "points_per_span": k, "max_error": e, "tol": t}`` (sampled: no bound covers a whole span)."""
-    return {key: check[key] for key in ("certified", "points_per_span", "max_error", "tol") if key in check}
+    """How a chain was checked against its true curve, for reports: ``{"certified": bool,
+    "points_per_span": k, "max_error": e, "tol": t}`` (sampled at k points per span: ``max_error``),
+    and where it was certified (``core.curves.certify.certify_chains``) ``certified_spans``,
+    ``spans`` and ``bound`` (the largest Bernstein bound of a span's distance to the true curve)."""
+    keys = ("certified", "points_per_span", "max_error", "tol", "certified_spans", "spans", "bound")
+    return {key: check[key] for key in keys if key in check}
 
 
 def cluster_points(points, tol):

@@ -1,0 +1,296 @@
+"""Certified bounds of a section chain's distance to its true curve, span by span.
+
+Span ``i`` of a chain on a :class:`.section_carrier.SectionCarrier` is the plane cubic
+``c(w)`` (``cp[i]``) with the parameter image ``q(w) = (s(w), t(w))`` (the cubic ``qcp[i]``) on a
+patch whose power forms are ``H = (X, Y, Z)``, ``W`` and ``N = n . H``, cut at level ``d``:
+``F = N - d W`` (``P = H / W``). For every ``w`` in ``[0, 1]``:
+
+1. **The image's own mismatch.** ``c(w) - p(q(w)) = g(w) / W(q(w))`` with
+   ``g = W(q) c - (H(q) A - d W(q) n A)`` (``A`` the sketch axes, ``p`` the plane point): ``g``
+   and ``W(q(w))`` are polynomials in ``w`` (the forms composed with the cubics), so the
+   largest absolute Bernstein coefficients of ``g``'s two coordinates and the smallest of
+   ``W(q)`` bound ``|c(w) - p(q(w))| <= A_i``.
+2. **The image's distance to the curve.** ``|F(q(w))| <= F_i``, its largest absolute
+   Bernstein coefficient. On the box ``B`` (the image's control box widened by ``rho |u|``,
+   inside the patch's domain ``[0, 1]^2``) the derivative of ``F`` along a fixed unit
+   direction ``u`` (across the image at its middle, or along the patch's side where the span
+   ends on it: :func:`_directions`) keeps one sign with modulus at least ``g_i > 0`` (its
+   tensor Bernstein coefficients on ``B``). Along ``q + tau u`` then ``F`` is monotone with slope at
+   least ``g_i``, so it vanishes at some ``|tau| <= r_i = F_i / g_i`` - a point ``q*`` of the true
+   curve, provided ``r_i <= rho`` (the segment stays in ``B``).
+3. **From parameters to the plane.** On ``B``, ``|dP/du| = |(H_u - P W_u) / W| <= L_i`` from
+   the Bernstein bounds of ``H``, ``H_u``, ``W_u`` (largest absolute) and ``W`` (smallest), so
+   ``|p(q(w)) - p(q*)| <= L_i r_i`` (the plane projection shortens distances; ``p(q*)`` lies in
+   the plane since ``F(q*) = 0``).
+
+Hence every point of the span lies within ``A_i + L_i r_i`` of the true curve: a bound over
+the whole span, not a sample. Polynomials are composed in the power basis and converted
+to Bernstein form on ``[0, 1]`` (weights ``C(k, j) / C(n, j)``, all in ``[0, 1]``); rounding is
+covered by ``ROUNDING`` times the same computation on absolute values. Where a condition
+fails (the box leaves the patch, the directional derivative or ``W`` is not bounded away
+from zero, ``r_i > rho``) the span gets no bound (``inf``): a refusal, not a guess.
+"""
+import functools
+from math import comb
+
+import numpy as np
+
+from . import bezier_spans
+
+ROUNDING = 1e-13  # share of the absolute-value computation counted as rounding (dozens of eps)
+WIDEN = 0.05  # rho: this share of the image's control box, on every side
+SPLITS = 2  # halvings of a span whose bound is above the tolerance asked for
+IMAGE_DEGREE = 5  # degree of the parameter image the bound is computed on (``fitted_images``)
+FOOT_ROUNDS = 2  # slides along the curve towards the span's points
+
+
+@functools.lru_cache(maxsize=None)
+def _to_bernstein(n):
+    """``M`` (n+1, n+1) with ``b = M a``: power coefficients on ``[0, 1]`` to Bernstein ones,
+    ``b_k = sum_{j <= k} C(k, j) / C(n, j) a_j`` (read-only, one per degree)."""
+    M = np.array([[comb(k, j) / comb(n, j) if j <= k else 0.0 for j in range(n + 1)] for k in range(n + 1)])
+    M.setflags(write=False)
+    return M
+
+
+def _mul(a, b):
+    """Row-wise products of polynomials (power coefficients along the last axis; leading axes
+    broadcast)."""
+    na, nb = a.shape[-1], b.shape[-1]
+    out = np.zeros(np.broadcast_shapes(a.shape[:-1], b.shape[:-1]) + (na + nb - 1,))
+    for i in range(na):
+        out[..., i:i + nb] += a[..., i:i + 1] * b
+    return out
+
+
+def _powers(a, n):
+    """``a(w)^0 .. a(w)^(n-1)`` (m, n, (deg a)(n-1) + 1) of polynomials ``a`` (m, deg a + 1)."""
+    size = (a.shape[1] - 1) * (n - 1) + 1
+    out = np.zeros((a.shape[0], n, size))
+    out[:, 0, 0] = 1.0
+    for p in range(1, n):
+        prod = _mul(out[:, p - 1, :size - a.shape[1] + 1], a)
+        out[:, p, :prod.shape[1]] = prod
+    return out
+
+
+def _compose(C, s, t):
+    """``sum_pq C[m, k, p, q] s_m(w)^p t_m(w)^q``: (m, k, D + 1) power coefficients in ``w``."""
+    S = _powers(s, C.shape[2])
+    T = _powers(t, C.shape[3])
+    Z = np.swapaxes(S, 1, 2)[:, None] @ (C @ T[:, None])  # (m, k, i, j): the terms of w^(i + j)
+    out = np.zeros(C.shape[:2] + (S.shape[2] + T.shape[2] - 1,))
+    for i in range(S.shape[2]):
+        out[..., i:i + T.shape[2]] += Z[:, :, i]
+    return out
+
+
+def _bernstein(power, absolute):
+    """Bernstein coefficients on ``[0, 1]`` of ``power`` (..., n+1) and their rounding margin
+    (...,): ``ROUNDING`` times the largest coefficient of ``absolute`` (the same polynomial
+    computed from absolute values: a bound of every term)."""
+    M = _to_bernstein(power.shape[-1] - 1)
+    return power @ M.T, ROUNDING * np.abs(absolute).max(axis=-1) * power.shape[-1]
+
+
+def _shift_matrix(lo, h, n):
+    """(m, n, n) ``R`` with ``x^p = sum_p' R[p, p'] sigma^p'`` for ``x = lo + h sigma``:
+    ``R[p, p'] = C(p, p') lo^(p - p') h^p'``."""
+    p = np.arange(n)
+    binom = _binomials(n)
+    expo = np.clip(p[:, None] - p[None, :], 0, None)
+    return binom[None] * lo[:, None, None] ** expo[None] * h[:, None, None] ** p[None, None, :] * \
+        (p[:, None] >= p[None, :])[None]
+
+
+@functools.lru_cache(maxsize=None)
+def _binomials(n):
+    """``C(i, j)`` for ``i, j < n`` (read-only)."""
+    B = np.array([[comb(i, j) for j in range(n)] for i in range(n)], float)
+    B.setflags(write=False)
+    return B
+
+
+def _on_box(C, lo, hi):
+    """Tensor Bernstein coefficients on the boxes ``[lo, hi]`` (m, 2) of the power forms ``C``
+    (m, k, P, Q), and their rounding margins (m, k)."""
+    P, Q = C.shape[2:]
+    Rs, Rt = _shift_matrix(lo[:, 0], hi[:, 0] - lo[:, 0], P), _shift_matrix(lo[:, 1], hi[:, 1] - lo[:, 1], Q)
+    def both_axes(A, B, X):  # sum_pq A[m, p, a] B[m, q, b] X[m, k, p, q], as two matrix products
+        return np.swapaxes(A, 1, 2)[:, None] @ X @ B[:, None]
+    shifted = both_axes(Rs, Rt, C)
+    absolute = both_axes(np.abs(Rs), np.abs(Rt), np.abs(C))
+    coeffs = _to_bernstein(P - 1) @ shifted @ _to_bernstein(Q - 1).T
+    return coeffs, ROUNDING * P * Q * absolute.reshape(absolute.shape[:2] + (-1,)).max(axis=-1)
+
+
+def _derivatives(C):
+    """Power forms of ``d/ds`` and ``d/dt`` of ``C`` (..., P, Q), same shape (zero-padded)."""
+    P, Q = C.shape[-2:]
+    Cs = np.zeros_like(C)
+    Cs[..., :-1, :] = C[..., 1:, :] * np.arange(1, P)[:, None]
+    Ct = np.zeros_like(C)
+    Ct[..., :, :-1] = C[..., :, 1:] * np.arange(1, Q)[None, :]
+    return Cs, Ct
+
+
+def _directions(qcp, lo, hi):
+    """Per span the unit direction ``u`` along which ``F``'s monotonicity is used, and ``rho``.
+
+    Across the image at its middle where the widened box stays inside the patch's domain;
+    where the image reaches a side ``s = 0`` or ``1`` (a span ending on the patch's boundary),
+    along that side, ``u = (0, 1)``, so the segment ``q +- r u`` stays in the domain (the curve
+    crosses the side transversally, so ``F_t`` keeps away from zero there); likewise
+    ``u = (1, 0)`` at a side ``t = 0`` or ``1``. An image reaching both kinds of side keeps the
+    transversal direction and fails the domain test: no bound."""
+    rho = WIDEN * (hi - lo).max(axis=1) + 1e-15
+    tangent = bezier_spans.evaluate(bezier_spans.derivative(qcp), np.full((len(qcp), 1), 0.5))[:, 0]
+    u = np.column_stack([-tangent[:, 1], tangent[:, 0]])
+    u /= np.maximum(np.hypot(*u.T), 1e-300)[:, None]
+    out_s = (lo[:, 0] - rho < 0.0) | (hi[:, 0] + rho > 1.0)
+    out_t = (lo[:, 1] - rho < 0.0) | (hi[:, 1] + rho > 1.0)
+    u[out_s & ~out_t] = (0.0, 1.0)
+    u[out_t & ~out_s] = (1.0, 0.0)
+    return u, rho
+
+
+def span_bounds(chains, tol=None):
+    """Per chain (a list of arrays, one value per span), an upper bound of the distance of the
+    span's points to the true curve (see the module docstring), ``inf`` where there is none
+    (no parameter images, a carrier without power forms, or a condition that fails); the spans
+    of all chains on one carrier are bounded together. With ``tol``, a span whose bound is
+    above it is halved (both the plane span and its image, by de Casteljau: the same points),
+    up to ``SPLITS`` times, and gets the largest bound of its parts: the Bernstein bounds
+    tighten as the pieces shrink, and a span from one side of its patch to an adjacent one
+    becomes parts that each reach one side."""
+    out = [np.full(chain.spans, np.inf) for chain in chains]
+    groups = {}
+    for k, chain in enumerate(chains):
+        if chain.qcp is None or not np.isfinite(chain.qcp).all():
+            continue
+        for c, carrier in enumerate(chain.carriers):
+            rows = np.nonzero(chain.span_carrier == c)[0]
+            if rows.size and hasattr(carrier, "stacks"):
+                groups.setdefault(id(carrier), (carrier, []))[1].append((k, rows))
+    for carrier, members in groups.values():
+        cp = np.concatenate([chains[k].cp[rows] for k, rows in members])
+        qcp = np.concatenate([chains[k].qcp[rows] for k, rows in members])
+        ids = np.concatenate([chains[k].curve_ids[rows] for k, rows in members])
+        best = _split_bounds(carrier, cp, qcp, ids, tol)
+        at = 0
+        for k, rows in members:
+            out[k][rows] = best[at:at + rows.size]
+            at += rows.size
+    return out
+
+
+def _lobatto(k):
+    """``k + 1`` Chebyshev-Lobatto nodes on ``[0, 1]`` (both ends included)."""
+    return 0.5 - 0.5 * np.cos(np.pi * np.arange(k + 1) / k)
+
+
+@functools.lru_cache(maxsize=None)
+def _interpolation(k):
+    """The inverse of the degree-``k`` Bernstein collocation matrix at :func:`_lobatto` nodes."""
+    M = np.linalg.inv(bezier_spans.bernstein_rows(k, _lobatto(k)))
+    M.setflags(write=False)
+    return M
+
+
+def fitted_images(carrier, cp, qcp, ids):
+    """Parameter images of degree ``IMAGE_DEGREE`` (m, IMAGE_DEGREE + 1, 2 Bezier points) that
+    follow both the true curve and the spans ``cp`` point for point: at Chebyshev-Lobatto
+    nodes ``w_k`` the foot ``q_k`` on the true curve of the span's point ``c(w_k)`` (from the
+    Hermite image ``qcp``: projected onto ``F = 0``, then ``FOOT_ROUNDS`` times slid along the
+    curve by ``((c(w_k) - p(q)) . T) dq/du`` and projected again), interpolated. Any image
+    serves the bound; this one keeps both ``|c(w) - p(q(w))|`` and ``|F(q(w))|`` near the
+    span's own error, where the Hermite image (built from end tangents only) drifts."""
+    w = _lobatto(IMAGE_DEGREE)
+    rows = np.repeat(np.arange(len(ids)), len(w))
+    X = np.einsum("kj,mjd->mkd", bezier_spans.bernstein_rows(cp.shape[1] - 1, w), cp).reshape(-1, 2)
+    q = np.einsum("kj,mjd->mkd", bezier_spans.bernstein_rows(qcp.shape[1] - 1, w), qcp).reshape(-1, 2)
+    curve = ids[rows]
+    q = carrier.project(q, curve, iterations=2)
+    for _ in range(FOOT_ROUNDS):
+        p, T, dq = carrier.jet(q, curve)
+        q = carrier.project(q + np.einsum("kd,kd->k", X - p, T)[:, None] * dq, curve, iterations=2)
+    q = q.reshape(len(ids), len(w), 2)
+    q[:, 0], q[:, -1] = qcp[:, 0], qcp[:, -1]  # the span's end nodes, true points already
+    return np.einsum("ij,mjd->mid", _interpolation(IMAGE_DEGREE), q)
+
+
+def _split_bounds(carrier, cp, qcp, ids, tol):
+    """:func:`_bounds`, with the halving of :func:`span_bounds` where a bound is above ``tol``."""
+    owner = np.arange(len(ids))
+    best = np.full(len(ids), -np.inf)
+    for level in range(SPLITS + 1):
+        bound = _bounds(carrier, cp, fitted_images(carrier, cp, qcp, ids), ids)
+        again = np.zeros(len(bound), bool) if tol is None or level == SPLITS else bound > tol
+        np.maximum.at(best, owner[~again], bound[~again])
+        if not again.any():
+            break
+        half = np.repeat(np.nonzero(again)[0], 2)
+        wa, wb = np.tile([0.0, 0.5], again.sum()), np.tile([0.5, 1.0], again.sum())
+        cp, qcp = bezier_spans.segments(cp[half], wa, wb), bezier_spans.segments(qcp[half], wa, wb)
+        ids, owner = ids[half], owner[half]
+    return best
+
+
+def _bounds(carrier, cp, qcp, ids):
+    C = carrier.stacks[carrier.patch_of[ids]]  # (m, 5, P, Q): X, Y, Z, W, N
+    d = carrier.levels[ids]
+    na = carrier.normal @ carrier.axes  # (2,)
+    q = bezier_spans.power_coefficients(qcp)  # (m, 4, 2)
+    c = bezier_spans.power_coefficients(cp)  # (m, n + 1, 2)
+    along = _compose(C, q[:, :, 0], q[:, :, 1])
+    along_abs = _compose(np.abs(C), np.abs(q[:, :, 0]), np.abs(q[:, :, 1]))
+    H, W = along[:, :3], along[:, 3]
+    Ha, Wa = along_abs[:, :3], along_abs[:, 3]
+    F, Fa = along[:, 4] - d[:, None] * W, along_abs[:, 4] + np.abs(d)[:, None] * Wa
+    # 1. g = W(q) c - H(q) A + d W(q) n A, two coordinates
+    g = _mul(W[:, None, :], np.moveaxis(c, 1, 2))
+    g[..., :W.shape[1]] += (d[:, None, None] * na[None, :, None]) * W[:, None, :] \
+        - np.einsum("mkj,kd->mdj", H, carrier.axes)
+    ga = _mul(Wa[:, None, :], np.abs(np.moveaxis(c, 1, 2)))
+    ga[..., :W.shape[1]] += (np.abs(d)[:, None, None] * np.abs(na)[None, :, None]) * Wa[:, None, :] \
+        + np.einsum("mkj,kd->mdj", Ha, np.abs(carrier.axes))
+    bg, mg = _bernstein(g, ga)
+    bW, mW = _bernstein(W, Wa)
+    bF, mF = _bernstein(F, Fa)
+    w_min = bW.min(axis=1) - mW
+    mismatch = np.hypot(*(np.abs(bg).max(axis=2) + mg).T) / np.where(w_min > 0, w_min, np.nan)
+    f_max = np.abs(bF).max(axis=1) + mF
+    # 2. the direction u, the box and F's least slope along u on it
+    lo, hi = qcp.min(axis=1), qcp.max(axis=1)
+    u, rho = _directions(qcp, lo, hi)
+    lo, hi = lo - rho[:, None] * np.abs(u), hi + rho[:, None] * np.abs(u)
+    inside = (lo >= 0.0).all(axis=1) & (hi <= 1.0).all(axis=1)
+    Cs, Ct = _derivatives(C)
+    Cu = u[:, 0, None, None, None] * Cs + u[:, 1, None, None, None] * Ct  # d/du of the five forms
+    Fu = (Cu[:, 4] - d[:, None, None] * Cu[:, 3])[:, None]
+    box, mbox = _on_box(np.concatenate([C[:, :4], Cu[:, :4], Fu], axis=1), lo, hi)
+    flat = box.reshape(box.shape[:2] + (-1,))
+    slope = np.maximum(flat[:, 8].min(axis=1), -flat[:, 8].max(axis=1)) - mbox[:, 8]  # |D_u F| >= slope
+    w_box = flat[:, 3].min(axis=1) - mbox[:, 3]
+    h_max = np.abs(flat[:, :3]).max(axis=2) + mbox[:, :3]
+    hu_max = np.abs(flat[:, 4:7]).max(axis=2) + mbox[:, 4:7]
+    wu_max = np.abs(flat[:, 7]).max(axis=1) + mbox[:, 7]
+    ok = inside & (slope > 0) & (w_box > 0) & (w_min > 0)
+    safe_w = np.where(w_box > 0, w_box, 1.0)
+    r = f_max / np.where(slope > 0, slope, 1.0)
+    lipschitz = np.sqrt(((hu_max + h_max / safe_w[:, None] * wu_max[:, None]) ** 2).sum(axis=1)) / safe_w
+    ok &= r <= rho
+    return np.where(ok, mismatch + lipschitz * r, np.inf)
+
+
+def certify_chains(chains):
+    """Bound every span of ``chains`` (:func:`span_bounds`, halving spans above each chain's
+    ``check["tol"]``) and record it in the chain's ``check``: ``certified_spans`` (spans whose
+    bound is within that tolerance), ``spans``, ``bound`` (the largest bound, None where a span
+    has none) and ``certified`` (every span within it)."""
+    tol = max((c.check.get("tol", 0.0) for c in chains), default=0.0) or None
+    for chain, bound in zip(chains, span_bounds(chains, tol)):
+        within = int(np.count_nonzero(bound <= chain.check.get("tol", -1.0)))
+        worst = float(bound.max()) if bound.size else 0.0
+        chain.check.update(certified_spans=within, spans=int(chain.spans), certified=within == chain.spans,
+                           bound=worst if np.isfinite(worst) else None)
