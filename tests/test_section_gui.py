@@ -111,3 +111,35 @@ def test_section_command_panel_undo_and_replay():
     assert result["cancel_preview"] == "preview cancelled"
     assert result["cancel_ok"] is False and result["cancel_same"]
     assert any("cancelled" in m for m in result["cancel_messages"])
+
+
+def test_section_panel_certify_checkbox_records_certify_and_the_report_counts_spans():
+    result = run_gui('''
+        import FreeCADGui
+        FreeCADGui.activateWorkbench("CAGDWorkbench")
+        from freecad_cagd.gui.sample_command import load_sample
+        load_sample("bicubic")
+        doc = App.ActiveDocument
+        src = doc.Objects[0]
+        FreeCADGui.Selection.clearSelection()
+        FreeCADGui.Selection.addSelection(src, "Face1")
+        from freecad_cagd.gui import section_command
+        panel = section_command.open_panel()
+        panel.mode.setCurrentIndex(0)
+        for w, c in zip(panel.normal, "001"):
+            w.setText(c)
+        panel.levels.setText("0.1")
+        panel.certify.setChecked(True)
+        result["ok"] = panel.accept()
+        result["lines"] = panel.last_lines
+        feature = [o for o in doc.Objects if o.TypeId == "Part::FeaturePython"][0]
+        result["certify"] = feature.Certify
+        result["report"] = list(feature.Report)
+        doc.undo()
+        result["after_undo"] = sorted(o.TypeId for o in doc.Objects)
+    ''')
+    assert "error" not in result, result.get("error")
+    assert result["ok"] is True and result["certify"] is True
+    assert any("make_section(" in line and "certify=True" in line for line in result["lines"])
+    assert all("certified within the tolerance by a Bernstein bound" in r for r in result["report"])
+    assert result["after_undo"] == ["Part::Feature"]

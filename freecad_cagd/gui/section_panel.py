@@ -64,7 +64,7 @@ def _link_source(links):
     return "[%s]" % ", ".join("(App.ActiveDocument.getObject(%r), %r)" % (name, faces) for name, faces in links)
 
 
-def command_lines(links, mode, normal, levels, start, step, count, plane, tol):
+def command_lines(links, mode, normal, levels, start, step, count, plane, tol, certify=False):
     """The ``doCommand`` lines of one make_section call (pure string building)."""
     args = [_link_source(links)]
     if mode == 2:
@@ -76,6 +76,8 @@ def command_lines(links, mode, normal, levels, start, step, count, plane, tol):
     else:
         args.append("levels=%r" % [float(d) for d in levels])
     args.append("tol=%r" % (tol,))
+    if certify:
+        args.append("certify=True")
     return ["import freecad_cagd.app",
             "_cagd_section = freecad_cagd.app.make_section(%s)" % ", ".join(args)]
 
@@ -129,6 +131,10 @@ class SectionPanel:
                                        tooltip="Tolerance of the sketch curves (0 = automatic)")
         self.tol.setSpecialValueText("auto")
         layout.addRow("Tolerance:", self.tol)
+        self.certify = QtGui.QCheckBox("Certify the curves")
+        self.certify.setToolTip("Bound every span's distance to the true curve (Bernstein bounds; slower): "
+                                "the report counts the spans certified within the tolerance")
+        layout.addRow(self.certify)
         self.preview_button = QtGui.QPushButton("Preview")
         self.preview_button.clicked.connect(self.preview)
         layout.addRow(self.preview_button)
@@ -258,7 +264,8 @@ class SectionPanel:
             return False
         doc = FreeCAD.ActiveDocument
         before = set(o.Name for o in doc.Objects)
-        self.last_lines = command_lines(self.links, mode, normal, levels, start, step, count, plane, tol)
+        self.last_lines = command_lines(self.links, mode, normal, levels, start, step, count, plane, tol,
+                                        self.certify.isChecked())
         if not run_commands("CAGD Section", self.last_lines, doc=doc):
             return False
         if mode != 2:
