@@ -28,13 +28,6 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
 
 
-@pytest.fixture
-def doc():
-    d = FreeCAD.newDocument("certify")
-    yield d
-    FreeCAD.closeDocument(d.Name)
-
-
 @pytest.mark.parametrize("case", ["die", "bicubic3x3", "hammer_face"])
 def test_every_span_point_is_within_its_bound_of_the_face(case):
     from bench_section_e2e import NORMAL, face_of, levels_across

@@ -1,18 +1,21 @@
 """CAGD_Section in the real FreeCAD GUI under Xvfb: task panel, sketches, undo, macro replay."""
 from gui_runner import run_gui
 
-
-def test_section_command_panel_undo_and_replay():
-    result = run_gui('''
+BICUBIC_FACE_SELECTED = '''
         import FreeCADGui
         FreeCADGui.activateWorkbench("CAGDWorkbench")
-        from freecad_cagd.app.ownership import owned_sketches
         from freecad_cagd.gui.sample_command import load_sample
         load_sample("bicubic")
         doc = App.ActiveDocument
         src = doc.Objects[0]
         FreeCADGui.Selection.clearSelection()
         FreeCADGui.Selection.addSelection(src, "Face1")
+'''  # the first lines of a GUI test body: the bicubic sample's face selected
+
+
+def test_section_command_panel_undo_and_replay():
+    result = run_gui(BICUBIC_FACE_SELECTED + '''
+        from freecad_cagd.app.ownership import owned_sketches
         result["active"] = FreeCADGui.Command.get("CAGD_Section").isActive() if hasattr(FreeCADGui, "Command") else None
         FreeCADGui.runCommand("CAGD_Section")
         from freecad_cagd.gui import section_command
@@ -114,15 +117,7 @@ def test_section_command_panel_undo_and_replay():
 
 
 def test_section_panel_certify_checkbox_records_certify_and_the_report_counts_spans():
-    result = run_gui('''
-        import FreeCADGui
-        FreeCADGui.activateWorkbench("CAGDWorkbench")
-        from freecad_cagd.gui.sample_command import load_sample
-        load_sample("bicubic")
-        doc = App.ActiveDocument
-        src = doc.Objects[0]
-        FreeCADGui.Selection.clearSelection()
-        FreeCADGui.Selection.addSelection(src, "Face1")
+    result = run_gui(BICUBIC_FACE_SELECTED + '''
         from freecad_cagd.gui import section_command
         panel = section_command.open_panel()
         panel.mode.setCurrentIndex(0)
