@@ -263,7 +263,7 @@ def collision_distance(chains, side, tol, cells=None):
             stale = 0 if width / 2 < best - tol else stale + 1
             if width / 2 < best:
                 best, pair = width / 2, (Pa, Pb)
-    for E, Q in _end_pairs(chains, grid, side, tol, size):
+    for E, Q in _end_pairs(chains, grid, side, size, best, spacing):
         if np.linalg.norm(Q - E) / 2 < best and _empty_ball(dense, E, Q, max(10 * tol, 1e-9 * size)):
             best, pair = float(np.linalg.norm(Q - E)) / 2, (E, Q)
     if pair is None:
@@ -277,42 +277,50 @@ def _empty_ball(dense, A, B, margin):
     return np.hypot(*(dense - 0.5 * (A + B)).T).min() >= np.linalg.norm(B - A) / 2 - margin
 
 
-def _end_pairs(chains, grid, side, tol, size):
+def _end_pairs(chains, grid, side, size, best, spacing):
     """``(E, Q)`` for each end ``E`` of an open chain and each foot ``Q = P(b)`` of a normal through
     it, ``(Q - E) . P'(b) = 0``, whose normal on ``side`` points at ``E`` and which lies farther
     from ``E`` along its own chain than from it in the plane: sign changes of ``(P_j - E) . T_j``
-    along the grid, refined by Newton on ``h(t) = (P(t) - E) . P'(t)``, ``h' = |P'|^2 + (P - E) . P''``."""
+    along the grid (only those whose sampled half-width could beat ``best``, facing ``E`` at a
+    sample), refined together per piece by Newton on ``h(t) = (P(t) - E) . P'(t)``,
+    ``h' = |P'|^2 + (P - E) . P''``, within the grid step."""
     pieces, ids, ts, chain_ids, arc, loop, P, T = grid
-    out = []
-    for c, chain in enumerate(chains):
-        if chain.closed:
-            continue
-        rows = np.nonzero(chain_ids == c)[0]
-        for e in (rows[0], rows[-1]):
-            E = P[e]
-            h = np.einsum("jk,jk->j", P - E, T)
-            step = (ids[:-1] == ids[1:]) & (np.sign(h[:-1]) * np.sign(h[1:]) <= 0)
-            for j in np.nonzero(step)[0]:
-                piece = pieces[ids[j]]
-                t = 0.5 * (ts[j] + ts[j + 1])
-                for _ in range(12):
-                    Qt, D1, D2 = (v[0] for v in piece.frames([t]))
-                    dh = D1 @ D1 + (Qt - E) @ D2
-                    if dh == 0:
-                        break
-                    t_new = min(max(t - ((Qt - E) @ D1) / dh, ts[j]), ts[j + 1])
-                    if abs(t_new - t) <= 1e-14 * (1 + abs(t)):
-                        t = t_new
-                        break
-                    t = t_new
-                Q, D1, _ = (v[0] for v in piece.frames([t]))
-                width = float(np.linalg.norm(Q - E))
-                along = abs(arc[j] - arc[e]) if chain_ids[j] == c else np.inf
-                N = np.array([-D1[1], D1[0]])
-                if width > 1e-9 * size and along > width and side * (E - Q) @ N > 0 and \
-                        abs((Q - E) @ D1) <= 1e-8 * width * np.linalg.norm(D1):
-                    out.append((E, Q))
-    return out
+    ends = [r for c, chain in enumerate(chains) if not chain.closed
+            for r in (np.nonzero(chain_ids == c)[0][[0, -1]])]
+    E_rows, J = [], []
+    for e in ends:
+        D = P - P[e]
+        h = np.einsum("jk,jk->j", D, T)
+        N = np.column_stack([-T[:, 1], T[:, 0]])
+        facing = side * np.einsum("jk,jk->j", -D, N) > 0
+        width = np.hypot(*D.T)
+        along = np.where(chain_ids == chain_ids[e], np.abs(arc - arc[e]), np.inf)
+        cand = ((ids[:-1] == ids[1:]) & (np.sign(h[:-1]) * np.sign(h[1:]) <= 0) & (facing[:-1] | facing[1:])
+                & (np.minimum(width[:-1], width[1:]) / 2 < best + 2 * spacing)
+                & (np.maximum(along[:-1], along[1:]) > np.minimum(width[:-1], width[1:])))
+        j = np.nonzero(cand)[0]
+        E_rows.append(np.full(len(j), e))
+        J.append(j)
+    if not ends or not sum(len(j) for j in J):
+        return []
+    e_of, j = np.concatenate(E_rows), np.concatenate(J)
+    E = P[e_of]
+    lo, hi = ts[j], ts[j + 1]
+    t = 0.5 * (lo + hi)
+    for _ in range(12):
+        Q, D1, D2 = _frames_at(pieces, ids[j], t)
+        dh = np.einsum("kd,kd->k", D1, D1) + np.einsum("kd,kd->k", Q - E, D2)
+        step = np.einsum("kd,kd->k", Q - E, D1) / np.where(dh != 0, dh, np.inf)
+        t = np.clip(t - step, lo, hi)
+        if np.all(np.abs(step) <= 1e-14 * (1 + np.abs(t))):
+            break
+    Q, D1, _ = _frames_at(pieces, ids[j], t)
+    width = np.hypot(*(Q - E).T)
+    along = np.where(chain_ids[j] == chain_ids[e_of], np.abs(arc[j] - arc[e_of]), np.inf)
+    N = np.column_stack([-D1[:, 1], D1[:, 0]])
+    ok = ((width > 1e-9 * size) & (along > width) & (side * np.einsum("kd,kd->k", E - Q, N) > 0)
+          & (np.abs(np.einsum("kd,kd->k", Q - E, D1)) <= 1e-8 * width * np.hypot(*D1.T)))
+    return [(E[k], Q[k]) for k in np.nonzero(ok)[0]]
 
 
 def corner_turns(chains):
