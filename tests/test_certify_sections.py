@@ -61,15 +61,15 @@ def test_the_certify_property_and_its_report(doc):
     src.Shape = face
     feature = make_section(src, NORMAL, levels_across(face, NORMAL, 2), doc=doc, certify=True)
     assert feature.Certify is True
-    assert all("certified within the tolerance by a Bernstein bound" in line for line in feature.Report)
+    assert all("certified within the tolerance (a bound over each whole span" in line for line in feature.Report)
     plain = make_section(src, NORMAL, levels_across(face, NORMAL, 2), doc=doc)
     assert plain.Certify is False and all("sampled, not certified" in line for line in plain.Report)
-    assert not any("Bernstein" in line for line in plain.Report)
+    assert not any("certified within" in line for line in plain.Report)
     # the sketches are the same either way: certifying only adds the bounds
     assert [len(s.Geometry) for s in owned_sketches(feature)] == [len(s.Geometry) for s in owned_sketches(plain)]
     plain.Certify = True
     doc.recompute()
-    assert all("Bernstein" in line for line in plain.Report)
+    assert all("certified within" in line for line in plain.Report)
 
 
 def test_cli_certify_gives_the_counts_in_the_json():
@@ -86,3 +86,21 @@ def test_cli_certify_gives_the_counts_in_the_json():
                             "1", "--level", "20", "--json"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                            text=True, timeout=300)
     assert "certified_spans" not in json.loads(plain.stdout)["planes"][0]["components"][0]["check"]
+
+
+def test_a_box_section_is_certified_by_its_lines_and_a_cylinder_section_is_not(doc):
+    """The lines where planes meet planes are bounded by their control points' distance to the
+    true segment; the ellipse of a cylinder (a closed-form conic) gets no bound and says so."""
+    box = doc.addObject("Part::Box", "Box")
+    box.Length = box.Width = box.Height = 10
+    cyl = doc.addObject("Part::Cylinder", "Cylinder")
+    cyl.Radius = 3
+    doc.recompute()
+    (sec,) = compute_sections(box.Shape, (1, 0.2, 0.1), [5], certify=True)
+    (comp,) = sec.components
+    assert comp.chain.check["certified"] and comp.chain.check["certified_spans"] == comp.chain.spans == 4
+    bounds = span_bounds([comp.chain])[0]
+    assert np.all(bounds <= 1e-9)  # exact lines, to rounding
+    (sec,) = compute_sections(cyl.Shape, (0.2, 0.1, 1), [5], certify=True)
+    chains = [c.chain for c in sec.components if c.chain is not None]
+    assert chains and all(c.check["certified_spans"] == 0 and c.check["bound"] is None for c in chains)

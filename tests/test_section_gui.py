@@ -136,5 +136,5 @@ def test_section_panel_certify_checkbox_records_certify_and_the_report_counts_sp
     assert "error" not in result, result.get("error")
     assert result["ok"] is True and result["certify"] is True
     assert any("make_section(" in line and "certify=True" in line for line in result["lines"])
-    assert all("certified within the tolerance by a Bernstein bound" in r for r in result["report"])
+    assert all("certified within the tolerance (a bound over each whole span" in r for r in result["report"])
     assert result["after_undo"] == ["Part::Feature"]

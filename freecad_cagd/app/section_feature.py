@@ -172,8 +172,8 @@ def report_line(section):
     certified = [c for c in checks if "certified_spans" in c]
     if certified:
         done, total = sum(c["certified_spans"] for c in certified), sum(c["spans"] for c in certified)
-        line += (", %d of %d spans of its curves certified within the tolerance by a Bernstein bound (the "
-                 "sketch's lines, arcs and compact B-splines are checked against the true curve at samples)"
+        line += (", %d of %d spans of its curves certified within the tolerance (a bound over each whole span; "
+                 "the sketch's lines, arcs and compact B-splines are checked against the true curve at samples)"
                  % (done, total))
     if checks and not (certified and done == total):
         line += (", %scurves checked against the true curve at %d points per span (largest error %.2g; "

@@ -29,6 +29,10 @@ to Bernstein form on ``[0, 1]`` (weights ``C(k, j) / C(n, j)``, all in ``[0, 1]`
 covered by ``ROUNDING`` times the same computation on absolute values. Where a condition
 fails (the box leaves the patch, the directional derivative or ``W`` is not bounded away
 from zero, ``r_i > rho``) the span gets no bound (``inf``): a refusal, not a guess.
+
+Spans on the straight curves of closed-form carriers (the lines where planes meet planes)
+are bounded by their control points' distance to the true segment (:func:`_segment_bounds`);
+the curved closed-form curves (conics of elementary faces) get no bound.
 """
 import functools
 from math import comb
@@ -172,6 +176,8 @@ def span_bounds(chains, tol=None):
             rows = np.nonzero(chain.span_carrier == c)[0]
             if rows.size and hasattr(carrier, "stacks"):
                 groups.setdefault(id(carrier), (carrier, []))[1].append((k, rows))
+            elif rows.size and getattr(carrier, "segments", None):
+                out[k][rows] = _segment_bounds(carrier.segments, chain.cp[rows], chain.curve_ids[rows])
     for carrier, members in groups.values():
         cp = np.concatenate([chains[k].cp[rows] for k, rows in members])
         qcp = np.concatenate([chains[k].qcp[rows] for k, rows in members])
@@ -217,6 +223,24 @@ def fitted_images(carrier, cp, qcp, ids):
     q = q.reshape(len(ids), len(w), 2)
     q[:, 0], q[:, -1] = qcp[:, 0], qcp[:, -1]  # the span's end nodes, true points already
     return np.einsum("ij,mjd->mid", _interpolation(IMAGE_DEGREE), q)
+
+
+def _segment_bounds(segments, cp, ids):
+    """Spans on straight closed-form curves (``segments``: curve -> its end points ``a, b``): the
+    span lies in the convex hull of its control points and the distance to the segment ``[a, b]``
+    is convex, so its largest value at the control points bounds the whole span (plus rounding);
+    spans of curved closed-form curves get ``inf``."""
+    out = np.full(len(ids), np.inf)
+    for i, (a, b) in segments.items():
+        rows = np.nonzero(ids == i)[0]
+        if not rows.size:
+            continue
+        ab = b - a
+        x = cp[rows] - a
+        u = np.clip(np.einsum("mkd,d->mk", x, ab) / max(float(ab @ ab), 1e-300), 0.0, 1.0)
+        gap = np.linalg.norm(x - u[..., None] * ab, axis=2).max(axis=1)
+        out[rows] = gap + ROUNDING * (np.abs(cp[rows]).max(axis=(1, 2)) + np.abs(a).max() + np.abs(b).max())
+    return out
 
 
 def _split_bounds(carrier, cp, qcp, ids, tol):

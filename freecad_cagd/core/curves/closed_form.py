@@ -23,13 +23,15 @@ START_NODES = 9    # first nodes of a curved piece (refined and coarsened by bui
 
 class ClosedFormCarrier:
     """Curves ``functions[i]`` (``xyz(t)`` (k,) -> (k, 3)) on the plane ``normal . x = level``;
-    ``scales[i]``: the parameter range of curve ``i`` (sets the difference step)."""
+    ``scales[i]``: the parameter range of curve ``i`` (sets the difference step); ``segments``:
+    the plane end points of the straight ones (their spans are certified against them)."""
     monotone = True  # t runs along each curve: span guesses stay between the span's ends
 
     def __init__(self, functions, scales, normal):
         self.functions, self.scales = list(functions), np.asarray(scales, float)
         n, e1, e2 = plane_frame(normal)
         self.axes = np.stack([e1, e2], axis=1)
+        self.segments = {}  # curve index -> its (start, end) in the plane, where it is straight
 
     def _apply(self, fn, q, ids):
         q = np.asarray(q, float)
@@ -85,5 +87,7 @@ def closed_form_chains(pieces, normal, tol):
     if not pieces:
         return []
     carrier = ClosedFormCarrier([p[0] for p in pieces], [abs(p[2] - p[1]) for p in pieces], normal)
+    carrier.segments = {i: carrier.points(np.array([[ta, 0.0], [tb, 0.0]]), np.array([i, i]))
+                        for i, (_, ta, tb, straight) in enumerate(pieces) if straight}
     nodes = [np.linspace(ta, tb, 2 if straight else START_NODES) for _, ta, tb, straight in pieces]
     return build_chains(carrier, [np.stack([t, np.zeros_like(t)], axis=1) for t in nodes], CHAIN_SHARE * tol)
