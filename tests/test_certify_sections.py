@@ -65,8 +65,12 @@ def test_the_certify_property_and_its_report(doc):
     plain = make_section(src, NORMAL, levels_across(face, NORMAL, 2), doc=doc)
     assert plain.Certify is False and all("sampled, not certified" in line for line in plain.Report)
     assert not any("certified within" in line for line in plain.Report)
-    # the sketches are the same either way: certifying only adds the bounds
+    # one geometry per branch either way; certified, each is the branch's own lossless B-spline
     assert [len(s.Geometry) for s in owned_sketches(feature)] == [len(s.Geometry) for s in owned_sketches(plain)]
+    sections = feature.Proxy.computed[0]
+    branches = [b for sec in sections for c in sec.components for b in (c.branches or [])]
+    poles = [g.NbPoles for s in owned_sketches(feature) for g in s.Geometry if isinstance(g, Part.BSplineCurve)]
+    assert poles == [b.pole_count() for b in branches]
     plain.Certify = True
     doc.recompute()
     assert all("certified within" in line for line in plain.Report)

@@ -36,10 +36,11 @@ def _cusp(pieces, tol):
     return [f for f in found if f[0] is not None]
 
 
-def test_parabola_section_cusp_is_one_half_at_its_vertex(doc):
+@pytest.mark.parametrize("certify", [False, True])  # certified: the sketch holds the chain itself
+def test_parabola_section_cusp_is_one_half_at_its_vertex(doc, certify):
     obj = doc.addObject("Part::Feature", "ParabolicCylinder")
     obj.Shape = parabolic_cylinder()
-    section = make_section(obj, (0, 0, 1), levels=[0.0], doc=doc)
+    section = make_section(obj, (0, 0, 1), levels=[0.0], doc=doc, certify=certify)
     (sketch,) = owned_sketches(section)
     (found,) = _cusp(*object_source(sketch)[1:])
     assert abs(found[0] - 0.5) <= 1e-9 and abs(found[1][0]) <= 1e-6 and abs(found[1][1]) <= 1e-6

@@ -36,7 +36,7 @@ import numpy as np
 import Part
 
 from freecad_cagd.core import budget
-from freecad_cagd.core.curves.certify import certify_chains
+from freecad_cagd.core.curves.certify import certify_components
 from freecad_cagd.core.curves.closed_form import closed_form_chains
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.sections import surface as sections
@@ -220,8 +220,9 @@ def compute_sections(shape, normal, levels=None, tol=None, progress=None, method
 
     Returns a list of ``core.sections.surface.PlaneSection``, one per level (in the
     given order); ``offsets=`` is the former name of ``levels``. ``certify``: every curve
-    span's distance to the true curve bounded too (``core.curves.certify.certify_chains``:
-    its component chains' ``check``). ``InputError`` for bad input; ``SectionCancelled``
+    span's distance to the true curve bounded too (``core.curves.certify.certify_components``:
+    the branches' and the component chains' ``check``; the sketches then write the branches
+    as they are). ``InputError`` for bad input; ``SectionCancelled``
     when cancelled."""
     if method not in sections.METHODS:
         raise InputError("unknown section method %r (parametric or implicit)" % (method,))
@@ -236,7 +237,7 @@ def compute_sections(shape, normal, levels=None, tol=None, progress=None, method
         result = _compute(faces, n, ds, tol, method, step, shape if isinstance(shape, Part.Shape) else None)
         if certify:
             budget.check("certifying the curves")
-            certify_chains([c.chain for s in result for c in s.components if c.chain is not None])
+            certify_components([c for s in result for c in s.components])
     finally:
         stop()
     for s in result:

@@ -72,9 +72,9 @@ class SectionFeature(FeatureProxy):
         ("App::PropertyLength", "Tolerance", "Section", tip("Tolerance (0: 1e-7 of the model size)")),
         ("App::PropertyEnumeration", "Method", "Section", tip("Per-patch section method")),
         ("App::PropertyBool", "Certify", "Section",
-         tip("Bound each span's distance to the true curve (Bernstein bounds; slower): the report counts "
-             "the spans certified within the tolerance (the computed curves, as in the JSON; the sketch's "
-             "compact forms are checked at samples)")),
+         tip("Bound each span's distance to the true curve (Bernstein bounds; slower) and write the "
+             "bounded spans into the sketches as they are (more poles than the compact forms): the report "
+             "counts the spans certified within the tolerance")),
         ("App::PropertyVector", "PlaneNormal", "Output",
          tip("Unit normal of the planes used (the reference's if set)")),
         ("App::PropertyStringList", "Report", "Output",
@@ -173,8 +173,7 @@ def report_line(section):
     if certified:
         done, total = sum(c["certified_spans"] for c in certified), sum(c["spans"] for c in certified)
         line += (", %d of %d spans of its curves certified within the tolerance (a bound over each whole span; "
-                 "the sketch's lines, arcs and compact B-splines are checked against the true curve at samples)"
-                 % (done, total))
+                 "the sketch holds these spans)" % (done, total))
     if checks and not (certified and done == total):
         line += (", %scurves checked against the true curve at %d points per span (largest error %.2g; "
                  "sampled, not certified)" % ("the other " if certified else "",
@@ -236,7 +235,8 @@ def section_of_sketch(sketch):
             return None
         tol = feature.Tolerance.Value or None
         faces = link_faces(feature.Source)
-        (section,) = compute_sections(faces, normal, [levels[index]], tol=tol, method=feature.Method)
+        (section,) = compute_sections(faces, normal, [levels[index]], tol=tol, method=feature.Method,
+                                      certify=getattr(feature, "Certify", False))
         return section, tol if tol is not None else default_tolerance(faces)
     return computed[0][index], computed[1]
 
@@ -251,8 +251,9 @@ def make_section(source, normal=(0, 0, 1), levels=None, start=None, step=None, c
     accepted), or ``start``/``step``/``count``; with ``plane`` (datum plane,
     ``App::Plane`` or ``(object, "FaceN")`` planar face) the normal is the plane's and
     levels are distances from it (default 0). ``tol``: None = 1e-7 of the model size.
-    ``certify``: bound every curve span's distance to the true curve (``Certify``; the
-    report then counts the spans certified within the tolerance). The sketches: ``freecad_cagd.app.owned_sketches(feature)``. Bad input raises
+    ``certify``: bound every curve span's distance to the true curve and write those spans
+    into the sketches as they are (``Certify``; the report then counts the spans certified
+    within the tolerance). The sketches: ``freecad_cagd.app.owned_sketches(feature)``. Bad input raises
     ``InputError`` and leaves the document unchanged."""
     levels = old_keyword(levels, offsets, "levels", "offsets")
     links = resolve_source(source, doc)

@@ -311,10 +311,25 @@ def certify_chains(chains):
     """Bound every span of ``chains`` (:func:`span_bounds`, halving spans above each chain's
     ``check["tol"]``) and record it in the chain's ``check``: ``certified_spans`` (spans whose
     bound is within that tolerance), ``spans``, ``bound`` (the largest bound, None where a span
-    has none) and ``certified`` (every span within it)."""
+    has none) and ``certified`` (every span within it). A chain so recorded is written into
+    sketches as itself (``compact.written_forms``), so the sketch holds the bounded curve."""
     tol = max((c.check.get("tol", 0.0) for c in chains), default=0.0) or None
     for chain, bound in zip(chains, span_bounds(chains, tol)):
         within = int(np.count_nonzero(bound <= chain.check.get("tol", -1.0)))
         worst = float(bound.max()) if bound.size else 0.0
         chain.check.update(certified_spans=within, spans=int(chain.spans), certified=within == chain.spans,
                            bound=worst if np.isfinite(worst) else None)
+
+
+def certify_components(components):
+    """:func:`certify_chains` on the branches of section ``components`` (what their sketches
+    write), and each component chain's ``check`` the sum of its branches' (its spans are
+    theirs, in order: ``assemble.concatenate``)."""
+    with_chains = [c for c in components if c.chain is not None and c.branches]
+    certify_chains([b for c in with_chains for b in c.branches])
+    for comp in with_chains:
+        checks = [b.check for b in comp.branches]
+        bounds = [k["bound"] for k in checks]
+        done, total = sum(k["certified_spans"] for k in checks), sum(k["spans"] for k in checks)
+        comp.chain.check.update(certified_spans=done, spans=total, certified=done == total,
+                                bound=None if None in bounds else max(bounds))

@@ -40,7 +40,7 @@ from freecad_cagd.core import budget
 from . import lsq_spline
 from .build import CHAIN_SHARE
 from .chain import span_steps, true_plane_points_of
-from .primitives import recognise
+from .primitives import Line, recognise
 
 DEGREE = 5
 JOINT_MULT = DEGREE - 2
@@ -215,12 +215,24 @@ def compact_forms(chains, tol):
 def written_forms(chains, tol):
     """What a sketch at tolerance ``tol`` writes for each branch chain: a ``primitives.Line``
     or ``Arc`` within ``tol / 2`` of its true points, else its :class:`CompactSpline` within
-    ``CHAIN_SHARE tol`` of its true curve (as the chain itself), else the chain itself
-    (cached on the chain as ``written``, keyed by ``tol``)."""
+    ``CHAIN_SHARE tol`` of its true curve (as the chain itself), else the chain itself; a
+    certified chain (``certify.certify_chains``) as :func:`_certified_form`, so the sketch
+    holds the bounded curve (cached on the chain as ``written``, keyed by ``tol``)."""
     fresh = [c for c in chains if c.written[0] != tol]
-    shapes = [recognise(c, 0.5 * tol) for c in fresh]
+    shapes = [_certified_form(c) if "certified_spans" in c.check else recognise(c, 0.5 * tol) for c in fresh]
     rest = [c for c, s in zip(fresh, shapes) if s is None]
     compact = dict(zip(map(id, rest), compact_forms(rest, CHAIN_SHARE * tol)))
     for c, s in zip(fresh, shapes):
-        c.written = (tol, s if s is not None else (compact[id(c)] or c))
+        c.written = (tol, s if s is not None else (compact.get(id(c)) or c))
     return [c.written[1] for c in chains]
+
+
+def _certified_form(chain):
+    """The form of a certified chain (``certify.certify_chains``): its segment where it lies on
+    one straight closed-form curve (exact, the chain's own end points), else the chain itself,
+    whose spans are the bounded ones."""
+    if chain.spans and len(set(chain.curve_ids.tolist())) == 1 and len(set(chain.span_carrier.tolist())) == 1:
+        carrier = chain.carriers[int(chain.span_carrier[0])]
+        if int(chain.curve_ids[0]) in getattr(carrier, "segments", {}):
+            return Line(chain.start, chain.end)
+    return chain
