@@ -8,6 +8,7 @@ tolerance of it: 0.06 on the hammer) and compared with the span's bound, on ``sa
 a random bicubic face of 3x3 patches and face 18 of OCCT's ``hammer.brep``.
 """
 import json
+import math
 import os
 import subprocess
 import sys
@@ -92,19 +93,57 @@ def test_cli_certify_gives_the_counts_in_the_json():
     assert "certified_spans" not in json.loads(plain.stdout)["planes"][0]["components"][0]["check"]
 
 
-def test_a_box_section_is_certified_by_its_lines_and_a_cylinder_section_is_not(doc):
+def test_a_box_section_is_certified_by_its_lines(doc):
     """The lines where planes meet planes are bounded by their control points' distance to the
-    true segment; the ellipse of a cylinder (a closed-form conic) gets no bound and says so."""
+    true segment: exact, to rounding."""
     box = doc.addObject("Part::Box", "Box")
     box.Length = box.Width = box.Height = 10
-    cyl = doc.addObject("Part::Cylinder", "Cylinder")
-    cyl.Radius = 3
     doc.recompute()
     (sec,) = compute_sections(box.Shape, (1, 0.2, 0.1), [5], certify=True)
     (comp,) = sec.components
     assert comp.chain.check["certified"] and comp.chain.check["certified_spans"] == comp.chain.spans == 4
+    assert np.all(span_bounds([comp.chain])[0] <= 1e-9)
+
+
+def _in_space(sec, chain, per_span=40):
+    """Points (spans, per_span, 3) of a chain's spans, in space."""
+    n, e1, e2 = plane_frame(sec.normal)
+    w = np.linspace(0.0, 1.0, per_span)
+    pts = np.einsum("kj,mjd->mkd", bezier_spans.bernstein_rows(chain.degree, w), chain.cp)
+    return sec.level * n + pts[..., :1] * e1 + pts[..., 1:] * e2
+
+
+def test_sections_of_a_sphere_and_a_cylinder_are_certified_by_their_quadrics(doc):
+    """Truth in closed form: the sphere |p| = 5 cut by n . p = 1.5 is the circle about 1.5 n of
+    radius sqrt(25 - 1.5^2); the cylinder x^2 + y^2 = 9 cut by the tilted plane m . p = 5 is the
+    ellipse (3 cos t, 3 sin t, z(t)), whose distance to a point is minimised over t (golden section)."""
+    sphere = doc.addObject("Part::Sphere", "Sphere")
+    sphere.Radius = 5
+    cyl = doc.addObject("Part::Cylinder", "Cylinder")
+    cyl.Radius, cyl.Height = 3, 10
+    doc.recompute()
+    n = np.array([0.1, 0.2, 1.0]) / np.linalg.norm([0.1, 0.2, 1.0])
+    (sec,) = compute_sections(sphere.Shape, n, [1.5], certify=True)
+    (comp,) = sec.components
     bounds = span_bounds([comp.chain])[0]
-    assert np.all(bounds <= 1e-9)  # exact lines, to rounding
-    (sec,) = compute_sections(cyl.Shape, (0.2, 0.1, 1), [5], certify=True)
-    chains = [c.chain for c in sec.components if c.chain is not None]
-    assert chains and all(c.check["certified_spans"] == 0 and c.check["bound"] is None for c in chains)
+    true = np.abs(np.linalg.norm(_in_space(sec, comp.chain) - 1.5 * n, axis=2) - math.sqrt(25 - 2.25)).max(axis=1)
+    assert np.all(bounds >= true) and comp.chain.check["certified"]
+    m = np.array([0.2, 0.1, 1.0]) / np.linalg.norm([0.2, 0.1, 1.0])
+    (sec,) = compute_sections(cyl.Shape, m, [5.0], certify=True)
+    (comp,) = sec.components
+    bounds = span_bounds([comp.chain])[0]
+    X = _in_space(sec, comp.chain).reshape(-1, 3)
+
+    def ellipse(t):
+        x, y = 3 * np.cos(t), 3 * np.sin(t)
+        return np.column_stack([x, y, (5.0 - m[0] * x - m[1] * y) / m[2]])
+    grid = np.linspace(0.0, 2 * math.pi, 4001)
+    i = np.array([np.argmin(np.linalg.norm(ellipse(grid) - x, axis=1)) for x in X])
+    lo, hi = grid[i] - grid[1], grid[i] + grid[1]
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+    for _ in range(80):
+        a, b = hi - g * (hi - lo), lo + g * (hi - lo)
+        left = np.linalg.norm(ellipse(a) - X, axis=1) <= np.linalg.norm(ellipse(b) - X, axis=1)
+        hi, lo = np.where(left, b, hi), np.where(left, lo, a)
+    true = np.linalg.norm(ellipse(0.5 * (lo + hi)) - X, axis=1).reshape(comp.chain.spans, -1).max(axis=1)
+    assert np.all(bounds >= true) and comp.chain.check["certified_spans"] >= 0.9 * comp.chain.spans

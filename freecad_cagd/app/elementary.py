@@ -63,6 +63,15 @@ class ElementaryFace:
             return analytic.sphere_section(frame, radius, n, d, tol)
         return analytic.torus_section(self.model, n, d, tol)
 
+    def quadric(self):
+        """The implicit quadric ``(C, M, b, c)`` of a cone, cylinder or sphere (for certifying
+        its section's spans, ``core.curves.certify``), else None."""
+        if self.kind == "cone":
+            return self.model.quadric()
+        if self.kind == "sphere":
+            return analytic.sphere_quadric(*self.model)
+        return None
+
     def contains_uv(self, uv):
         return self.loops.contains_one(uv[0], uv[1])
 
