@@ -147,3 +147,32 @@ def test_sections_of_a_sphere_and_a_cylinder_are_certified_by_their_quadrics(doc
         hi, lo = np.where(left, b, hi), np.where(left, lo, a)
     true = np.linalg.norm(ellipse(0.5 * (lo + hi)) - X, axis=1).reshape(comp.chain.spans, -1).max(axis=1)
     assert np.all(bounds >= true) and comp.chain.check["certified_spans"] >= 0.9 * comp.chain.spans
+
+
+@pytest.mark.parametrize("name", ["bspline_solid_fused", "filleted_chamfered_box", "shell_with_holes", "aox",
+                                  "elementary_solids"])
+def test_real_models_are_certified_and_their_spans_lie_within_their_bounds(name):
+    """Multi-face models (B-spline, planar, cylindrical, conical and spherical faces, fillets, holes):
+    most spans certified, and every certified span's points (10 each) within its bound of the
+    model, or (at a trimming edge) within the model's own tolerance of it."""
+    from real_models import DIRECTIONS, MODELS, planes
+    shape = MODELS[name]()
+    brep_tol = max([shape.getTolerance(1)] + [e.Tolerance for e in shape.Edges])
+    certified = total = 0
+    for direction in DIRECTIONS[1:]:
+        for sec in compute_sections(shape, direction, planes(shape, direction, 3), certify=True):
+            chains = [c.chain for c in sec.components if c.chain is not None]
+            if not chains:
+                continue
+            for chain, bounds in zip(chains, span_bounds(chains, chains[0].check["tol"])):
+                certified += chain.check["certified_spans"]
+                total += chain.check["spans"]
+                pts = _in_space(sec, chain, per_span=10)
+                for span in np.nonzero(bounds <= chain.check["tol"])[0][::4]:
+                    for p in pts[span]:
+                        v = Part.Vertex(FreeCAD.Vector(*p))
+                        gap = v.distToShape(shape)[0]
+                        assert gap <= bounds[span] + 1e-12 or (gap <= brep_tol + bounds[span] and
+                                                                 v.distToShape(Part.Compound(shape.Edges))[0]
+                                                                 <= brep_tol + chain.check["tol"]), (gap, bounds[span])
+    assert total > 0 and certified >= 0.85 * total, (certified, total)

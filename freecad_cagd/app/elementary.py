@@ -63,13 +63,13 @@ class ElementaryFace:
             return analytic.sphere_section(frame, radius, n, d, tol)
         return analytic.torus_section(self.model, n, d, tol)
 
-    def quadric(self):
-        """The implicit quadric ``(C, M, b, c)`` of a cone, cylinder or sphere (for certifying
-        its section's spans, ``core.curves.certify``), else None."""
-        if self.kind == "cone":
-            return self.model.quadric()
+    def implicit(self):
+        """The implicit equation of a cone, cylinder, sphere or torus (``core.sections.analytic``:
+        for certifying its section's spans, ``core.curves.certify``), None for a plane."""
+        if self.kind in ("cone", "torus"):
+            return self.model.implicit()
         if self.kind == "sphere":
-            return analytic.sphere_quadric(*self.model)
+            return analytic.sphere_implicit(*self.model)
         return None
 
     def contains_uv(self, uv):

@@ -178,7 +178,7 @@ def _analytic_pieces(face_rec, fi, ctx, d):
         c.end_key = None if c.end_key is None else ("f", fi, c.end_key)
         for piece in split_carrier(c, crossings, face_rec.contains_uv, ctx.tol, drop):
             pieces.append(piece)
-            curves.append((c.xyz, piece.span[0], piece.span[1], c.straight, None if c.straight else face_rec.quadric()))
+            curves.append((c.xyz, piece.span[0], piece.span[1], c.straight, None if c.straight else face_rec.implicit()))
     for piece, chain in zip(pieces, closed_form_chains(curves, ctx.n, ctx.tol)):
         piece.chain = chain
     points = [p for p in sec.points if face_rec.contains_point(p, ctx.tol)]

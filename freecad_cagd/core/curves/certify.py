@@ -32,8 +32,8 @@ from zero, ``r_i > rho``) the span gets no bound (``inf``): a refusal, not a gue
 
 Spans on the straight curves of closed-form carriers (the lines where planes meet planes)
 are bounded by their control points' distance to the true segment (:func:`_segment_bounds`),
-those on the conics of cones, cylinders and spheres by the implicit quadric restricted to the
-plane (:func:`_quadric_bounds`); the torus's curves get no bound.
+those on the curves of cones, cylinders, spheres and tori by the surface's implicit equation
+restricted to the plane (:func:`_implicit_bounds`).
 
 A bound is a distance to the true curve on the face's surface; where a span ends on a
 trimming boundary, the nearest point it guarantees may lie beyond that boundary by at most
@@ -181,7 +181,7 @@ def span_bounds(chains, tol=None):
             rows = np.nonzero(chain.span_carrier == c)[0]
             if rows.size and hasattr(carrier, "stacks"):
                 groups.setdefault(id(carrier), (carrier, []))[1].append((k, rows))
-            elif rows.size and (getattr(carrier, "segments", None) or getattr(carrier, "quadrics", None)):
+            elif rows.size and (getattr(carrier, "segments", None) or getattr(carrier, "implicits", None)):
                 out[k][rows] = _closed_form_bounds(carrier, chain.cp[rows], chain.curve_ids[rows])
     for carrier, members in groups.values():
         cp = np.concatenate([chains[k].cp[rows] for k, rows in members])
@@ -231,62 +231,89 @@ def fitted_images(carrier, cp, qcp, ids):
 
 
 def _closed_form_bounds(carrier, cp, ids):
-    """Spans on closed-form curves: straight ones by :func:`_segment_bounds`, those on a quadric
-    (cone, cylinder, sphere) by :func:`_quadric_bounds`, the others ``inf``."""
+    """Spans on closed-form curves: straight ones by :func:`_segment_bounds`, those on a cone,
+    cylinder, sphere or torus by :func:`_implicit_bounds`, the others ``inf``."""
     out = np.full(len(ids), np.inf)
     for i, (a, b) in carrier.segments.items():
         rows = np.nonzero(ids == i)[0]
         if rows.size:
             out[rows] = _segment_bounds(a, b, cp[rows])
-    for i, quadric in carrier.quadrics.items():
+    for i, surface in carrier.implicits.items():
         rows = np.nonzero(ids == i)[0]
         if rows.size:
-            out[rows] = _quadric_bounds(quadric, carrier.level, carrier.normal, carrier.axes, cp[rows])
+            G, Ga = _in_plane(surface, carrier.level, carrier.normal, carrier.axes, cp[rows, 0])
+            out[rows] = _implicit_bounds(G, Ga, cp[rows] - cp[rows, :1])
     return out
 
 
-def _quadric_bounds(quadric, level, normal, axes, cp):
-    """Spans ``cp`` (m, n+1, 2) in the plane ``normal . x = level`` (sketch axes ``axes``) on the
-    quadric ``q^T M q + b . q + c = 0`` (``q = p - C``). In each span's own coordinates
-    ``xi = x - cp[0]`` the quadric restricted to the plane is ``g(xi) = (Q0 + E xi)^T M (Q0 + E xi) +
-    b . (Q0 + E xi) + c`` (``Q0`` the span's first point in space less ``C``, ``E`` the axes): a
-    quadratic, whose value along the span ``g(c(w))`` (degree 2n) is bounded by its Bernstein
-    coefficients; on the span's control box widened by ``rho |u|`` the linear ``D_u g`` along the
-    span's normal ``u`` at its middle keeps one sign with modulus at least ``s > 0`` (its values at
-    the box's corners), so every ``c(w)`` has a zero of ``g`` - a point of the true conic - within
-    ``max |g(c)| / s`` along ``u``, provided that is at most ``rho``."""
-    C, M, b, c0 = (np.asarray(v, float) for v in quadric)
-    E = axes  # (3, 2)
-    local = cp - cp[:, :1]
-    Q0 = level * normal + cp[:, 0] @ E.T - C  # (m, 3)
+def _restricted_quadric(C, M, b, c0, level, normal, E, origin):
+    """Power forms (m, 3, 3) in ``xi`` of ``g(xi) = q^T M q + b . q + c``, ``q = Q0 + E xi``, ``Q0 =
+    level normal + E origin - C`` (each span's own origin), and the sizes of their terms."""
+    Q0 = level * normal + origin @ E.T - C  # (m, 3)
     MQ = Q0 @ M.T
-    G = np.zeros((len(cp), 3, 3))
+    G = np.zeros((len(origin), 3, 3))
     G[:, 0, 0] = np.einsum("mk,mk->m", Q0, MQ) + Q0 @ b + c0
     G[:, 1, 0] = 2.0 * MQ @ E[:, 0] + b @ E[:, 0]
     G[:, 0, 1] = 2.0 * MQ @ E[:, 1] + b @ E[:, 1]
     G[:, 2, 0], G[:, 1, 1], G[:, 0, 2] = E[:, 0] @ M @ E[:, 0], 2.0 * E[:, 0] @ M @ E[:, 1], E[:, 1] @ M @ E[:, 1]
-    aQ = np.abs(level * normal) + np.abs(cp[:, 0] @ E.T) + np.abs(C)  # the sizes Q0 was summed from
-    Ga = np.zeros_like(G)  # every term's size, for the rounding margins
-    Ga[:, 0, 0] = np.einsum("mk,mk->m", aQ, aQ @ np.abs(M).T) + aQ @ np.abs(b) + abs(float(c0))
-    Ga[:, 1, 0] = 2.0 * (aQ @ np.abs(M).T) @ np.abs(E[:, 0]) + np.abs(b) @ np.abs(E[:, 0])
-    Ga[:, 0, 1] = 2.0 * (aQ @ np.abs(M).T) @ np.abs(E[:, 1]) + np.abs(b) @ np.abs(E[:, 1])
-    Ga[:, 2:, :], Ga[:, :, 2:], Ga[:, 1, 1] = np.abs(G[:, 2:, :]), np.abs(G[:, :, 2:]), np.abs(G[:, 1, 1])
+    aQ = np.abs(level * normal) + np.abs(origin @ E.T) + np.abs(C)  # the sizes Q0 was summed from
+    aM = np.abs(M)
+    Ga = np.abs(G)
+    Ga[:, 0, 0] = np.einsum("mk,mk->m", aQ, aQ @ aM.T) + aQ @ np.abs(b) + abs(float(c0))
+    Ga[:, 1, 0] = 2.0 * (aQ @ aM.T) @ np.abs(E[:, 0]) + np.abs(b) @ np.abs(E[:, 0])
+    Ga[:, 0, 1] = 2.0 * (aQ @ aM.T) @ np.abs(E[:, 1]) + np.abs(b) @ np.abs(E[:, 1])
+    return G, Ga
+
+
+def _mul2(a, b):
+    """Row-wise products of bivariate power forms (m, p, q) x (m, r, s) -> (m, p + r - 1, q + s - 1)."""
+    out = np.zeros((a.shape[0], a.shape[1] + b.shape[1] - 1, a.shape[2] + b.shape[2] - 1))
+    for i in range(a.shape[1]):
+        for j in range(a.shape[2]):
+            out[:, i:i + b.shape[1], j:j + b.shape[2]] += a[:, i, j, None, None] * b
+    return out
+
+
+def _in_plane(surface, level, normal, E, origin):
+    """The implicit equation of ``surface`` (``("quadric", C, M, b, c)`` or ``("torus", C, A, R, r)``)
+    on the plane, in each span's own coordinates: power forms (m, k, k) and their terms' sizes.
+    The torus is ``S^2 - 4 R^2 T`` with the quadrics ``S = |q|^2 + R^2 - r^2``, ``T = |q|^2 - (q . A)^2``."""
+    if surface[0] == "quadric":
+        return _restricted_quadric(*surface[1:], level, normal, E, origin)
+    _, C, A, R, r = surface
+    S, Sa = _restricted_quadric(C, np.eye(3), np.zeros(3), R * R - r * r, level, normal, E, origin)
+    T, Ta = _restricted_quadric(C, np.eye(3) - np.outer(A, A), np.zeros(3), 0.0, level, normal, E, origin)
+    G, Ga = _mul2(S, S), _mul2(Sa, Sa)
+    G[:, :3, :3] -= 4.0 * R * R * T
+    Ga[:, :3, :3] += 4.0 * R * R * Ta
+    return G, Ga
+
+
+def _implicit_bounds(G, Ga, local):
+    """Spans ``local`` (m, n+1, 2, each in its own coordinates: first point at 0) on ``g = 0``,
+    ``g`` the power forms ``G`` (m, k, k) with term sizes ``Ga``: the value along the span
+    ``g(c(w))`` is bounded by its Bernstein coefficients; on the span's control box widened by
+    ``rho |u|`` the derivative ``D_u g`` along the span's normal ``u`` at its middle keeps one sign
+    with modulus at least ``s > 0`` (its tensor Bernstein coefficients on the box), so every
+    ``c(w)`` has a zero of ``g`` - a point of the true curve - within ``max |g(c)| / s`` along ``u``,
+    provided that is at most ``rho``."""
     pc = bezier_spans.power_coefficients(local)
     along = _compose(G[:, None], pc[:, :, 0], pc[:, :, 1])[:, 0]
     along_abs = _compose(Ga[:, None], np.abs(pc[:, :, 0]), np.abs(pc[:, :, 1]))[:, 0]
     bG, mG = _bernstein(along, along_abs)
     g_max = np.abs(bG).max(axis=1) + mG
     lo, hi = local.min(axis=1), local.max(axis=1)
-    rho = WIDEN * (hi - lo).max(axis=1) + 1e-15 * (1.0 + np.abs(cp).max(axis=(1, 2)))
-    tangent = bezier_spans.evaluate(bezier_spans.derivative(local), np.full((len(cp), 1), 0.5))[:, 0]
+    rho = WIDEN * (hi - lo).max(axis=1) + 1e-300
+    tangent = bezier_spans.evaluate(bezier_spans.derivative(local), np.full((len(local), 1), 0.5))[:, 0]
     u = np.column_stack([-tangent[:, 1], tangent[:, 0]])
     u /= np.maximum(np.hypot(*u.T), 1e-300)[:, None]
     lo, hi = lo - rho[:, None] * np.abs(u), hi + rho[:, None] * np.abs(u)
     Gs, Gt = _derivatives(G)
     Gu = u[:, 0, None, None] * Gs + u[:, 1, None, None] * Gt
     box, mbox = _on_box(Gu[:, None], lo, hi)
-    flat = box[:, 0].reshape(len(cp), -1)
-    slope = np.maximum(flat.min(axis=1), -flat.max(axis=1)) - mbox[:, 0] - ROUNDING * np.abs(Ga).max(axis=(1, 2))
+    flat = box[:, 0].reshape(len(local), -1)
+    slope = np.maximum(flat.min(axis=1), -flat.max(axis=1)) - mbox[:, 0] - \
+        ROUNDING * G.shape[1] ** 2 * np.abs(Ga).max(axis=(1, 2))
     r = g_max / np.where(slope > 0, slope, 1.0)
     return np.where((slope > 0) & (r <= rho), r, np.inf)
 

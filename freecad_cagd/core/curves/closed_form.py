@@ -24,7 +24,7 @@ START_NODES = 9    # first nodes of a curved piece (refined and coarsened by bui
 class ClosedFormCarrier:
     """Curves ``functions[i]`` (``xyz(t)`` (k,) -> (k, 3)) on the plane ``normal . x = level``;
     ``scales[i]``: the parameter range of curve ``i`` (sets the difference step); ``segments``:
-    the plane end points of the straight ones and ``quadrics`` the implicit surfaces of the
+    the plane end points of the straight ones and ``implicits`` the implicit surfaces of the
     curved ones (their spans are certified against them, ``certify``)."""
     monotone = True  # t runs along each curve: span guesses stay between the span's ends
 
@@ -33,7 +33,7 @@ class ClosedFormCarrier:
         n, e1, e2 = plane_frame(normal)
         self.normal, self.axes = n, np.stack([e1, e2], axis=1)
         self.segments = {}  # curve index -> its (start, end) in the plane, where it is straight
-        self.quadrics, self.level = {}, 0.0  # curve index -> its surface's (C, M, b, c); the plane's level
+        self.implicits, self.level = {}, 0.0  # curve index -> its surface's implicit equation; the level
 
     def _apply(self, fn, q, ids):
         q = np.asarray(q, float)
@@ -85,14 +85,15 @@ class ClosedFormCarrier:
 
 def closed_form_chains(pieces, normal, tol):
     """Chains within ``CHAIN_SHARE tol`` of closed-form curve pieces ``pieces`` [(xyz, ta, tb,
-    straight[, quadric])] (one per piece, in order; ``quadric``: the implicit ``(C, M, b, c)`` of
-    the surface a curved piece lies on, kept on the carrier for certifying its spans)."""
+    straight[, implicit])] (one per piece, in order; ``implicit``: the implicit equation of the
+    surface a curved piece lies on, ``core.sections.analytic``, kept on the carrier for certifying
+    its spans)."""
     if not pieces:
         return []
     carrier = ClosedFormCarrier([p[0] for p in pieces], [abs(p[2] - p[1]) for p in pieces], normal)
     carrier.segments = {i: carrier.points(np.array([[p[1], 0.0], [p[2], 0.0]]), np.array([i, i]))
                         for i, p in enumerate(pieces) if p[3]}
-    carrier.quadrics = {i: p[4] for i, p in enumerate(pieces) if not p[3] and len(p) > 4 and p[4] is not None}
+    carrier.implicits = {i: p[4] for i, p in enumerate(pieces) if not p[3] and len(p) > 4 and p[4] is not None}
     carrier.level = float(pieces[0][0](np.array([pieces[0][1]]))[0] @ carrier.normal)
     nodes = [np.linspace(p[1], p[2], 2 if p[3] else START_NODES) for p in pieces]
     return build_chains(carrier, [np.stack([t, np.zeros_like(t)], axis=1) for t in nodes], CHAIN_SHARE * tol)

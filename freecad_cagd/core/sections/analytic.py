@@ -153,17 +153,18 @@ class ConeSurface:
     def apex_v(self):
         return -self.R / self.sa if self.sa != 0.0 else None
 
-    def quadric(self):
-        """``(C, M, b, c)``: the surface (both nappes of a cone) is ``q^T M q + b . q + c = 0``,
-        ``q = p - C``: the radial distance ``|q|^2 - (q . A)^2`` squared against ``(R + (q . A)
+    def implicit(self):
+        """``("quadric", C, M, b, c)``: the surface (both nappes of a cone) is ``q^T M q + b . q + c
+        = 0``, ``q = p - C``: the squared radial distance ``|q|^2 - (q . A)^2`` against ``(R + (q . A)
         tan a)^2``, so ``M = I - (1 + tan^2 a) A A^T``, ``b = -2 R tan a A``, ``c = -R^2``."""
         A, t = self.frame.A, self.sa / self.ca
-        return self.frame.C, np.eye(3) - (1.0 + t * t) * np.outer(A, A), -2.0 * self.R * t * A, -self.R * self.R
+        return ("quadric", self.frame.C, np.eye(3) - (1.0 + t * t) * np.outer(A, A), -2.0 * self.R * t * A,
+                -self.R * self.R)
 
 
-def sphere_quadric(frame, R):
-    """``(C, M, b, c)`` of the sphere: ``|q|^2 - R^2 = 0`` (see :meth:`ConeSurface.quadric`)."""
-    return frame.C, np.eye(3), np.zeros(3), -float(R) * float(R)
+def sphere_implicit(frame, R):
+    """``("quadric", C, I, 0, -R^2)``: the sphere ``|q|^2 - R^2 = 0``."""
+    return ("quadric", frame.C, np.eye(3), np.zeros(3), -float(R) * float(R))
 
 
 def _generator(surf, u, vlo, vhi, start_key=None, end_key=None):
@@ -279,6 +280,10 @@ class TorusSurface:
         u, v = np.broadcast_arrays(np.asarray(u, float), np.asarray(v, float))
         f = self.frame
         return f.C + (self.R + self.r * np.cos(v))[:, None] * f.ring(u) + (self.r * np.sin(v))[:, None] * f.A
+
+    def implicit(self):
+        """``("torus", C, A, R, r)``: ``(|q|^2 + R^2 - r^2)^2 - 4 R^2 (|q|^2 - (q . A)^2) = 0``."""
+        return ("torus", self.frame.C, self.frame.A, self.R, self.r)
 
     def parameters(self, x):
         loc = self.frame.local(x)
