@@ -222,8 +222,8 @@ def compute_sections(shape, normal, levels=None, tol=None, progress=None, method
     given order); ``offsets=`` is the former name of ``levels``. ``certify``: every curve
     span's distance to the true curve bounded too (``core.curves.certify.certify_components``:
     the branches' and the component chains' ``check``; the sketches then write the branches
-    as they are). ``InputError`` for bad input; ``SectionCancelled``
-    when cancelled."""
+    as they are; one more progress step per plane). ``InputError`` for bad input;
+    ``SectionCancelled`` when cancelled."""
     if method not in sections.METHODS:
         raise InputError("unknown section method %r (parametric or implicit)" % (method,))
     n = unit_normal(normal)
@@ -231,13 +231,15 @@ def compute_sections(shape, normal, levels=None, tol=None, progress=None, method
     faces = _faces(shape)
     tol = default_tolerance(faces) if tol is None else tolerance(tol, size=_size(faces))
     started = time.perf_counter()
-    step, stop = progress_driver("CAGD sections", len(faces) + len(ds), SectionCancelled, progress,
+    done = len(faces) + len(ds)
+    step, stop = progress_driver("CAGD sections", done + (len(ds) if certify else 0), SectionCancelled, progress,
                                  "section computation cancelled")
     try:
         result = _compute(faces, n, ds, tol, method, step, shape if isinstance(shape, Part.Shape) else None)
-        if certify:
+        for k, section in enumerate(result if certify else ()):  # one progress step per plane
             budget.check("certifying the curves")
-            certify_components([c for s in result for c in s.components])
+            certify_components(section.components)
+            step(done + k + 1)
     finally:
         stop()
     for s in result:
