@@ -125,6 +125,7 @@ def test_section_panel_certify_checkbox_records_certify_and_the_report_counts_sp
             w.setText(c)
         panel.levels.setText("0.1")
         panel.certify.setChecked(True)
+        result["preview"] = panel.preview()
         result["ok"] = panel.accept()
         result["lines"] = panel.last_lines
         feature = [o for o in doc.Objects if o.TypeId == "Part::FeaturePython"][0]
@@ -135,6 +136,7 @@ def test_section_panel_certify_checkbox_records_certify_and_the_report_counts_sp
     ''')
     assert "error" not in result, result.get("error")
     assert result["ok"] is True and result["certify"] is True
+    assert "certified within the tolerance (a bound over each whole span" in result["preview"]
     assert any("make_section(" in line and "certify=True" in line for line in result["lines"])
     assert all("certified within the tolerance (a bound over each whole span" in r for r in result["report"])
     assert result["after_undo"] == ["Part::Feature"]

@@ -153,6 +153,7 @@ class SectionPanel:
         for w in (self.start, self.step, self.tol):
             fields.on_change(w, self.schedule_preview)
         self.count.valueChanged.connect(self.schedule_preview)
+        self.certify.stateChanged.connect(self.schedule_preview)
         self.mode.currentIndexChanged.connect(self.schedule_preview)
         self.schedule_preview()
 
@@ -236,7 +237,8 @@ class SectionPanel:
             normal, levels = plane_family(normal, levels, start, step, count, reference)
             bar, stop = qt_progress("CAGD section preview", len(levels) + 1)
             try:
-                sections = compute_sections(source_faces(links), normal, levels, tol=tol, progress=bar)
+                sections = compute_sections(source_faces(links), normal, levels, tol=tol, progress=bar,
+                                            certify=self.certify.isChecked())
             finally:
                 stop()
         except SectionCancelled:
