@@ -19,6 +19,10 @@ Module map:
 * ``section_chains``: section pieces and components as chains (the tracer side).
 * ``closed_form``: chains of the closed-form sections of elementary surfaces.
 * ``exact_pieces``: offset sources sampled on a chain's true curve (exact frames).
+* ``bernstein_bounds``: polynomials composed with curves, Bernstein coefficients on
+  ``[0, 1]`` and on boxes, with rounding margins.
+* ``certify``: certified bounds of each span's distance to its true curve (section patches,
+  straight and quadric or toric closed-form curves), recorded in the chains' checks.
 """
 from freecad_cagd.lazy_exports import lazy_exports
 

@@ -40,107 +40,16 @@ trimming boundary, the nearest point it guarantees may lie beyond that boundary 
 the bound's own monotonicity step ``r`` (a fraction of ``rho``, far below the tolerance).
 """
 import functools
-from math import comb
 
 import numpy as np
 
 from . import bezier_spans
+from .bernstein_bounds import ROUNDING, bernstein, compose, derivatives, mul, mul2, on_box
 
-ROUNDING = 1e-13  # share of the absolute-value computation counted as rounding (dozens of eps)
 WIDEN = 0.05  # rho: this share of the image's control box, on every side
 SPLITS = 2  # halvings of a span whose bound is above the tolerance asked for
 IMAGE_DEGREE = 5  # degree of the parameter image the bound is computed on (``fitted_images``)
 FOOT_ROUNDS = 2  # slides along the curve towards the span's points
-
-
-@functools.lru_cache(maxsize=None)
-def _to_bernstein(n):
-    """``M`` (n+1, n+1) with ``b = M a``: power coefficients on ``[0, 1]`` to Bernstein ones,
-    ``b_k = sum_{j <= k} C(k, j) / C(n, j) a_j`` (read-only, one per degree)."""
-    M = np.array([[comb(k, j) / comb(n, j) if j <= k else 0.0 for j in range(n + 1)] for k in range(n + 1)])
-    M.setflags(write=False)
-    return M
-
-
-def _mul(a, b):
-    """Row-wise products of polynomials (power coefficients along the last axis; leading axes
-    broadcast)."""
-    na, nb = a.shape[-1], b.shape[-1]
-    out = np.zeros(np.broadcast_shapes(a.shape[:-1], b.shape[:-1]) + (na + nb - 1,))
-    for i in range(na):
-        out[..., i:i + nb] += a[..., i:i + 1] * b
-    return out
-
-
-def _powers(a, n):
-    """``a(w)^0 .. a(w)^(n-1)`` (m, n, (deg a)(n-1) + 1) of polynomials ``a`` (m, deg a + 1)."""
-    size = (a.shape[1] - 1) * (n - 1) + 1
-    out = np.zeros((a.shape[0], n, size))
-    out[:, 0, 0] = 1.0
-    for p in range(1, n):
-        prod = _mul(out[:, p - 1, :size - a.shape[1] + 1], a)
-        out[:, p, :prod.shape[1]] = prod
-    return out
-
-
-def _compose(C, s, t):
-    """``sum_pq C[m, k, p, q] s_m(w)^p t_m(w)^q``: (m, k, D + 1) power coefficients in ``w``."""
-    S = _powers(s, C.shape[2])
-    T = _powers(t, C.shape[3])
-    Z = np.swapaxes(S, 1, 2)[:, None] @ (C @ T[:, None])  # (m, k, i, j): the terms of w^(i + j)
-    out = np.zeros(C.shape[:2] + (S.shape[2] + T.shape[2] - 1,))
-    for i in range(S.shape[2]):
-        out[..., i:i + T.shape[2]] += Z[:, :, i]
-    return out
-
-
-def _bernstein(power, absolute):
-    """Bernstein coefficients on ``[0, 1]`` of ``power`` (..., n+1) and their rounding margin
-    (...,): ``ROUNDING`` times the largest coefficient of ``absolute`` (the same polynomial
-    computed from absolute values: a bound of every term)."""
-    M = _to_bernstein(power.shape[-1] - 1)
-    return power @ M.T, ROUNDING * np.abs(absolute).max(axis=-1) * power.shape[-1]
-
-
-def _shift_matrix(lo, h, n):
-    """(m, n, n) ``R`` with ``x^p = sum_p' R[p, p'] sigma^p'`` for ``x = lo + h sigma``:
-    ``R[p, p'] = C(p, p') lo^(p - p') h^p'``."""
-    p = np.arange(n)
-    binom = _binomials(n)
-    expo = np.clip(p[:, None] - p[None, :], 0, None)
-    return binom[None] * lo[:, None, None] ** expo[None] * h[:, None, None] ** p[None, None, :] * \
-        (p[:, None] >= p[None, :])[None]
-
-
-@functools.lru_cache(maxsize=None)
-def _binomials(n):
-    """``C(i, j)`` for ``i, j < n`` (read-only)."""
-    B = np.array([[comb(i, j) for j in range(n)] for i in range(n)], float)
-    B.setflags(write=False)
-    return B
-
-
-def _on_box(C, lo, hi):
-    """Tensor Bernstein coefficients on the boxes ``[lo, hi]`` (m, 2) of the power forms ``C``
-    (m, k, P, Q), and their rounding margins (m, k)."""
-    P, Q = C.shape[2:]
-    Rs, Rt = _shift_matrix(lo[:, 0], hi[:, 0] - lo[:, 0], P), _shift_matrix(lo[:, 1], hi[:, 1] - lo[:, 1], Q)
-    def both_axes(A, B, X):  # sum_pq A[m, p, a] B[m, q, b] X[m, k, p, q], as two matrix products
-        return np.swapaxes(A, 1, 2)[:, None] @ X @ B[:, None]
-    shifted = both_axes(Rs, Rt, C)
-    absolute = both_axes(np.abs(Rs), np.abs(Rt), np.abs(C))
-    coeffs = _to_bernstein(P - 1) @ shifted @ _to_bernstein(Q - 1).T
-    return coeffs, ROUNDING * P * Q * absolute.reshape(absolute.shape[:2] + (-1,)).max(axis=-1)
-
-
-def _derivatives(C):
-    """Power forms of ``d/ds`` and ``d/dt`` of ``C`` (..., P, Q), same shape (zero-padded)."""
-    P, Q = C.shape[-2:]
-    Cs = np.zeros_like(C)
-    Cs[..., :-1, :] = C[..., 1:, :] * np.arange(1, P)[:, None]
-    Ct = np.zeros_like(C)
-    Ct[..., :, :-1] = C[..., :, 1:] * np.arange(1, Q)[None, :]
-    return Cs, Ct
 
 
 def _directions(qcp, lo, hi):
@@ -265,15 +174,6 @@ def _restricted_quadric(C, M, b, c0, level, normal, E, origin):
     return G, Ga
 
 
-def _mul2(a, b):
-    """Row-wise products of bivariate power forms (m, p, q) x (m, r, s) -> (m, p + r - 1, q + s - 1)."""
-    out = np.zeros((a.shape[0], a.shape[1] + b.shape[1] - 1, a.shape[2] + b.shape[2] - 1))
-    for i in range(a.shape[1]):
-        for j in range(a.shape[2]):
-            out[:, i:i + b.shape[1], j:j + b.shape[2]] += a[:, i, j, None, None] * b
-    return out
-
-
 def _in_plane(surface, level, normal, E, origin):
     """The implicit equation of ``surface`` (``("quadric", C, M, b, c)`` or ``("torus", C, A, R, r)``)
     on the plane, in each span's own coordinates: power forms (m, k, k) and their terms' sizes.
@@ -283,7 +183,7 @@ def _in_plane(surface, level, normal, E, origin):
     _, C, A, R, r = surface
     S, Sa = _restricted_quadric(C, np.eye(3), np.zeros(3), R * R - r * r, level, normal, E, origin)
     T, Ta = _restricted_quadric(C, np.eye(3) - np.outer(A, A), np.zeros(3), 0.0, level, normal, E, origin)
-    G, Ga = _mul2(S, S), _mul2(Sa, Sa)
+    G, Ga = mul2(S, S), mul2(Sa, Sa)
     G[:, :3, :3] -= 4.0 * R * R * T
     Ga[:, :3, :3] += 4.0 * R * R * Ta
     return G, Ga
@@ -298,9 +198,9 @@ def _implicit_bounds(G, Ga, local):
     ``c(w)`` has a zero of ``g`` - a point of the true curve - within ``max |g(c)| / s`` along ``u``,
     provided that is at most ``rho``."""
     pc = bezier_spans.power_coefficients(local)
-    along = _compose(G[:, None], pc[:, :, 0], pc[:, :, 1])[:, 0]
-    along_abs = _compose(Ga[:, None], np.abs(pc[:, :, 0]), np.abs(pc[:, :, 1]))[:, 0]
-    bG, mG = _bernstein(along, along_abs)
+    along = compose(G[:, None], pc[:, :, 0], pc[:, :, 1])[:, 0]
+    along_abs = compose(Ga[:, None], np.abs(pc[:, :, 0]), np.abs(pc[:, :, 1]))[:, 0]
+    bG, mG = bernstein(along, along_abs)
     g_max = np.abs(bG).max(axis=1) + mG
     lo, hi = local.min(axis=1), local.max(axis=1)
     rho = WIDEN * (hi - lo).max(axis=1) + 1e-300
@@ -308,9 +208,9 @@ def _implicit_bounds(G, Ga, local):
     u = np.column_stack([-tangent[:, 1], tangent[:, 0]])
     u /= np.maximum(np.hypot(*u.T), 1e-300)[:, None]
     lo, hi = lo - rho[:, None] * np.abs(u), hi + rho[:, None] * np.abs(u)
-    Gs, Gt = _derivatives(G)
+    Gs, Gt = derivatives(G)
     Gu = u[:, 0, None, None] * Gs + u[:, 1, None, None] * Gt
-    box, mbox = _on_box(Gu[:, None], lo, hi)
+    box, mbox = on_box(Gu[:, None], lo, hi)
     flat = box[:, 0].reshape(len(local), -1)
     slope = np.maximum(flat.min(axis=1), -flat.max(axis=1)) - mbox[:, 0] - \
         ROUNDING * G.shape[1] ** 2 * np.abs(Ga).max(axis=(1, 2))
@@ -352,21 +252,21 @@ def _bounds(carrier, cp, qcp, ids):
     na = carrier.normal @ carrier.axes  # (2,)
     q = bezier_spans.power_coefficients(qcp)  # (m, 4, 2)
     c = bezier_spans.power_coefficients(cp)  # (m, n + 1, 2)
-    along = _compose(C, q[:, :, 0], q[:, :, 1])
-    along_abs = _compose(np.abs(C), np.abs(q[:, :, 0]), np.abs(q[:, :, 1]))
+    along = compose(C, q[:, :, 0], q[:, :, 1])
+    along_abs = compose(np.abs(C), np.abs(q[:, :, 0]), np.abs(q[:, :, 1]))
     H, W = along[:, :3], along[:, 3]
     Ha, Wa = along_abs[:, :3], along_abs[:, 3]
     F, Fa = along[:, 4] - d[:, None] * W, along_abs[:, 4] + np.abs(d)[:, None] * Wa
     # 1. g = W(q) c - H(q) A + d W(q) n A, two coordinates
-    g = _mul(W[:, None, :], np.moveaxis(c, 1, 2))
+    g = mul(W[:, None, :], np.moveaxis(c, 1, 2))
     g[..., :W.shape[1]] += (d[:, None, None] * na[None, :, None]) * W[:, None, :] \
         - np.einsum("mkj,kd->mdj", H, carrier.axes)
-    ga = _mul(Wa[:, None, :], np.abs(np.moveaxis(c, 1, 2)))
+    ga = mul(Wa[:, None, :], np.abs(np.moveaxis(c, 1, 2)))
     ga[..., :W.shape[1]] += (np.abs(d)[:, None, None] * np.abs(na)[None, :, None]) * Wa[:, None, :] \
         + np.einsum("mkj,kd->mdj", Ha, np.abs(carrier.axes))
-    bg, mg = _bernstein(g, ga)
-    bW, mW = _bernstein(W, Wa)
-    bF, mF = _bernstein(F, Fa)
+    bg, mg = bernstein(g, ga)
+    bW, mW = bernstein(W, Wa)
+    bF, mF = bernstein(F, Fa)
     w_min = bW.min(axis=1) - mW
     mismatch = np.hypot(*(np.abs(bg).max(axis=2) + mg).T) / np.where(w_min > 0, w_min, np.nan)
     f_max = np.abs(bF).max(axis=1) + mF
@@ -375,10 +275,10 @@ def _bounds(carrier, cp, qcp, ids):
     u, rho = _directions(qcp, lo, hi)
     lo, hi = lo - rho[:, None] * np.abs(u), hi + rho[:, None] * np.abs(u)
     inside = (lo >= 0.0).all(axis=1) & (hi <= 1.0).all(axis=1)
-    Cs, Ct = _derivatives(C)
+    Cs, Ct = derivatives(C)
     Cu = u[:, 0, None, None, None] * Cs + u[:, 1, None, None, None] * Ct  # d/du of the five forms
     Fu = (Cu[:, 4] - d[:, None, None] * Cu[:, 3])[:, None]
-    box, mbox = _on_box(np.concatenate([C[:, :4], Cu[:, :4], Fu], axis=1), lo, hi)
+    box, mbox = on_box(np.concatenate([C[:, :4], Cu[:, :4], Fu], axis=1), lo, hi)
     flat = box.reshape(box.shape[:2] + (-1,))
     slope = np.maximum(flat[:, 8].min(axis=1), -flat[:, 8].max(axis=1)) - mbox[:, 8]  # |D_u F| >= slope
     w_box = flat[:, 3].min(axis=1) - mbox[:, 3]
