@@ -91,12 +91,14 @@ def span_bounds(chains, tol=None):
             if rows.size and hasattr(carrier, "stacks"):
                 groups.setdefault(id(carrier), (carrier, []))[1].append((k, rows))
             elif rows.size and (getattr(carrier, "segments", None) or getattr(carrier, "implicits", None)):
-                out[k][rows] = _closed_form_bounds(carrier, chain.cp[rows], chain.curve_ids[rows])
+                out[k][rows] = _split_bounds(lambda spans, i: _closed_form_bounds(carrier, spans[0], i),
+                                             [chain.cp[rows]], chain.curve_ids[rows], tol)
     for carrier, members in groups.values():
         cp = np.concatenate([chains[k].cp[rows] for k, rows in members])
         qcp = np.concatenate([chains[k].qcp[rows] for k, rows in members])
         ids = np.concatenate([chains[k].curve_ids[rows] for k, rows in members])
-        best = _split_bounds(carrier, cp, qcp, ids, tol)
+        best = _split_bounds(lambda spans, i: _bounds(carrier, spans[0], fitted_images(carrier, *spans, i), i),
+                             [cp, qcp], ids, tol)
         at = 0
         for k, rows in members:
             out[k][rows] = best[at:at + rows.size]
@@ -122,8 +124,8 @@ def fitted_images(carrier, cp, qcp, ids):
     follow both the true curve and the spans ``cp`` point for point: at Chebyshev-Lobatto
     nodes ``w_k`` the foot ``q_k`` on the true curve of the span's point ``c(w_k)`` (from the
     Hermite image ``qcp``: projected onto ``F = 0``, then ``FOOT_ROUNDS`` times slid along the
-    curve by ``((c(w_k) - p(q)) . T) dq/du`` and projected again), interpolated. Any image
-    serves the bound; this one keeps both ``|c(w) - p(q(w))|`` and ``|F(q(w))|`` near the
+    curve by ``((c(w_k) - p(q)) . T) dq/du`` and projected again, clipped to the patch's
+    domain), interpolated. Any image serves the bound; this one keeps both ``|c(w) - p(q(w))|`` and ``|F(q(w))|`` near the
     span's own error, where the Hermite image (built from end tangents only) drifts."""
     w = _lobatto(IMAGE_DEGREE)
     rows = np.repeat(np.arange(len(ids)), len(w))
@@ -134,8 +136,8 @@ def fitted_images(carrier, cp, qcp, ids):
     for _ in range(FOOT_ROUNDS):
         p, T, dq = carrier.jet(q, curve)
         q = carrier.project(q + np.einsum("kd,kd->k", X - p, T)[:, None] * dq, curve, iterations=2)
-    q = q.reshape(len(ids), len(w), 2)
-    q[:, 0], q[:, -1] = qcp[:, 0], qcp[:, -1]  # the span's end nodes, true points already
+    # the ends too (a halved span's middle is no node), kept in the patch: any image serves the bound
+    q = np.clip(q, 0.0, 1.0).reshape(len(ids), len(w), 2)
     return np.einsum("ij,mjd->mid", _interpolation(IMAGE_DEGREE), q)
 
 
@@ -229,19 +231,21 @@ def _segment_bounds(a, b, cp):
     return gap + ROUNDING * (np.abs(cp).max(axis=(1, 2)) + np.abs(a).max() + np.abs(b).max())
 
 
-def _split_bounds(carrier, cp, qcp, ids, tol):
-    """:func:`_bounds`, with the halving of :func:`span_bounds` where a bound is above ``tol``."""
+def _split_bounds(bound_of, spans, ids, tol):
+    """``bound_of(spans, ids)`` with the halving of :func:`span_bounds` where a bound is above
+    ``tol``: ``spans`` are Bezier arrays (m, k, d) halved together by de Casteljau (the plane
+    spans and their parameter images: the same points), ``ids`` repeated."""
     owner = np.arange(len(ids))
     best = np.full(len(ids), -np.inf)
     for level in range(SPLITS + 1):
-        bound = _bounds(carrier, cp, fitted_images(carrier, cp, qcp, ids), ids)
+        bound = bound_of(spans, ids)
         again = np.zeros(len(bound), bool) if tol is None or level == SPLITS else bound > tol
         np.maximum.at(best, owner[~again], bound[~again])
         if not again.any():
             break
         half = np.repeat(np.nonzero(again)[0], 2)
         wa, wb = np.tile([0.0, 0.5], again.sum()), np.tile([0.5, 1.0], again.sum())
-        cp, qcp = bezier_spans.segments(cp[half], wa, wb), bezier_spans.segments(qcp[half], wa, wb)
+        spans = [bezier_spans.segments(a[half], wa, wb) for a in spans]
         ids, owner = ids[half], owner[half]
     return best
 
