@@ -179,7 +179,7 @@ def _analytic_pieces(face_rec, fi, ctx, d):
         for piece in split_carrier(c, crossings, face_rec.contains_uv, ctx.tol, drop):
             pieces.append(piece)
             curves.append((c.xyz, piece.span[0], piece.span[1], c.straight, None if c.straight else face_rec.implicit()))
-    for piece, chain in zip(pieces, closed_form_chains(curves, ctx.n, ctx.tol)):
+    for piece, chain in zip(pieces, closed_form_chains(curves, ctx.n, d, ctx.tol)):
         piece.chain = chain
     points = [p for p in sec.points if face_rec.contains_point(p, ctx.tol)]
     return pieces, points

@@ -35,6 +35,7 @@ import FreeCAD
 import Part
 
 from freecad_cagd.core.errors import InputError
+from freecad_cagd.core.sections.join import certified_counts
 from freecad_cagd.core.validate import tolerance, unit_normal
 from freecad_cagd.core.budget import accepts_timeout
 
@@ -169,14 +170,13 @@ def report_line(section):
     line = ("level = %.9g: %d curves (%d closed), %d isolated points, %d singular points"
             % (section.level, s["curves"], s["closed"], s["isolated_points"], s["singular_points"]))
     checks = [c.chain.check for c in section.components if c.chain is not None and c.chain.check]
-    certified = [c for c in checks if "certified_spans" in c]
-    if certified:
-        done, total = sum(c["certified_spans"] for c in certified), sum(c["spans"] for c in certified)
+    counts = certified_counts(checks)
+    if counts:
         line += (", %d of %d spans of its curves certified within the tolerance (a bound over each whole span; "
-                 "the sketch holds these spans)" % (done, total))
-    if checks and not (certified and done == total):
+                 "the sketch holds these spans)" % counts)
+    if checks and not (counts and counts[0] == counts[1]):
         line += (", %scurves checked against the true curve at %d points per span (largest error %.2g; "
-                 "sampled, not certified)" % ("the other " if certified else "",
+                 "sampled, not certified)" % ("the other " if counts else "",
                                              max(c.get("points_per_span", 0) for c in checks),
                                              max(c.get("max_error", 0.0) for c in checks)))
     if section.messages:

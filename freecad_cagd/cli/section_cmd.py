@@ -16,6 +16,7 @@ the source shape and a "CAGD Section" feature with one sketch per plane;
 import time
 
 from freecad_cagd.core.errors import InputError
+from freecad_cagd.core.sections.join import certified_counts
 
 from .common import add_level_argument, finite, levels, output_path, positive, unit_normal, write_document
 
@@ -85,9 +86,8 @@ def summary(result):
     lines = []
     for p in result["planes"]:
         c = p["counts"]
-        checks = [comp["check"] for comp in p["components"] if "certified_spans" in comp.get("check", {})]
-        certified = (", %d of %d curve spans certified" % (sum(k["certified_spans"] for k in checks),
-                                                            sum(k["spans"] for k in checks))) if checks else ""
+        counts = certified_counts([comp.get("check", {}) for comp in p["components"]])
+        certified = ", %d of %d curve spans certified" % counts if counts else ""
         lines.append("level = %.9g: %d curves (%d closed), %d isolated points, %d singular points%s%s"
                      % (p["level"], c["curves"], c["closed"], c["isolated_points"], c["singular_points"], certified,
                         (" [%s]" % "; ".join(p["messages"])) if p.get("messages") else ""))

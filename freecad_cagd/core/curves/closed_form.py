@@ -83,17 +83,17 @@ class ClosedFormCarrier:
         return v[:, :3] @ self.axes, d / speed[:, None], D
 
 
-def closed_form_chains(pieces, normal, tol):
+def closed_form_chains(pieces, normal, level, tol):
     """Chains within ``CHAIN_SHARE tol`` of closed-form curve pieces ``pieces`` [(xyz, ta, tb,
     straight[, implicit])] (one per piece, in order; ``implicit``: the implicit equation of the
-    surface a curved piece lies on, ``core.sections.analytic``, kept on the carrier for certifying
-    its spans)."""
+    surface a curved piece lies on, ``core.sections.analytic``, kept on the carrier with the
+    plane's ``level`` for certifying its spans)."""
     if not pieces:
         return []
     carrier = ClosedFormCarrier([p[0] for p in pieces], [abs(p[2] - p[1]) for p in pieces], normal)
     carrier.segments = {i: carrier.points(np.array([[p[1], 0.0], [p[2], 0.0]]), np.array([i, i]))
                         for i, p in enumerate(pieces) if p[3]}
     carrier.implicits = {i: p[4] for i, p in enumerate(pieces) if not p[3] and len(p) > 4 and p[4] is not None}
-    carrier.level = float(pieces[0][0](np.array([pieces[0][1]]))[0] @ carrier.normal)
+    carrier.level = float(level)
     nodes = [np.linspace(p[1], p[2], 2 if p[3] else START_NODES) for p in pieces]
     return build_chains(carrier, [np.stack([t, np.zeros_like(t)], axis=1) for t in nodes], CHAIN_SHARE * tol)

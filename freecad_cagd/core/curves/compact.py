@@ -223,7 +223,7 @@ def written_forms(chains, tol):
     rest = [c for c, s in zip(fresh, shapes) if s is None]
     compact = dict(zip(map(id, rest), compact_forms(rest, CHAIN_SHARE * tol)))
     for c, s in zip(fresh, shapes):
-        c.written = (tol, s if s is not None else (compact.get(id(c)) or c))
+        c.written = (tol, s if s is not None else (compact[id(c)] or c))
     return [c.written[1] for c in chains]
 
 

@@ -4,7 +4,8 @@
 parameter ``u`` whose samples lie ON the carrier's curve with its exact frame: at ``u`` the
 span's parameter image (``chain.qcp``) is projected onto the true curve (two Newton steps
 onto ``F = 0``, the second one's evaluation giving the frame too) and the carrier gives the
-point, the unit tangent ``T`` and the signed curvature ``k`` there (``SectionCarrier.curvature_frames``, chain rule to second order).
+point, the unit tangent ``T`` and the signed curvature ``k`` there
+(``SectionCarrier.curvature_frames``, chain rule to second order).
 The piece reports ``P' = s T`` and ``P'' = k s^2 N`` (``s = |chain'(u)|``, ``N`` the left
 normal), a parametrisation-free stand-in whose point, normal and curvature ``(P' x P'') /
 |P'|^3 = k`` are the true curve's, so offsets ``P + s d N`` are points of the true offset
@@ -28,7 +29,7 @@ def _frames(chain, u):
     P, T, k = np.empty((len(u), 2)), np.empty((len(u), 2)), np.empty(len(u))
     for carrier, parts, ids, q in by_carrier([chain], [idx], [w]):
         rows = np.concatenate([r for _, r in parts])
-        P[rows], T[rows], k[rows] = carrier.curvature_frames(q, ids, newton=2)
+        P[rows], T[rows], k[rows] = carrier.curvature_frames(q, ids)
     g = chain.evaluate_at(idx, w, 1)
     sign = np.where(np.einsum("kd,kd->k", g, T) < 0, -1.0, 1.0)
     return P, T * sign[:, None], k * sign, np.hypot(g[:, 0], g[:, 1])

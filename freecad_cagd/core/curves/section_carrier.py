@@ -109,7 +109,7 @@ class SectionCarrier:
 
     def curvature_frames(self, q, ids, newton=2):
         """(plane points, unit tangents, signed curvatures) ON the curves at the Newton
-        projections of parameters ``q``: ``newton - 1`` steps along ``grad F``, then one
+        projections of parameters ``q``: ``newton - 1 >= 0`` steps along ``grad F``, then one
         evaluation to second order that gives both the last step and the frame, whose point is
         moved by that step to first order (``P - P_s ds - P_t dt``; the step is second order in
         the one before, so the tangent and curvature there differ from the foot's by rounding).
@@ -121,7 +121,7 @@ class SectionCarrier:
         ``P_s = (H_s - P W_s) / W``, ``P_ss = (H_ss - 2 P_s W_s - P W_ss) / W``,
         ``P_st = (H_st - P_s W_t - P_t W_s - P W_st) / W``; the curvature of the plane curve
         is ``(C' x C'') / |C'|^3`` in sketch coordinates (sign: the tangent's orientation)."""
-        q = self._newton(q, ids, newton - 1)[0] if newton > 1 else np.array(q, float)
+        q = self._newton(q, ids, newton - 1)[0]
         v, vs, vt, vss, vst, vtt = self._second(q, ids)
         d = self.levels[ids]
         f = v[:, 4] - d * v[:, 3]
@@ -139,7 +139,7 @@ class SectionCarrier:
         C2 = (Pss * a * a + 2 * Pst * a * b + Ptt * b * b + Ps * qa + Pt * qb) @ self.axes
         speed = np.maximum(np.hypot(C1[:, 0], C1[:, 1]), 1e-300)
         kappa = (C1[:, 0] * C2[:, 1] - C1[:, 1] * C2[:, 0]) / speed ** 3
-        step = newton_correction(f, f_s, f_t) if newton > 0 else np.zeros_like(q)
+        step = newton_correction(f, f_s, f_t)
         return self._to_plane(P - Ps * step[:, :1] - Pt * step[:, 1:], ids), C1 / speed[:, None], kappa
 
     def _to_plane(self, P, ids):

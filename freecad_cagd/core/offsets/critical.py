@@ -288,10 +288,10 @@ def _end_pairs(chains, grid, side, size, best, spacing):
     ends = [r for c, chain in enumerate(chains) if not chain.closed
             for r in (np.nonzero(chain_ids == c)[0][[0, -1]])]
     E_rows, J = [], []
+    N = np.column_stack([-T[:, 1], T[:, 0]])
     for e in ends:
         D = P - P[e]
         h = np.einsum("jk,jk->j", D, T)
-        N = np.column_stack([-T[:, 1], T[:, 0]])
         facing = side * np.einsum("jk,jk->j", -D, N) > 0
         width = np.hypot(*D.T)
         along = np.where(chain_ids == chain_ids[e], np.abs(arc - arc[e]), np.inf)

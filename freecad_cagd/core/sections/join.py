@@ -98,6 +98,14 @@ def check_summary(check):
     return {key: check[key] for key in keys if key in check}
 
 
+def certified_counts(checks):
+    """(spans certified, spans) summed over the ``checks`` that were certified, or None if none was."""
+    certified = [c for c in checks if "certified_spans" in c]
+    if not certified:
+        return None
+    return sum(c["certified_spans"] for c in certified), sum(c["spans"] for c in certified)
+
+
 def cluster_points(points, tol):
     """Labels (n,) grouping ``points`` (n, 3 or more columns; the first three count) whose
     distance chains stay below ``tol``."""
