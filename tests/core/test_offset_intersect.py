@@ -7,8 +7,8 @@ prolate cycloid, like an offset's swallowtails), wander at random, or cross anot
 """
 import numpy as np
 
-from freecad_cagd.core.offsets.intersect import segment_intersections
-from freecad_cagd.core.offsets.raw import RawPath
+from freecad_cagd.core.offsets.intersect import circle_crossings, segment_intersections
+from freecad_cagd.core.offsets.raw import EndCircle, RawPath
 
 
 def path_of(points, closed=False):
@@ -64,3 +64,27 @@ def test_a_random_walk_and_a_closed_wobbly_loop_crossed_by_a_line():
     paths = [path_of(walk), path_of(loop, closed=True), path_of(line)]
     truth = brute_force(paths)
     assert len(truth) > 20 and found(paths) == truth
+
+
+def test_end_circles_cut_a_random_walk_where_it_crosses_them():
+    """Against the sign changes of ``|X - c| - R`` at the walk's vertices (a segment crosses a
+    circle an odd number of times exactly when its ends lie on different sides; even counts
+    are the segments whose middle dips in, found by their nearest point to the centre)."""
+    rng = np.random.default_rng(5)
+    walk = path_of(np.cumsum(rng.normal(size=(300, 2)), axis=0))
+    circles = [EndCircle(walk.V[40] + (0.3, -0.2), 4.0, 1e-9), EndCircle(walk.V[200], 2.5, 1e-9)]
+    got = circle_crossings([walk], circles)
+    for c in circles:
+        side = np.hypot(*(walk.V - c.centre).T) > c.radius
+        A, r = walk.V[:-1] - c.centre, np.diff(walk.V, axis=0)
+        a = np.clip(-np.einsum("ij,ij->i", A, r) / np.einsum("ij,ij->i", r, r), 0, 1)
+        dips = (np.hypot(*(A + a[:, None] * r).T) < c.radius) & side[:-1] & side[1:]
+        want = np.where(side[:-1] != side[1:], 1, 0) + np.where(dips, 2, 0)
+        mine = [(i, x) for k, i, x in got if abs(np.hypot(*(walk.V[i] + x * r[i] - c.centre)) - c.radius) < 1e-9]
+        assert np.bincount([i for i, _ in mine], minlength=len(r)).tolist() == want.tolist()
+    assert len(got) > 10
+
+
+def test_an_end_circle_is_drawn_a_quarter_tolerance_inside():
+    assert EndCircle((1.0, 2.0), 3.0, 0.4).radius == 2.9
+    assert EndCircle((1.0, 2.0), 0.05, 0.4).radius == 0.0

@@ -57,6 +57,26 @@ def _rows(x, n, second=False):
     return p, dp, ddp
 
 
+def _power_jets(x, n, order):
+    """Rows ``d^i/dx^i`` of ``x^0 .. x^(n-1)`` for ``i <= order``: (k, order + 1, n)."""
+    out = np.zeros((x.size, order + 1, n))
+    out[:, 0] = power_rows(x, n)
+    for i in range(1, order + 1):  # d^i x^m = m (m-1) ... (m-i+1) x^(m-i)
+        out[:, i, i:] = out[:, 0, :n - i] * _falling(n, i)[i:]
+    return out
+
+
+@functools.lru_cache(maxsize=None)
+def _falling(n, i):
+    """``m (m-1) ... (m-i+1)`` for ``m < n`` (read-only)."""
+    e = np.arange(n, dtype=float)
+    out = np.ones(n)
+    for j in range(i):
+        out *= e - j
+    out.setflags(write=False)
+    return out
+
+
 def _point_partials(v, vs, vt):
     """The surface point ``P = H / W`` and its partials ``P_s = (H_s - P W_s) / W``, ``P_t``
     from the forms' values and first partials (k, 5) each."""
@@ -107,6 +127,27 @@ class SectionCarrier:
         T = _rows(q[:, 1], Q, second=True)
         return self._forms([(S[i], T[j]) for i, j in ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2))], ids)
 
+    def _jets(self, q, ids, order):
+        """All partials ``d^(i+j) / ds^i dt^j`` of the five power forms for ``i, j <= order`` at
+        parameters ``q``: an array (k, 5, order + 1, order + 1), from two matrix products per row
+        (``A = stack T^T``, then ``S A``, with ``S``, ``T`` the rows of ``d^i/dx^i x^n``), the rows'
+        patches gathered in blocks of ``GATHER_ROWS`` (one patch: none gathered). It takes a few
+        dozen array operations however many rows, which is what small batches cost."""
+        c, five, P, Q = self.stacks.shape
+        S, T = _power_jets(q[:, 0], P, order), _power_jets(q[:, 1], Q, order)
+        pid = self.patch_of[ids]
+        out = np.empty((len(ids), five, order + 1, order + 1))
+        if len(ids) and (pid == pid[0]).all():
+            A = self.stacks[pid[0]].reshape(five * P, Q) @ T.transpose(0, 2, 1)  # (k, 5 P, o + 1)
+            out[:] = S[:, None] @ A.reshape(-1, five, P, order + 1)
+            return out
+        flat = self.stacks.reshape(c, five * P, Q)
+        for lo in range(0, len(ids), GATHER_ROWS):
+            rows = slice(lo, lo + GATHER_ROWS)
+            A = flat[pid[rows]] @ T[rows].transpose(0, 2, 1)
+            out[rows] = S[rows, None] @ A.reshape(-1, five, P, order + 1)
+        return out
+
     def curvature_frames(self, q, ids, newton=2):
         """(plane points, unit tangents, signed curvatures) ON the curves at the Newton
         projections of parameters ``q``: ``newton - 1 >= 0`` steps along ``grad F``, then one
@@ -120,26 +161,33 @@ class SectionCarrier:
         2 P_st tau_s tau_t + P_tt tau_t^2 + P_s q''_s + P_t q''_t``, where ``P = H / W`` gives
         ``P_s = (H_s - P W_s) / W``, ``P_ss = (H_ss - 2 P_s W_s - P W_ss) / W``,
         ``P_st = (H_st - P_s W_t - P_t W_s - P W_st) / W``; the curvature of the plane curve
-        is ``(C' x C'') / |C'|^3`` in sketch coordinates (sign: the tangent's orientation)."""
-        q = self._newton(q, ids, newton - 1)[0]
-        v, vs, vt, vss, vst, vtt = self._second(q, ids)
-        d = self.levels[ids]
-        f = v[:, 4] - d * v[:, 3]
-        f_s, f_t = vs[:, 4] - d * vs[:, 3], vt[:, 4] - d * vt[:, 3]
-        f_ss, f_st, f_tt = vss[:, 4] - d * vss[:, 3], vst[:, 4] - d * vst[:, 3], vtt[:, 4] - d * vtt[:, 3]
-        W, Ws, Wt = v[:, 3:4], vs[:, 3:4], vt[:, 3:4]
-        P, Ps, Pt = _point_partials(v, vs, vt)
-        Pss = (vss[:, :3] - 2 * Ps * Ws - P * vss[:, 3:4]) / W
-        Pst = (vst[:, :3] - Ps * Wt - Pt * Ws - P * vst[:, 3:4]) / W
-        Ptt = (vtt[:, :3] - 2 * Pt * Wt - P * vtt[:, 3:4]) / W
-        a, b = (-f_t)[:, None], f_s[:, None]
-        qa = (-f_st * a[:, 0] - f_tt * b[:, 0])[:, None]
-        qb = (f_ss * a[:, 0] + f_st * b[:, 0])[:, None]
+        is ``(C' x C'') / |C'|^3`` in sketch coordinates (sign: the tangent's orientation).
+        The forms come from :meth:`_jets` (``F = N - d W`` is their last row minus ``d`` times
+        the fourth)."""
+        q = np.array(q, float)
+        d = self.levels[ids][:, None, None]
+        for _ in range(newton - 1):
+            J = self._jets(q, ids, 1)
+            F = J[:, 4] - d * J[:, 3]
+            q -= newton_correction(F[:, 0, 0], F[:, 1, 0], F[:, 0, 1])
+        J = self._jets(q, ids, 2)
+        F = J[:, 4] - d * J[:, 3]
+        W = J[:, 3:4]  # (k, 1, 3, 3)
+        H = J[:, :3]
+        P = H[..., 0, 0] / W[..., 0, 0]
+        Ps = (H[..., 1, 0] - P * W[..., 1, 0]) / W[..., 0, 0]
+        Pt = (H[..., 0, 1] - P * W[..., 0, 1]) / W[..., 0, 0]
+        Pss = (H[..., 2, 0] - 2 * Ps * W[..., 1, 0] - P * W[..., 2, 0]) / W[..., 0, 0]
+        Pst = (H[..., 1, 1] - Ps * W[..., 0, 1] - Pt * W[..., 1, 0] - P * W[..., 1, 1]) / W[..., 0, 0]
+        Ptt = (H[..., 0, 2] - 2 * Pt * W[..., 0, 1] - P * W[..., 0, 2]) / W[..., 0, 0]
+        a, b = -F[:, 0, 1, None], F[:, 1, 0, None]
+        qa = -F[:, 1, 1, None] * a - F[:, 0, 2, None] * b
+        qb = F[:, 2, 0, None] * a + F[:, 1, 1, None] * b
         C1 = (Ps * a + Pt * b) @ self.axes
         C2 = (Pss * a * a + 2 * Pst * a * b + Ptt * b * b + Ps * qa + Pt * qb) @ self.axes
         speed = np.maximum(np.hypot(C1[:, 0], C1[:, 1]), 1e-300)
         kappa = (C1[:, 0] * C2[:, 1] - C1[:, 1] * C2[:, 0]) / speed ** 3
-        step = newton_correction(f, f_s, f_t)
+        step = newton_correction(F[:, 0, 0], F[:, 1, 0], F[:, 0, 1])
         return self._to_plane(P - Ps * step[:, :1] - Pt * step[:, 1:], ids), C1 / speed[:, None], kappa
 
     def _to_plane(self, P, ids):

@@ -8,7 +8,9 @@ and ``B0 + beta s`` cross where ``alpha = (B0 - A0) x s / (r x s)`` and
 ``beta = (B0 - A0) x r / (r x s)`` both lie in ``[0, 1)`` (``x``: the 2D cross product),
 computed on coordinates divided by a power of two (exact) so that nothing overflows.
 Where both segments lie on piece offsets, the crossing is refined by Newton on
-``O_a(t1) = O_b(t2)`` with the exact offsets ``O = P + s d N``.
+``O_a(t1) = O_b(t2)`` with the exact offsets ``O = P + s d N``. The circles about open
+ends cut the paths exactly (``circle_crossings``: a quadratic per segment), with no
+polygon of their own.
 """
 import math
 
@@ -88,13 +90,17 @@ def _drop_simple_runs(paths, ch, I, J):
     return I[keep], J[keep]
 
 
-def segment_intersections(paths, size=4):
+def segment_intersections(paths, size=4, live=None):
     """All crossings ``(k1, i1, a1, k2, i2, a2)`` of segments of the paths (``a``: fraction along
-    the segment, in [0, 1)); neighbouring segments of one path are not compared."""
+    the segment, in [0, 1)); neighbouring segments of one path are not compared. With ``live``,
+    only the crossings on at least one of the first ``live`` paths are sought."""
     ch = _chunks(paths, size)
     if len(ch) == 0:
         return []
     I, J = _overlapping_chunks(ch)
+    if live is not None:
+        mine = np.minimum(ch[I, 0], ch[J, 0]) < live
+        I, J = I[mine], J[mine]
     I, J = _drop_simple_runs(paths, ch, I, J)
     # all segment pairs of the overlapping chunk pairs at once: (pairs, size, size) grids
     off = np.arange(size)
@@ -174,15 +180,57 @@ def _refine_crossing(pa, i, a, pb, j, b, distance):
     return 0.5 * (O1 + O2)
 
 
-def crossing_cuts(paths, distance):
+def circle_crossings(paths, circles):
+    """Crossings ``(k, i, a)`` of the segments of the paths with the circles (``centre``,
+    ``radius``): on segment ``A + a r`` the roots in ``[0, 1)`` of ``|A - c + a r|^2 = R^2``, a
+    quadratic ``r.r a^2 + 2 r.(A - c) a + |A - c|^2 - R^2`` solved without cancellation (the
+    root of larger size from the sign of the middle coefficient, the other as the product over
+    it), on coordinates divided by a power of two (exact; no overflow). A tangent segment
+    (no real root) touches and does not cut."""
+    out = []
+    if not circles:
+        return out
+    top = max(max(float(np.abs(c.centre).max()) + c.radius for c in circles),
+              max((float(np.abs(p.V).max()) for p in paths if len(p.V)), default=0.0))
+    scale = 2.0 ** math.frexp(top)[1] if top > 0 and math.isfinite(top) else 1.0
+    C = np.array([c.centre for c in circles]) / scale
+    R = np.array([c.radius for c in circles]) / scale
+    for k, path in enumerate(paths):
+        budget.check("cutting the raw offsets by the end circles")
+        V = path.V / scale
+        if len(V) < 2:
+            continue
+        A, r = V[:-1, None, :] - C[None], (V[1:] - V[:-1])[:, None, :]
+        a = np.einsum("sd,sd->s", r[:, 0], r[:, 0])[:, None]
+        b = 2.0 * np.einsum("scd,scd->sc", np.broadcast_to(r, A.shape), A)
+        c = np.einsum("scd,scd->sc", A, A) - R[None] ** 2
+        disc = b * b - 4.0 * a * c
+        ok = (disc > 0) & (a > 0)
+        root = np.sqrt(np.where(ok, disc, 0.0))
+        big = -0.5 * (b + np.where(b >= 0, root, -root))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            pair = np.stack([big / a, c / big])
+        hit = ok[None] & np.isfinite(pair) & (pair >= 0) & (pair < 1)
+        for n, i, _c in zip(*np.nonzero(hit)):
+            out.append((k, int(i), float(pair[n, i, _c])))
+    return out
+
+
+def crossing_cuts(paths, distance, circles=(), live=None):
     """Per path, the sorted cuts ``(position, node id, point)`` at all crossings of the paths
-    (position = segment index + fraction along it); node ids number the crossings."""
-    crossings = segment_intersections(paths)
+    and with the ``circles`` (position = segment index + fraction along it); node ids number
+    the crossings. With ``live``, only the first ``live`` paths are cut by the circles, and
+    crossings of two later paths are not sought (those only cut, they are never kept)."""
+    crossings = segment_intersections(paths, live=live)
     cuts = [[] for _ in paths]
     for node, (k1, i, a, k2, j, b) in enumerate(crossings):
         X = _refine_crossing(paths[k1], i, a, paths[k2], j, b, distance)
         cuts[k1].append((i + a, node, X))
         cuts[k2].append((j + b, node, X))
+    cut_paths = paths if live is None else paths[:live]
+    for node, (k, i, a) in enumerate(circle_crossings(cut_paths, circles), start=len(crossings)):
+        V = paths[k].V
+        cuts[k].append((i + a, node, V[i] + a * (V[i + 1] - V[i])))
     for c in cuts:
         c.sort(key=lambda e: e[0])
     return cuts

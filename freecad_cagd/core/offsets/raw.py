@@ -189,10 +189,15 @@ def _tangent(n):
     return np.array([n[1], -n[0]])
 
 
+class EndCircle:
+    """The circle of radius ``distance`` about an open chain's end: it only cuts the raw paths
+    in the trimming (``intersect.circle_crossings``, with no polygon) and is never kept.
 
-def end_circle(centre, distance, tol):
-    """The circle of radius ``distance`` about an open chain's end, as a closed path
-    (it only cuts the other paths in the trimming and is never kept)."""
-    path = RawPath(closed=True)
-    path.add_run("cut", arc_points(np.asarray(centre, float), (1.0, 0.0), 2 * math.pi, distance, tol))
-    return path.finish()
+    It is drawn ``tol / 4`` inside (``radius``), as a polygon of chords within ``tol / 4``
+    would lie: the raw offset of the chain touches the circle at its own end, tangentially
+    (``O = P + d N`` with ``O'`` along the tangent), and its first chord, within ``tol / 4`` of
+    the offset, would dip into the exact circle and cut it there."""
+
+    def __init__(self, centre, distance, tol):
+        self.centre = np.asarray(centre, dtype=float)
+        self.radius = max(float(distance) - 0.25 * tol, 0.0)

@@ -29,7 +29,7 @@ from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.offsets.assemble import assemble
 from freecad_cagd.core.offsets.distance import SharpDistance, SourceDistance, keep_tolerance
 from freecad_cagd.core.offsets.intersect import crossing_cuts
-from freecad_cagd.core.offsets.raw import JOINS, SIDES, end_circle, raw_offset_paths
+from freecad_cagd.core.offsets.raw import JOINS, SIDES, EndCircle, raw_offset_paths
 
 
 def _slice(path, start, end):
@@ -107,22 +107,23 @@ def _probe_points(pts):
     return np.column_stack([np.interp(s, L, pts[:, 0]), np.interp(s, L, pts[:, 1])])
 
 
-def trim(paths, dist, distance, tol, cutters=()):
+def trim(paths, dist, distance, tol, cutters=(), circles=()):
     """Cut the raw paths at their crossings and keep the pieces at distance >= d - tol.
 
-    ``cutters`` only cut and are never kept. That cutting is complete: the boundary of
+    ``cutters`` (raw paths) and ``circles`` (``raw.EndCircle``) only cut and are never kept
+    (so their crossings with each other are not sought). That cutting is complete: the boundary of
     the near set ``{q : dist(q, C) < d}`` is made of points at distance exactly ``d``
     whose nearest source point is either a smooth point ``P`` of a piece (the point is
     then ``P + s d N`` on the raw offset of one side, joins included) or an end of an
-    open chain (the point is on the circle of radius ``d`` about it). So when the paths
-    and cutters hold the raw offsets of *both* sides and the circles about the open
+    open chain (the point is on the circle of radius ``d`` about it). So when the paths,
+    cutters and circles hold the raw offsets of *both* sides and the circles about the open
     ends, a piece between two cuts never crosses that boundary: it lies wholly in the
     near set or wholly outside it (touching it at most), and the median distance of 7
     probes over its interior decides it. (At a corner the nearest point may be the corner
     itself only on the convex side, where the join is the boundary: the round join's arc
     of that circle, or the sharp join's miter, whose kite ``dist`` counts as near.)"""
     every = list(paths) + list(cutters)
-    cuts = crossing_cuts(every, distance)
+    cuts = crossing_cuts(every, distance, circles, live=len(paths))
     subs = [sub for sub in _split(every, cuts) if sub.path_id < len(paths) and len(sub.pts) >= 2]
     keep_tol = keep_tolerance(tol, distance)
     kept = []
@@ -224,13 +225,14 @@ def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progres
     live = [k for k in range(len(paths)) if k not in collapsed]
     paths, owner = [paths[k] for k in live], [owner[k] for k in live]
     capped = side == "both" and join == "round"  # open chains are then closed tubes
-    cutters = [] if capped else [end_circle(P, d, tol) for chain in chains if not chain.closed
+    circles = [] if capped else [EndCircle(P, d, tol) for chain in chains if not chain.closed
                                  for P in (chain.pieces[0].start(), chain.pieces[-1].end())]
+    cutters = []
     other = tuple(s for s in SIDES["both"] if s not in SIDES[side])
     for c, chain in enumerate(chains if other else ()):  # the other side's raw offsets cut too
         if not (chain.closed and other == (1,) and d > extent.half_width(c) + tol):  # (no inside left)
             cutters += raw_offset_paths(chain, other, d, join, tol)
-    result = trim(paths, dist, d, tol, cutters)
+    result = trim(paths, dist, d, tol, cutters, circles)
     report(len(chains) + 1, len(chains) + 1)
     messages += _vanished_messages(chains, paths, owner, result, d)
     return OffsetResult(result, messages, d, side, join, points, tol)
