@@ -22,6 +22,8 @@ from freecad_cagd.core.poly.dense import power_rows
 from freecad_cagd.core.sections.patch import newton_correction
 
 GATHER_ROWS = 8192  # rows whose patches are gathered at once (a copy of 8192 x 5 x P x Q floats at most)
+JET_GROUPS = 16  # a jet's rows on at most this many patches (and at least JET_GROUP_ROWS rows
+JET_GROUP_ROWS = 64  # per patch on average) are evaluated patch by patch; others gather their patches
 
 
 def plane_frame(normal):
@@ -129,23 +131,28 @@ class SectionCarrier:
 
     def _jets(self, q, ids, order):
         """All partials ``d^(i+j) / ds^i dt^j`` of the five power forms for ``i, j <= order`` at
-        parameters ``q``: an array (k, 5, order + 1, order + 1), from two matrix products per row
-        (``A = stack T^T``, then ``S A``, with ``S``, ``T`` the rows of ``d^i/dx^i x^n``), the rows'
-        patches gathered in blocks of ``GATHER_ROWS`` (one patch: none gathered). It takes a few
-        dozen array operations however many rows, which is what small batches cost."""
+        parameters ``q``: an array (k, 5, order + 1, order + 1). Per patch, two matrix products
+        (``A = T stack^T``, then ``A S^T``, with ``S``, ``T`` the rows of ``d^i/dx^i x^n``); with
+        more than ``JET_GROUPS`` patches among the rows, or fewer than ``JET_GROUP_ROWS`` rows per
+        patch, the rows' patches are gathered instead (in blocks of ``GATHER_ROWS``). A few dozen array operations however many rows, which
+        is what small batches cost."""
         c, five, P, Q = self.stacks.shape
         S, T = _power_jets(q[:, 0], P, order), _power_jets(q[:, 1], Q, order)
         pid = self.patch_of[ids]
-        out = np.empty((len(ids), five, order + 1, order + 1))
-        if len(ids) and (pid == pid[0]).all():
-            A = self.stacks[pid[0]].reshape(five * P, Q) @ T.transpose(0, 2, 1)  # (k, 5 P, o + 1)
-            out[:] = S[:, None] @ A.reshape(-1, five, P, order + 1)
+        k, o1 = len(ids), order + 1
+        out = np.empty((k, five, o1, o1))
+        patches = np.unique(pid)
+        if len(patches) == 1 or (len(patches) <= JET_GROUPS and k >= JET_GROUP_ROWS * len(patches)):
+            for g in patches:
+                rows = np.nonzero(pid == g)[0] if len(patches) > 1 else slice(None)
+                A = (T[rows].reshape(-1, Q) @ self.stacks[g].reshape(five * P, Q).T).reshape(-1, o1 * five, P)
+                out[rows] = (A @ S[rows].transpose(0, 2, 1)).reshape(-1, o1, five, o1).transpose(0, 2, 3, 1)
             return out
         flat = self.stacks.reshape(c, five * P, Q)
-        for lo in range(0, len(ids), GATHER_ROWS):
+        for lo in range(0, k, GATHER_ROWS):
             rows = slice(lo, lo + GATHER_ROWS)
             A = flat[pid[rows]] @ T[rows].transpose(0, 2, 1)
-            out[rows] = S[rows, None] @ A.reshape(-1, five, P, order + 1)
+            out[rows] = S[rows, None] @ A.reshape(-1, five, P, o1)
         return out
 
     def curvature_frames(self, q, ids, newton=2):

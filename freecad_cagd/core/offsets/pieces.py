@@ -52,6 +52,7 @@ class Piece:
         self.label = label
         self.batch = batch
         self.cache = {}
+        self._ends = {}
         self.min_samples = 16  # equal steps between breaks the sampler starts from
         self.straight = False  # a straight segment: its two end samples are exact
 
@@ -86,10 +87,16 @@ class Piece:
         return rev
 
     def start(self):
-        return self.point(self.domain[0])
+        return self._end_point(0)
 
     def end(self):
-        return self.point(self.domain[1])
+        return self._end_point(1)
+
+    def _end_point(self, which):
+        """The point at ``domain[which]``, evaluated once (chaining and trimming ask often)."""
+        if which not in self._ends:
+            self._ends[which] = self.point(self.domain[which])
+        return self._ends[which].copy()
 
 
 def piece_from_bspline(curve, label=None):
