@@ -12,7 +12,10 @@ of each row (all curves are processed together, vectorised):
   the benchmark faces), and ``project_points(q, ids, iterations) -> (q, points)``;
 * ``points(q, ids) -> points``;
 * optionally ``monotone = True``: the parameter runs monotonically along each curve, so
-  the parameter guesses of a span are clamped between its end parameters.
+  the parameter guesses of a span are clamped between its end parameters;
+* optionally ``check_points(q_a, q_b, guess, ids) -> (q, points)``: true check points of
+  the spans from ``q_a`` to ``q_b`` near the guesses (m, CHECKS, 2), in place of their
+  projections (a carrier that holds true points already, such as sampled offsets).
 
 Each span between consecutive nodes ``p_i, p_{i+1}`` is the cubic Hermite span with
 end derivatives ``h_i T_i``, ``h_i T_{i+1}`` (``h_i = |p_{i+1} - p_i|``, ``T`` the
@@ -159,9 +162,12 @@ def _check(nodes, a, b, extra=None, extra_span=None):
     guess = _param_hermite(nodes.q[a], g0, nodes.q[b], g1, w)
     if getattr(nodes.carrier, "monotone", False):  # the parameter runs monotonically along each span
         guess = np.clip(guess, np.minimum(nodes.q[a], nodes.q[b])[:, None], np.maximum(nodes.q[a], nodes.q[b])[:, None])
-    ids = np.repeat(nodes.ids[a], CHECKS)
-    qt, truth = nodes.carrier.project_points(guess.reshape(-1, 2), ids, iterations=2)
-    qt, truth = qt.reshape(guess.shape), truth.reshape(len(a), CHECKS, -1)
+    if hasattr(nodes.carrier, "check_points"):  # true points the carrier knows already
+        qt, truth = nodes.carrier.check_points(nodes.q[a], nodes.q[b], guess, nodes.ids[a])
+    else:
+        ids = np.repeat(nodes.ids[a], CHECKS)
+        qt, truth = nodes.carrier.project_points(guess.reshape(-1, 2), ids, iterations=2)
+        qt, truth = qt.reshape(guess.shape), truth.reshape(len(a), CHECKS, -1)
     moved = np.linalg.norm(qt - guess, axis=-1)
     reach = np.linalg.norm(nodes.q[b] - nodes.q[a], axis=1)[:, None]
     # from the span's own parameters two Newton steps settle the check points (against 8 steps:

@@ -30,29 +30,58 @@ from .primitives import Arc, Line, recognise
 
 GAUSS_NEWTON = 4  # steps projecting a stretch's points onto the true offset
 SLIVER = 1e-3  # stretches shorter than this many tolerances are rounding, not drawn
+KNOWN_PER_CHECK = 2  # samples per check point a span must hold to be checked at samples
 NODE_STRIDE = 16  # the chain starts from every 16th point (the offset's polyline is within
 # tol / 4, far denser than spans within tol / 2 need) and refines where the check asks
 
 
 class OffsetCarrier:
     """Offsets ``O(t) = P(t) + s d N(t)`` of source pieces: curve ``i`` is ``curves[i]`` =
-    (piece, side) at distance ``distance``; parameters ``q = (t, 0)``."""
+    (piece, side) at distance ``distance``; parameters ``q = (t, 0)``.
+
+    The offset sampler's exact frames of each piece (``pieces.sample_frames``, cached on the
+    piece) are true points of ``O`` already: a node at a sampled parameter takes its frame
+    from there, and a span holding at least ``KNOWN_PER_CHECK`` samples per check point is
+    checked at the samples nearest to its guesses (``check_points``) rather than at new
+    evaluations."""
     monotone = True
 
     def __init__(self, curves, distance):
         self.curves, self.distance = list(curves), float(distance)
+        self.known = [_sampled(piece) for piece, _side in self.curves]
 
     def _frames(self, q, ids):
-        """(O, O') at parameters ``q`` of curves ``ids`` (rows)."""
+        """(O, O') at parameters ``q`` of curves ``ids`` (rows): sampled frames where ``t`` is a
+        sample's parameter, new evaluations elsewhere."""
         O, dO = np.empty((len(ids), 2)), np.empty((len(ids), 2))
         for i in np.unique(ids):
             rows = np.nonzero(ids == i)[0]
             piece, side = self.curves[int(i)]
-            P, D1, D2 = piece.frames(q[rows, 0])
-            N, _speed, kappa = frame_quantities(D1, D2)
+            t = q[rows, 0]
+            P, N = np.empty((len(t), 2)), np.empty((len(t), 2))
+            speed, kappa = np.empty(len(t)), np.empty(len(t))
+            at, hit = self._sample_index(int(i), t)
+            known = self.known[int(i)]
+            if hit.any():
+                for out, arr in zip((P, N, speed, kappa), known[1:]):
+                    out[hit] = arr[at[hit]]
+            if not hit.all():
+                miss = ~hit
+                P[miss], D1, D2 = piece.frames(t[miss])
+                N[miss], speed[miss], kappa[miss] = frame_quantities(D1, D2)
             O[rows] = P + side * self.distance * N
-            dO[rows] = D1 * (1.0 - side * self.distance * kappa)[:, None]
+            tangent = np.column_stack([N[:, 1], -N[:, 0]])  # P' / |P'| for the left normal N
+            dO[rows] = (speed * (1.0 - side * self.distance * kappa))[:, None] * tangent
         return O, dO
+
+    def _sample_index(self, i, t):
+        """(index of the sample at each parameter ``t``, whether it is exactly there)."""
+        known = self.known[i]
+        if known is None:
+            return np.zeros(len(t), int), np.zeros(len(t), bool)
+        kt = known[0]
+        at = np.clip(np.searchsorted(kt, t), 0, len(kt) - 1)
+        return at, kt[at] == t
 
     def points(self, q, ids):
         return self._frames(np.asarray(q, float), ids)[0]
@@ -69,6 +98,39 @@ class OffsetCarrier:
 
     def project_points(self, q, ids, iterations=None):
         return self.project(q, ids), self.points(q, ids)
+
+    def check_points(self, qa, qb, guess, ids):
+        """True check points of the spans ``qa -> qb`` (see the class docstring): each guess
+        moved to the nearest sample strictly inside its span where the span holds at least
+        ``KNOWN_PER_CHECK`` samples per guess, evaluated where it does not."""
+        q = np.array(guess, float)
+        checks = q.shape[1]
+        for i in np.unique(ids):
+            known = self.known[int(i)]
+            if known is None:
+                continue
+            kt = known[0]
+            rows = np.nonzero(ids == i)[0]
+            lo, hi = np.minimum(qa[rows, 0], qb[rows, 0]), np.maximum(qa[rows, 0], qb[rows, 0])
+            first, last = np.searchsorted(kt, lo, side="right"), np.searchsorted(kt, hi, side="left") - 1
+            dense = last - first + 1 >= KNOWN_PER_CHECK * checks
+            if not dense.any():
+                continue
+            rows, first, last = rows[dense], first[dense], last[dense]
+            t = q[rows, :, 0]
+            j = np.clip(np.searchsorted(kt, t), 1, len(kt) - 1)
+            j = np.where(np.abs(kt[j - 1] - t) <= np.abs(kt[j] - t), j - 1, j)
+            q[rows, :, 0] = kt[np.clip(j, first[:, None], last[:, None])]
+        return q, self.points(q.reshape(-1, 2), np.repeat(ids, checks)).reshape(q.shape[0], checks, -1)
+
+
+def _sampled(piece):
+    """The densest sampling ``(t, P, N, speed, kappa)`` cached on ``piece`` (None if none)."""
+    best = None
+    for _reach, data in piece.cache.values():
+        if best is None or len(data[0]) > len(best[0]):
+            best = data
+    return best
 
 
 def _guess_params(path, run, pos):

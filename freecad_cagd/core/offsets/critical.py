@@ -41,6 +41,9 @@ GRID_SAMPLES = 4  # grid points per adaptive sample of the source, up to GRID_PO
 MAX_NEWTON = 500
 MAX_STALE = 40
 NEWTON_BLOCK = 32  # cells whose Newton iterations run together
+NEWTON_STOP = 1e-12  # relative parameter step at which a Newton iteration stops: its points are then
+# at the rounding of the exact frames (a few 1e-16 of the coordinates, which reach 1e4 of the
+# parameters), far below the 1e-9 the critical distances are asked for
 
 
 def cusp_distance(chains, side, tol):
@@ -133,6 +136,13 @@ def _frames_at(pieces, pid, t):
     return out[:, 0], out[:, 1], out[:, 2]
 
 
+def _pair_frames(pieces, pid_a, a, pid_b, b):
+    """``_frames_at`` of both ends of pairs in one batch: ``((P, Q), (P', Q'), (P'', Q''))``."""
+    n = len(a)
+    return tuple((x[:n], x[n:]) for x in _frames_at(pieces, np.concatenate([pid_a, pid_b]),
+                                                     np.concatenate([a, b])))
+
+
 def _dot(u, v):
     return u[:, 0] * v[:, 0] + u[:, 1] * v[:, 1]
 
@@ -150,8 +160,7 @@ def _newton_double_normals(pieces, pid_a, a, pid_b, b):
         idx = np.nonzero(active)[0]
         if len(idx) == 0:
             break
-        P, P1, P2 = _frames_at(pieces, pid_a[idx], a[idx])
-        Q, Q1, Q2 = _frames_at(pieces, pid_b[idx], b[idx])
+        (P, Q), (P1, Q1), (P2, Q2) = _pair_frames(pieces, pid_a[idx], a[idx], pid_b[idx], b[idx])
         D = Q - P
         F0, F1 = _dot(D, P1), _dot(D, Q1)
         J00, J01 = -_dot(P1, P1) + _dot(D, P2), _dot(Q1, P1)
@@ -167,12 +176,11 @@ def _newton_double_normals(pieces, pid_a, a, pid_b, b):
                    | (b[idx] < dom_b[idx, 0]) | (b[idx] > dom_b[idx, 1]))
         failed = singular | outside
         ok[idx[failed]] = False
-        done = np.maximum(np.abs(s0), np.abs(s1)) <= 1e-14 * (1 + np.abs(a[idx]) + np.abs(b[idx]))
+        done = np.maximum(np.abs(s0), np.abs(s1)) <= NEWTON_STOP * (1 + np.abs(a[idx]) + np.abs(b[idx]))
         active[idx[failed | done]] = False
     P, P1, Q, Q1 = (np.full((len(a), 2), np.nan) for _ in range(4))
     idx = np.nonzero(ok)[0]  # still inside the domains
-    P[idx], P1[idx], _ = _frames_at(pieces, pid_a[idx], a[idx])
-    Q[idx], Q1[idx], _ = _frames_at(pieces, pid_b[idx], b[idx])
+    (P[idx], Q[idx]), (P1[idx], Q1[idx]), _ = _pair_frames(pieces, pid_a[idx], a[idx], pid_b[idx], b[idx])
     D = Q[idx] - P[idx]
     scale = np.hypot(*D.T) * np.maximum(np.hypot(*P1[idx].T), np.hypot(*Q1[idx].T))
     ok[idx] = (np.abs(_dot(D, P1[idx])) <= 1e-8 * scale) & (np.abs(_dot(D, Q1[idx])) <= 1e-8 * scale)
@@ -283,7 +291,8 @@ def _end_pairs(chains, grid, side, size, best, spacing):
     from ``E`` along its own chain than from it in the plane: sign changes of ``(P_j - E) . T_j``
     along the grid (only those whose sampled half-width could beat ``best``, facing ``E`` at a
     sample), refined together per piece by Newton on ``h(t) = (P(t) - E) . P'(t)``,
-    ``h' = |P'|^2 + (P - E) . P''``, within the grid step."""
+    ``h' = |P'|^2 + (P - E) . P''``, within the grid step (each foot until its own step is
+    rounding)."""
     pieces, ids, ts, chain_ids, arc, loop, P, T = grid
     ends = [r for c, chain in enumerate(chains) if not chain.closed
             for r in (np.nonzero(chain_ids == c)[0][[0, -1]])]
@@ -307,13 +316,17 @@ def _end_pairs(chains, grid, side, size, best, spacing):
     E = P[e_of]
     lo, hi = ts[j], ts[j + 1]
     t = 0.5 * (lo + hi)
+    active = np.ones(len(t), bool)  # a foot stops once its step (clipped to its cell) is rounding
     for _ in range(12):
-        Q, D1, D2 = _frames_at(pieces, ids[j], t)
-        dh = np.einsum("kd,kd->k", D1, D1) + np.einsum("kd,kd->k", Q - E, D2)
-        step = np.einsum("kd,kd->k", Q - E, D1) / np.where(dh != 0, dh, np.inf)
-        t = np.clip(t - step, lo, hi)
-        if np.all(np.abs(step) <= 1e-14 * (1 + np.abs(t))):
+        k = np.nonzero(active)[0]
+        if not len(k):
             break
+        Q, D1, D2 = _frames_at(pieces, ids[j[k]], t[k])
+        dh = np.einsum("kd,kd->k", D1, D1) + np.einsum("kd,kd->k", Q - E[k], D2)
+        step = np.einsum("kd,kd->k", Q - E[k], D1) / np.where(dh != 0, dh, np.inf)
+        new = np.clip(t[k] - step, lo[k], hi[k])
+        active[k[np.abs(new - t[k]) <= NEWTON_STOP * (1 + np.abs(new))]] = False
+        t[k] = new
     Q, D1, _ = _frames_at(pieces, ids[j], t)
     width = np.hypot(*(Q - E).T)
     along = np.where(chain_ids[j] == chain_ids[e_of], np.abs(arc[j] - arc[e_of]), np.inf)

@@ -1,0 +1,78 @@
+"""The offset's spans checked at the sampler's true points (``offset_curves.OffsetCarrier``).
+
+An ellipse's offset ``O(t) = E(t) + d N(t)`` is known in closed form. The carrier checks a
+span that holds enough of the sampler's points at those points (each strictly inside the
+span, and exactly the offset there), and the chain it builds stays within its tolerance
+of the closed-form offset at 2000 points, each measured by Newton on ``|X - O(t)|``.
+"""
+import numpy as np
+
+from freecad_cagd.core.curves.build import build_chains
+from freecad_cagd.core.curves.offset_curves import OffsetCarrier
+from freecad_cagd.core.offsets.pieces import Piece, sample_frames
+
+A, B, D, TOL = 5.0, 2.0, 0.7, 1e-6
+
+
+def ellipse(calls):
+    def batch(ts):
+        ts = np.asarray(ts, float).reshape(-1)
+        calls.append(len(ts))
+        c, s = np.cos(ts), np.sin(ts)
+        out = np.empty((len(ts), 3, 2))
+        out[:, 0] = np.column_stack([A * c, B * s])
+        out[:, 1] = np.column_stack([-A * s, B * c])
+        out[:, 2] = np.column_stack([-A * c, -B * s])
+        return out
+    return Piece(lambda t: batch([t])[0], (0.0, 2.0), batch=batch)
+
+
+def true_offset(t):
+    c, s = np.cos(t), np.sin(t)
+    speed = np.hypot(A * s, B * c)
+    return np.column_stack([A * c + D * B * c / speed, B * s + D * A * s / speed])  # the right side
+
+
+def distance_to_offset(X):
+    """Distance of points to the closed-form offset: the nearest of a dense grid, then Newton
+    on the squared distance with derivatives by central differences (step 1e-6)."""
+    grid = np.linspace(-0.2, 2.2, 20001)
+    O = true_offset(grid)
+    t = grid[np.argmin(((X[:, None, :] - O[None]) ** 2).sum(-1), axis=1)]
+    h = 1e-6
+    for _ in range(8):
+        f = lambda u: ((X - true_offset(u)) ** 2).sum(1)
+        g = (f(t + h) - f(t - h)) / (2 * h)
+        g2 = (f(t + h) - 2 * f(t) + f(t - h)) / (h * h)
+        t = t - g / np.where(g2 > 0, g2, np.inf)
+    return np.hypot(*(X - true_offset(t)).T)
+
+
+def test_spans_with_enough_samples_are_checked_at_them():
+    calls = []
+    piece = ellipse(calls)
+    t, P, N, speed, kappa = sample_frames(piece, TOL, D)
+    carrier = OffsetCarrier([(piece, -1)], D)
+    qa, qb = np.array([[t[0], 0.0], [t[5], 0.0]]), np.array([[t[40], 0.0], [t[7], 0.0]])
+    guess = np.stack([np.column_stack([np.linspace(a, b, 7)[1:-1], np.zeros(5)])
+                      for a, b in zip(qa[:, 0], qb[:, 0])])
+    before = len(calls)
+    q, truth = carrier.check_points(qa, qb, guess, np.zeros(2, int))
+    wide = q[0, :, 0]
+    assert set(wide) <= set(t) and np.all((wide > t[0]) & (wide < t[40]))  # samples, inside the span
+    assert np.allclose(truth[0], true_offset(wide), atol=1e-12, rtol=0)
+    fresh = int(np.sum(~np.isin(guess[1, :, 0], t)))  # the narrow span's guesses at no sample
+    assert len(calls) == before + 1 and calls[-1] == fresh >= 4  # only they are evaluated anew
+    assert np.allclose(truth[1], true_offset(q[1, :, 0]), atol=1e-12, rtol=0)
+
+
+def test_the_chain_on_sampled_checks_stays_within_its_tolerance_of_the_true_offset():
+    piece = ellipse([])
+    t = sample_frames(piece, TOL, D)[0]
+    nodes = np.column_stack([t[::16], np.zeros(len(t[::16]))])
+    if nodes[-1, 0] != t[-1]:
+        nodes = np.vstack([nodes, [t[-1], 0.0]])
+    (chain,) = build_chains(OffsetCarrier([(piece, -1)], D), [nodes], 0.5 * TOL)
+    u = np.linspace(chain.breaks[0], chain.breaks[-1], 2000)
+    assert distance_to_offset(chain.evaluate(u)).max() <= 0.5 * TOL
+    assert chain.spans < len(nodes)  # the check let it coarsen
