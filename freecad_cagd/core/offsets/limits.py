@@ -31,6 +31,7 @@ import numpy as np
 
 from freecad_cagd.core import budget
 from freecad_cagd.core.geom2d import turn_angle
+from freecad_cagd.core.offsets.intersect import segment_intersections
 
 RESOLUTION_FACTOR = 1000.0
 MAX_SOURCE_SAMPLES = 500_000   # samples of the source at the tolerance (refused above)
@@ -77,7 +78,6 @@ class SourceExtent:
 
     @staticmethod
     def _find_crossing(P, closed):
-        from freecad_cagd.core.offsets.intersect import segment_intersections
         keep = np.concatenate([[True], np.any(np.diff(P, axis=0) != 0, axis=1)])
         P = P[keep]
         if closed and len(P) > 1 and np.array_equal(P[0], P[-1]):

@@ -29,6 +29,7 @@ from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.offsets.assemble import assemble
 from freecad_cagd.core.offsets.distance import SharpDistance, SourceDistance, keep_tolerance
 from freecad_cagd.core.offsets.intersect import crossing_cuts
+from freecad_cagd.core.offsets.limits import SourceExtent, offset_tolerance
 from freecad_cagd.core.offsets.raw import JOINS, SIDES, EndCircle, raw_offset_paths
 
 
@@ -178,7 +179,6 @@ def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progres
 
     ``progress(done, total)``, if given, is called after each chain's raw offset and
     after the trimming (``total`` = chains + 1); it may raise to cancel."""
-    from freecad_cagd.core.offsets.limits import SourceExtent, offset_tolerance
     d = check_distance(distance)
     if side not in SIDES:
         raise InputError("side must be one of %s, got %r" % (", ".join(SIDES), side))
