@@ -132,3 +132,43 @@ def test_cylinder_circle_at_and_near_its_critical_distance(tmp_path):
     assert len(plane["components"]) == 1
     assert np.abs(np.hypot(p[:, 0], p[:, 1]) - (1e6 + 1)).max() < 1e-2
     assert any("vanishes" in m for m in plane["messages"])
+
+
+def square_distance(p, a):
+    """Distance of plane points to the boundary of the square [0, a]^2 (closed form)."""
+    q = np.abs(p - a / 2) - a / 2
+    outside = np.hypot(np.maximum(q[:, 0], 0), np.maximum(q[:, 1], 0))
+    return np.where((q[:, 0] > 0) | (q[:, 1] > 0), outside, -np.maximum(q[:, 0], q[:, 1]))
+
+
+def test_offset_json_gives_the_sketch_curves_as_one_bspline_and_points_at_points_tol(tmp_path):
+    """A 10 mm box cut at z = 5 offset outwards by 2 with round joins: the component's
+    ``bspline``, built in FreeCAD from the JSON and sampled by OCC, is at distance 2 from
+    the square; its length is 4 a + 2 pi d; the ``points`` lie on it (OCC ``distToShape``)
+    with chords within ``--points-tol`` of it at their midpoints."""
+    import FreeCAD
+    import Part
+    box = _brep(tmp_path, "box", "makeBox(10, 10, 10)")
+    out = run_cli(box, "--normal", "0", "0", "1", "--level", "5", "--distance", "2", "--side", "right",
+                  "--join", "round", "--points-tol", "0.01", "--json")
+    assert out.returncode == 0, out.stderr
+    (comp,) = json.loads(out.stdout)["planes"][0]["components"]
+    form, check = comp["bspline"], comp["check"]
+    assert comp["kind"] == "closed" and check["certified"] is False and check["points_per_span"] == 5
+    curve = Part.BSplineCurve()
+    curve.buildFromPolesMultsKnots([FreeCAD.Vector(*p) for p in form["poles"]], form["mults"], form["knots"],
+                                   False, form["degree"], form["weights"])
+    edge = curve.toShape()
+    assert abs(edge.Length - (40 + 4 * np.pi)) < 1e-6
+    pts = np.array([[v.x, v.y, v.z] for v in edge.discretize(400)])
+    assert np.abs(pts[:, 2] - 5).max() < 1e-9
+    assert np.abs(square_distance(pts[:, :2], 10.0) - 2.0).max() < 1e-6
+    P = np.array(comp["points"])
+    mids = 0.5 * (P[:-1] + P[1:])
+    on = [edge.distToShape(Part.Vertex(FreeCAD.Vector(*p)))[0] for p in P[::5]]
+    sag = [edge.distToShape(Part.Vertex(FreeCAD.Vector(*m)))[0] for m in mids]
+    assert max(on) < 1e-9 and max(sag) <= 0.01 and len(P) < 200
+    fine = run_cli(box, "--normal", "0", "0", "1", "--level", "5", "--distance", "2", "--side", "right",
+                   "--join", "round", "--points-tol", "0", "--json")
+    P0 = np.array(json.loads(fine.stdout)["planes"][0]["components"][0]["points"])
+    assert len(P0) > 10 * len(P) and np.abs(square_distance(P0[:, :2], 10.0) - 2.0).max() < 1e-6

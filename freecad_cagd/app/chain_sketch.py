@@ -13,9 +13,7 @@ not at run time: no OCC projection here.
 import FreeCAD
 import Part
 
-from freecad_cagd.core.curves.build import CHAIN_SHARE
-from freecad_cagd.core.curves.compact import compact_forms, written_forms
-from freecad_cagd.core.curves.offset_curves import offset_curves
+from freecad_cagd.core.curves.compact import written_forms
 
 _Z = FreeCAD.Vector(0, 0, 1)
 
@@ -48,17 +46,6 @@ def curve_geometry(shape):
         circle = Part.Circle(_vec(shape.centre), _Z, shape.radius)
         return circle if shape.full else Part.ArcOfCircle(circle, shape.a0, shape.a1)
     return bspline_geometry(shape.to_bspline())
-
-
-def offset_geometries(result, tol):
-    """The Part geometries of a trimmed offset (``core.offsets.trim.OffsetResult``): each
-    part's lines, arcs and chains on the true offset (``core.curves.offset_curves``), a
-    chain written as its compact B-spline where that is smaller (within ``CHAIN_SHARE tol``
-    of the true offset, as the chain)."""
-    shapes = [s for parts in offset_curves(result.chains, result.distance, tol) for shapes in parts for s in shapes]
-    chains = [s for s in shapes if getattr(s, "kind", None) is None]
-    compact = dict(zip(map(id, chains), compact_forms(chains, CHAIN_SHARE * tol)))
-    return [curve_geometry(compact.get(id(s)) or s) for s in shapes]
 
 
 def component_geometries(component, tol):

@@ -25,6 +25,7 @@ The "CAGD Offset-surface section" lives in ``offset_surface_section``.
 """
 import FreeCAD
 
+from freecad_cagd.core.curves.offset_curves import offset_check, written_offsets
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.offsets.critical import critical_distances
 from freecad_cagd.core.offsets.pieces import chain_pieces
@@ -84,6 +85,13 @@ def critical_lines(critical):
     return out
 
 
+def check_line(check):
+    """The report's line saying how the offset curves were checked (``offset_curves.offset_check``)."""
+    return ("curves checked against the true offset C + dN at %d points per span (largest error %.2g, "
+            "tolerance %.3g; lines and arcs within it at their true points; sampled, not certified)"
+            % (check["points_per_span"], check["max_error"], check["tol"]))
+
+
 def preview_critical_distances(source, side="both", tol=None):
     """The critical-distance lines of ``source`` (what the task panel shows before OK)."""
     placement, pieces, tol = object_source(source, tol)
@@ -135,13 +143,14 @@ class OffsetFeature(OneSketchFeature):
         result, critical = self.computing(offset_pieces, pieces, d, obj.Side, obj.Join, tol)
         obj.CriticalDistances = critical_lines(critical)
         obj.FirstCritical = [c["first"] if c["first"] is not None else -1.0 for c in critical]
+        shapes = [s for per_chain in written_offsets(result.chains, d, tol) for s in per_chain]
         report = ["d = %.9g, side %s, join %s: %d curves (%d closed), %d corners"
                   % (d, obj.Side, obj.Join, len(result.chains), sum(c.closed for c in result.chains),
-                     len(result.corners()))] + result.messages
+                     len(result.corners()))] + [check_line(offset_check(shapes, tol))] + result.messages
         obj.Report = report
         self.write(obj, placement, [], tol,
                    labels.with_source("Offset %s %s" % (labels.length(d), obj.Side), [obj.Source]),
-                   chain_sketch.offset_geometries(result, tol))
+                   [chain_sketch.curve_geometry(s) for s in shapes])
         FreeCAD.Console.PrintMessage("CAGD Offset %s:\n  %s\n" % (obj.Label, "\n  ".join(report)))
 
 

@@ -1,6 +1,7 @@
 """Argument helpers shared by the commands: command-line text read as numbers, then the
 checks of ``core.validate`` (finite floats, unit normals, positive values); plane levels
-(``--level``, with its old name ``--offset`` as a hidden alias); output paths."""
+(``--level``, with its old name ``--offset`` as a hidden alias); the JSON points' chord
+tolerance (``--points-tol``); output paths."""
 import argparse
 
 from freecad_cagd.core import validate
@@ -29,6 +30,24 @@ def unit_normal(components):
     """``--normal NX NY NZ`` normalised (a tuple); ``InputError`` for a zero or non-finite one."""
     return tuple(validate.unit_normal([_number(c, "--normal component") for c in components],
                                       "--normal").tolist())
+
+
+POINTS_TOL = 1e-4  # default chord tolerance of the JSON/SVG points, relative to the model size
+
+
+def add_points_tol_argument(parser, what="JSON"):
+    parser.add_argument("--points-tol", help="chord tolerance of the %s points (default 1e-4 of the model "
+                        "size; 0: points within --tol of the true curve)" % what)
+
+
+def points_tolerance(text, shape):
+    """``--points-tol``, or ``POINTS_TOL`` of the model's bounding-box diagonal."""
+    if text is None:
+        return POINTS_TOL * shape.BoundBox.DiagonalLength
+    value = finite(text, "--points-tol")
+    if value < 0:
+        raise InputError("--points-tol must be >= 0, got %g" % value)
+    return value
 
 
 def add_level_argument(parser, several):

@@ -1,5 +1,5 @@
 """``offset SOURCE --normal NX NY NZ --level D --distance R [--side both|left|right]
-[--join sharp|round] [--surface] [--tol T] [--out FILE.FCStd]``.
+[--join sharp|round] [--surface] [--tol T] [--points-tol P] [--out FILE.FCStd]``.
 
 Sections SOURCE by the plane ``n . x = D`` (``app.section_compute.compute_sections``;
 ``--offset`` is a hidden alias of ``--level``)
@@ -7,7 +7,11 @@ and offsets all its curve components together at distance R (trimmed: the
 boundary of the points at distance >= R on the chosen side; closed components are
 oriented counter-clockwise seen along n, so *left* is their inside). JSON as for
 ``section`` (``planes[0].level``, and ``offset`` for one release) — ``planes[0].components``
-are the offset curves — plus ``distance``,
+are the offset curves, each with its ``bspline`` (the lines, arcs and splines the sketch
+holds, joined exactly into one B-spline: ``core.curves.joined``), its ``points`` sampled from
+that at ``--points-tol`` (0: the trimmed polyline, within tol / 4 of the true offset),
+``length``, ``corners`` and ``check`` (how the curves were checked against the true offset:
+``offset_curves.offset_check``) — plus ``distance``,
 ``side``, ``join``, ``critical_distances`` (per side: ``cusp``, ``collision``,
 ``first``, with their points in 3D) and ``section`` (the section itself).
 
@@ -21,7 +25,8 @@ import time
 
 from freecad_cagd.core.errors import InputError
 
-from .common import add_level_argument, finite, levels, output_path, positive, unit_normal, write_document
+from .common import (add_level_argument, add_points_tol_argument, finite, levels, output_path, points_tolerance,
+                     positive, unit_normal, write_document)
 
 HELP = "trimmed d-offsets of a plane section (or the section of the offset surface)"
 
@@ -37,6 +42,7 @@ def add_arguments(parser):
     parser.add_argument("--surface", action="store_true",
                         help="section of the offset surface (ball-tool centre path) instead")
     parser.add_argument("--tol", help="tolerance (default 1e-7 of the model size)")
+    add_points_tol_argument(parser)
     parser.add_argument("--out", metavar="FILE.FCStd", help="write a FreeCAD document with the features")
 
 
@@ -58,18 +64,29 @@ def _critical_3d(placement, critical):
     return out
 
 
-def _curve_offsets(section, d, side, join, tol):
+def _curve_offsets(section, d, side, join, tol, points_tol):
     from freecad_cagd.app.offset_feature import offset_pieces
     from freecad_cagd.app.sources import section_pieces
     from freecad_cagd.app.sketch_writer import from_sketch_coords
+    from freecad_cagd.core.curves.joined import join_forms, sample_form
+    from freecad_cagd.core.curves.offset_curves import offset_check, written_offsets
     placement, pieces = section_pieces(section, tol)
     if not pieces:
         raise InputError("the plane n.x = %g meets the source in no curve: nothing to offset" % section.level)
     result, critical = offset_pieces(pieces, d, side, join, tol)
-    comps = [{"kind": "closed" if ch.closed else "open",
-              "points": from_sketch_coords(placement, ch.points()).tolist(),
-              "length": ch.length(),
-              "corners": [_point3(placement, c) for c in ch.corners]} for ch in result.chains]
+    comps = []
+    for ch, shapes in zip(result.chains, written_offsets(result.chains, d, tol)):
+        comp = {"kind": "closed" if ch.closed else "open", "length": ch.length(),
+                "corners": [_point3(placement, c) for c in ch.corners]}
+        points = ch.points()  # within tol / 4 of the true offset
+        if shapes:
+            form = join_forms([s.to_bspline() for s in shapes])
+            if points_tol:
+                points = sample_form(form, points_tol)
+            form["poles"] = from_sketch_coords(placement, form["poles"]).tolist()
+            comp["bspline"], comp["check"] = form, offset_check(shapes, tol)
+        comp["points"] = from_sketch_coords(placement, points).tolist()
+        comps.append(comp)
     return comps, result.messages, _critical_3d(placement, critical)
 
 
@@ -102,7 +119,8 @@ def run(args):
         comps, messages, critical = _surface_offsets(shape, normal, level, d, tol_used)
         result["critical_distances"] = critical
     else:
-        comps, messages, critical = _curve_offsets(section, d, args.side, args.join, tol_used)
+        comps, messages, critical = _curve_offsets(section, d, args.side, args.join, tol_used,
+                                                   points_tolerance(args.points_tol, shape))
         result["critical_distances"] = critical
     plane["components"] = comps
     plane["messages"] = messages

@@ -15,12 +15,10 @@ the source shape and a "CAGD Section" feature with one sketch per plane;
 """
 import time
 
-from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.sections.join import certified_counts
 
-from .common import add_level_argument, finite, levels, output_path, positive, unit_normal, write_document
-
-POINTS_TOL = 1e-4  # default chord tolerance of the JSON/SVG points, relative to the model size
+from .common import (add_level_argument, add_points_tol_argument, levels, output_path, points_tolerance, positive,
+                     unit_normal, write_document)
 HELP = "plane sections of the faces of a model (sketches, JSON, SVG)"
 
 
@@ -29,8 +27,7 @@ def add_arguments(parser):
     parser.add_argument("--normal", nargs=3, required=True, metavar=("NX", "NY", "NZ"), help="plane normal")
     add_level_argument(parser, several=True)
     parser.add_argument("--tol", help="tolerance (default 1e-7 of the model size)")
-    parser.add_argument("--points-tol", help="chord tolerance of the JSON/SVG points (default 1e-4 of the model "
-                        "size; 0: points within --tol of the true curve)")
+    add_points_tol_argument(parser, "JSON/SVG")
     parser.add_argument("--certify", action="store_true",
                         help="bound each curve span's distance to the true curve (Bernstein bounds; slower)")
     parser.add_argument("--out", metavar="FILE.FCStd", help="write a FreeCAD document with the sketches")
@@ -49,7 +46,7 @@ def run(args):
     started = time.perf_counter()
     sections = compute_sections(shape, normal, ds, tol=tol, certify=args.certify)
     seconds = time.perf_counter() - started
-    points_tol = _points_tol(args.points_tol, shape)
+    points_tol = points_tolerance(args.points_tol, shape)
     result = {"planes": [s.to_dict(points_tol) for s in sections], "seconds": seconds,
               "normal": list(normal), "tolerance": tol if tol is not None else default_tolerance(shape.Faces)}
     if svg:
@@ -60,16 +57,6 @@ def run(args):
     if out:
         result["out"] = _write_document(out, args.source, shape, normal, ds, tol, args.certify)
     return result
-
-
-def _points_tol(text, shape):
-    """``--points-tol``, or ``POINTS_TOL`` of the model's bounding-box diagonal."""
-    if text is None:
-        return POINTS_TOL * shape.BoundBox.DiagonalLength
-    value = finite(text, "--points-tol")
-    if value < 0:
-        raise InputError("--points-tol must be >= 0, got %g" % value)
-    return value
 
 
 def _write_document(path, source, shape, normal, ds, tol, certify=False):

@@ -19,6 +19,10 @@ Module map:
 * ``section_chains``: section pieces and components as chains (the tracer side).
 * ``closed_form``: chains of the closed-form sections of elementary surfaces.
 * ``exact_pieces``: offset sources sampled on a chain's true curve (exact frames).
+* ``offset_curves``: the trimmed offset as lines, arcs and chains on the true offset, and
+  the forms a sketch writes them in.
+* ``joined``: consecutive forms as one B-spline (exact: degree elevation, C0 junctions);
+  points along a B-spline form at a chord tolerance.
 * ``bernstein_bounds``: polynomials composed with curves, Bernstein coefficients on
   ``[0, 1]`` and on boxes, with rounding margins.
 * ``certify``: certified bounds of each span's distance to its true curve (section patches,

@@ -17,6 +17,9 @@ Each part of an ``offsets.assemble.OffsetChain`` is made of stretches of one raw
 
 ``offset_curves(chains, distance, tol)``: per offset chain, per part, a list of
 ``primitives.Line``, ``primitives.Arc`` or :class:`chain.SpanChain` in order.
+``written_offsets(chains, distance, tol)``: per offset chain, its curves in order as a sketch
+writes them: a span chain as its compact B-spline (``compact.compact_forms``, within
+``CHAIN_SHARE tol`` of the true offset, as the chain) where that has fewer poles.
 """
 
 import math
@@ -25,7 +28,8 @@ import numpy as np
 
 from freecad_cagd.core.offsets.pieces import frame_quantities
 
-from .build import build_chains
+from .build import CHAIN_SHARE, CHECKS, build_chains
+from .compact import compact_forms
 from .primitives import Arc, Line, recognise
 
 GAUSS_NEWTON = 4  # steps projecting a stretch's points onto the true offset
@@ -259,3 +263,24 @@ def _join_arcs(first, second, tol):
     if abs(sweep - 2 * math.pi) * first.radius <= tol:
         sweep = 2 * math.pi
     return Arc(first.centre, first.radius, a0, a0 + sweep) if sweep <= 2 * math.pi else None
+
+
+def written_offsets(chains, distance, tol):
+    """Per offset chain, its shapes in order, each span chain as its compact form where that is
+    smaller (see the module docstring); all chains' compact forms fitted together."""
+    per_chain = [[s for shapes in parts for s in shapes] for parts in offset_curves(chains, distance, tol)]
+    spans = [s for shapes in per_chain for s in shapes if getattr(s, "kind", None) is None]
+    compact = dict(zip(map(id, spans), compact_forms(spans, CHAIN_SHARE * tol)))
+    return [[compact.get(id(s)) or s for s in shapes] for shapes in per_chain]
+
+
+def offset_check(shapes, tol):
+    """How written offset ``shapes`` were checked against the true offset: ``{"certified": False,
+    "points_per_span": CHECKS, "max_error": e, "tol": tol / 2}``. ``e`` is the largest distance
+    found at the check points of the span chains (``build``: ``CHECKS`` per span) and at the
+    fitting samples of the compact forms (0 without either); a line or an arc is within ``tol / 2``
+    of the true points of the chain it was recognised from. Sampled, not certified."""
+    errors = [s.check["max_error"] if hasattr(s, "check") else s.error
+              for s in shapes if getattr(s, "kind", None) in (None, "bspline")]
+    return {"certified": False, "points_per_span": CHECKS, "max_error": float(max(errors, default=0.0)),
+            "tol": 0.5 * tol}

@@ -1,0 +1,83 @@
+"""One B-spline through consecutive curve forms, and points along a B-spline form.
+
+A part of a trimmed offset is a run of lines, arcs and spline chains, each ending where
+the next starts, each with an exact B-spline form ``{"degree", "knots", "mults", "poles",
+"weights"}`` (``to_bspline``). :func:`join_forms` writes such a run as ONE B-spline, exactly:
+
+* every form is raised to the largest degree ``p`` among them (degree elevation, The
+  NURBS Book A5.9; rational forms in homogeneous coordinates, so an arc stays an arc);
+* its knots are shifted to follow the previous form's (each keeps its own parameter
+  length: arc length for lines and arcs, about that for chains);
+* a junction gets multiplicity ``p`` (C0 there: the B-spline interpolates its pole, the
+  end of one form and the start of the next, which is kept once, as the mean of the two
+  end points; every form starts and ends with weight 1).
+
+:func:`sample_form` gives points along a B-spline form whose chords are within
+``chord_tol`` of it at their midpoints: from four steps per knot interval, every interval
+whose midpoint is farther than ``chord_tol`` from its chord is halved (checked at the
+midpoints, not bounded).
+"""
+import numpy as np
+
+from freecad_cagd.core.splines.curve import BSplineCurve
+from freecad_cagd.core.splines.knots import distinct_knots, flat_knots
+
+MAX_LEVELS = 30  # halvings of an interval in sample_form
+
+
+def _curve(form):
+    return BSplineCurve(form["degree"], flat_knots(form["knots"], form["mults"]), form["poles"], form["weights"])
+
+
+def _form(curve):
+    values, mults = distinct_knots(curve.knots)
+    return {"degree": int(curve.degree), "knots": [float(v) for v in values], "mults": [int(m) for m in mults],
+            "poles": curve.poles.tolist(), "weights": curve.weights.tolist()}
+
+
+def join_forms(forms):
+    """The B-spline form running through ``forms`` in order (see the module docstring)."""
+    curves = [_curve(f) for f in forms]
+    p = max(c.degree for c in curves)
+    curves = [c.elevate_degree(p - c.degree) if c.degree < p else c for c in curves]
+    values, mults, Pw = [], [], []
+    end = 0.0
+    for k, c in enumerate(curves):
+        v, m = distinct_knots(c.knots)
+        v = np.asarray(v, float) - v[0] + end
+        if k == 0:
+            values, mults, Pw = list(v), list(m), [c.Pw]
+        else:
+            mults[-1] = p  # the junction: C0
+            values += list(v[1:])
+            mults += list(m[1:])
+            shared = 0.5 * (Pw[-1][-1] + c.Pw[0])
+            Pw[-1] = np.vstack([Pw[-1][:-1], shared[None]])
+            Pw.append(c.Pw[1:])
+        end = float(v[-1])
+    return _form(BSplineCurve.from_homogeneous(p, flat_knots(values, mults), np.vstack(Pw)))
+
+
+def _chord_error(a, m, b):
+    ab = b - a
+    L2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
+    u = np.clip(np.einsum("ij,ij->i", m - a, ab) / L2, 0.0, 1.0)
+    return np.linalg.norm(m - a - u[:, None] * ab, axis=1)
+
+
+def sample_form(form, chord_tol):
+    """Points (k, dim) along the B-spline ``form``, the first and last its end points, whose
+    chords are within ``chord_tol`` of it at their midpoints."""
+    curve = _curve(form)
+    knots = np.asarray(form["knots"], float)
+    t = np.unique(np.concatenate([np.linspace(a, b, 5) for a, b in zip(knots[:-1], knots[1:])]))
+    P = curve.evaluate(t)
+    for _ in range(MAX_LEVELS):
+        mid = 0.5 * (t[:-1] + t[1:])
+        M = curve.evaluate(mid)
+        bad = np.nonzero(_chord_error(P[:-1], M, P[1:]) > chord_tol)[0]
+        if not len(bad):
+            break
+        t = np.insert(t, bad + 1, mid[bad])
+        P = np.insert(P, bad + 1, M[bad], axis=0)
+    return P
