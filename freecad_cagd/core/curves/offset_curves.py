@@ -35,8 +35,10 @@ from .primitives import Arc, Line, recognise
 GAUSS_NEWTON = 4  # steps projecting a stretch's points onto the true offset
 SLIVER = 1e-3  # stretches shorter than this many tolerances are rounding, not drawn
 KNOWN_PER_CHECK = 2  # samples per check point a span must hold to be checked at samples
-NODE_STRIDE = 16  # the chain starts from every 16th point (the offset's polyline is within
-# tol / 4, far denser than spans within tol / 2 need) and refines where the check asks
+NODE_STRIDE = 64  # the chain starts from every 64th point and refines where the check asks: the
+# offset's polyline is within tol / 4, so 64 of its steps turn by 64 sqrt(2 tol / R) (0.03 rad at
+# tol = 1e-7 R), where a cubic Hermite span is orders of magnitude within tol / 2 and its check,
+# at samples, costs no evaluation
 
 
 class OffsetCarrier:
