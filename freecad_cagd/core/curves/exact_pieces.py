@@ -51,4 +51,5 @@ def piece_from_chain(chain):
 
     piece = Piece(lambda t: batch([t])[0], (chain.breaks[0], chain.breaks[-1]), chain.breaks[1:-1], None, batch)
     piece.min_samples = SAMPLES_PER_SPAN
+    piece.know_ends(chain.cp[0, 0, :2], chain.cp[-1, -1, :2])  # its end nodes: true points
     return piece

@@ -84,6 +84,8 @@ class Piece:
         rev = Piece(lambda t: sign * self.derivs(a + b - t), (a, b),
                     [a + b - t for t in self.breaks], self.label, batch)
         rev.min_samples, rev.straight = self.min_samples, self.straight
+        if len(self._ends) == 2:
+            rev.know_ends(self._ends[1], self._ends[0])
         return rev
 
     def start(self):
@@ -91,6 +93,10 @@ class Piece:
 
     def end(self):
         return self._end_point(1)
+
+    def know_ends(self, start, end):
+        """Record the piece's end points, known already (a chain's end nodes are true points)."""
+        self._ends = {0: np.array(start, dtype=float), 1: np.array(end, dtype=float)}
 
     def _end_point(self, which):
         """The point at ``domain[which]``, evaluated once (chaining and trimming ask often)."""
