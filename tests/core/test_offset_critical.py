@@ -78,3 +78,28 @@ def test_an_open_end_pointing_at_its_own_chain_collides_at_half_the_gap():
             assert len(res.chains) == 1 and abs(length(res) - raw_length(d)) <= 1e-3
         else:  # the first segment's offset passes within 1 - d < d of the end: cut there
             assert length(res) < raw_length(d) - 0.1
+
+
+def test_a_curvature_that_jumps_at_a_break_gives_its_limit_from_the_left():
+    """One piece: the cubic ``y = c x^2 + e x^3`` for ``x < 0`` joined G1 at the origin to its
+    tangent line (a break of the piece). The curvature ``(2c + 6e x) / (1 + y'^2)^(3/2)`` rises
+    with slope ``6e`` to ``2c`` as ``x -> 0-`` and is 0 beyond, so the left cusp distance is
+    ``1 / (2 c)``: the limit from the left at the break, which the evaluation at the break (on the
+    line) does not give, and which a search converging only linearly there misses by the slope
+    times its last step."""
+    from freecad_cagd.core.offsets.pieces import Piece
+    c, e = 0.3, 0.5
+
+    def batch(ts):
+        ts = np.asarray(ts, float).reshape(-1)
+        left = ts < 0
+        out = np.zeros((len(ts), 3, 2))
+        out[:, 0, 0], out[:, 1, 0] = ts, 1.0
+        out[:, 0, 1] = np.where(left, c * ts ** 2 + e * ts ** 3, 0.0)
+        out[:, 1, 1] = np.where(left, 2 * c * ts + 3 * e * ts ** 2, 0.0)
+        out[:, 2, 1] = np.where(left, 2 * c + 6 * e * ts, 0.0)
+        return out
+    piece = Piece(lambda t: batch([t])[0], (-1.0, 1.0), breaks=(0.0,), batch=batch)
+    (left,) = critical_distances(chain_pieces([piece], 1e-9), "left", TOL)
+    assert abs(left["cusp"] - 1 / (2 * c)) <= 1e-9 * (1 / (2 * c))
+    assert np.linalg.norm(np.asarray(left["cusp_at"]) - 0.0) <= 1e-6

@@ -41,6 +41,7 @@ GRID_SAMPLES = 4  # grid points per adaptive sample of the source, up to GRID_PO
 MAX_NEWTON = 500
 MAX_STALE = 40
 NEWTON_BLOCK = 32  # cells whose Newton iterations run together
+BREAK_GAP = 1e-9  # share of a bracket's part kept from a break, where the curvature may jump
 NEWTON_STOP = 1e-12  # relative parameter step at which a Newton iteration stops: its points are then
 # at the rounding of the exact frames (a few 1e-16 of the coordinates, which reach 1e4 of the
 # parameters), far below the 1e-9 the critical distances are asked for
@@ -65,7 +66,8 @@ def cusp_distance(chains, side, tol):
             if k[i] <= max(best, found[0]) or k[i] * length ** 2 / 8.0 <= 0.5 * tol:
                 continue  # (a sampled bend below half the tolerance: straight, see above)
             lo, hi = s.t[max(i - 1, 0)], s.t[min(i + 1, len(s.t) - 1)]
-            t, kmax = maximise(lambda u: side * curvatures(piece, u), lo, hi)
+            t, kmax = max((maximise(lambda u: side * curvatures(piece, u), a, b)
+                           for a, b in _smooth_brackets(piece, lo, hi)), key=lambda tk: tk[1])
             if kmax < k[i]:
                 t, kmax = s.t[i], k[i]
             if kmax > found[0]:
@@ -75,6 +77,17 @@ def cusp_distance(chains, side, tol):
     if best <= 0.0:
         return None, None
     return 1.0 / best, where
+
+
+def _smooth_brackets(piece, lo, hi):
+    """``[lo, hi]`` cut at the piece's breaks inside it, a part that ends on a break ending
+    ``BREAK_GAP`` of its length short of it: the curvature may jump at a break (two patches
+    meeting G1 or C2 only), so the largest value of the part before it may be the limit from
+    the left, which the evaluation at the break itself (the next span's) does not give. A part
+    starting on a break is evaluated there on its own side already."""
+    breaks = set(piece.breaks)
+    ends = [lo] + [b for b in piece.breaks if lo < b < hi] + [hi]
+    return [(a, b - BREAK_GAP * (b - a) if b in breaks else b) for a, b in zip(ends[:-1], ends[1:])]
 
 
 def _grid(chains, tol):

@@ -324,7 +324,8 @@ def maximise(f, lo, hi, points=17, rounds=5):
     maximum there. It stops once the step is below half that least spread (``f`` is then within
     ``f'' (1e-6 bracket)^2`` of its maximum), after at most ``rounds`` rounds (a smooth maximum
     takes three or four; a kink, where the parabolas converge only linearly, is then placed to
-    about 1e-4 of the bracket): six calls or so, where a shrinking grid takes a dozen.
+    about 1e-4 of the bracket): six calls or so, where a shrinking grid takes a dozen. The last
+    point is evaluated once more only if the last round stepped away from its points.
     Returns ``(x, f(x))``, the best value seen."""
     a, b = float(lo), float(hi)
     t = np.linspace(a, b, points)
@@ -334,9 +335,11 @@ def maximise(f, lo, hi, points=17, rounds=5):
     a, b = float(t[max(i - 1, 0)]), float(t[min(i + 1, points - 1)])
     x, h = best[0], 0.25 * (b - a)
     h_min = 1e-6 * (b - a)  # a narrower spread would let rounding into the divided differences
+    moved = False  # whether x moved since it was last evaluated
     for _ in range(rounds):
         u = np.array([max(x - h, a), x, min(x + h, b)])
         y = np.asarray(f(u), dtype=float)
+        moved = False
         j = int(np.argmax(y))
         if y[j] > best[1]:
             best = (float(u[j]), float(y[j]))
@@ -350,9 +353,11 @@ def maximise(f, lo, hi, points=17, rounds=5):
         if not s0 > s2:  # flat to rounding
             break
         step = min(max(0.5 * (s0 * e2 - s2 * e0) / (s0 - s2), e0), e2)
-        x, h = x + step, max(2.0 * abs(step), h_min)
+        x, h, moved = x + step, max(2.0 * abs(step), h_min), True
         if abs(step) <= 0.5 * h_min:  # at the differences' resolution
             break
+    if not moved:  # the best value seen is the answer: no further call
+        return best
     y = float(np.asarray(f(np.array([x])), dtype=float)[0])
     return (x, y) if y >= best[1] else best
 
