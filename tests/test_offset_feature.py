@@ -192,3 +192,44 @@ def test_cancel_through_the_progress_hook_leaves_nothing(doc):
     assert seen == [1]
     result, critical = offset_pieces(pieces, 1.0, "right", "round", tol, progress=lambda done, total: seen.append(done))
     assert seen == [1, 1, 2, 3, 4] and len(result.chains) == 2
+
+
+def test_a_closed_bspline_trimmed_across_its_seam(doc):
+    """A periodic B-spline peanut ``r = 2 + 1.2 cos 2 theta`` whose seam (theta = 0) lies on a
+    convex end, offset outwards by 1: the waists (radius of curvature below 1) are trimmed, so
+    the kept offset runs across the seam. Every output point is at distance 1 from the curve and
+    no curve point is nearer than 1 to the offset (OCC ``distToShape``); two corners."""
+    import numpy as np
+    th = np.linspace(0.0, 2 * np.pi, 41)[:-1]
+    r = 2 + 1.2 * np.cos(2 * th)
+    curve = Part.BSplineCurve()
+    curve.interpolate([FreeCAD.Vector(float(a * math.cos(t)), float(a * math.sin(t)), 0) for a, t in zip(r, th)],
+                      PeriodicFlag=True)
+    src = _feature(doc, Part.Wire(curve.toShape()))
+    off = make_offset(src, 1.0, side="right", tol=1e-6)
+    assert "1 curves (1 closed), 2 corners" in off.Report[0]
+    assert_at_distance(off, src.Shape, 1.0, 1e-6)
+
+
+def test_sketch_lines_and_arcs_offset_to_lines_and_arcs(doc):
+    """A rectangle 40 x 20 with corners rounded to radius 3 (lines and circle arcs: exact arc
+    pieces, no spline) offset outwards by 2: four lines and four arcs of radius 5 about the
+    same centres, of total length 2 (40 - 6) + 2 (20 - 6) + 2 pi 5."""
+    V = FreeCAD.Vector
+    r, w, h = 3.0, 40.0, 20.0
+    sketch = doc.addObject("Sketcher::SketchObject", "Rounded")
+    centres = [(w - r, r), (w - r, h - r), (r, h - r), (r, r)]
+    lines = [((r, 0), (w - r, 0)), ((w, r), (w, h - r)), ((w - r, h), (r, h)), ((0, h - r), (0, r))]
+    for k, ((a, b), (cx, cy)) in enumerate(zip(lines, centres)):
+        sketch.addGeometry(Part.LineSegment(V(*a, 0), V(*b, 0)))
+        start = -math.pi / 2 + k * math.pi / 2
+        sketch.addGeometry(Part.ArcOfCircle(Part.Circle(V(cx, cy, 0), V(0, 0, 1), r), start, start + math.pi / 2))
+    doc.recompute()
+    off = make_offset(sketch, 2.0, side="right")
+    geos = owned_sketches(off)[0].Geometry
+    kinds = sorted(type(g).__name__ for g in geos)
+    assert kinds == ["ArcOfCircle"] * 4 + ["LineSegment"] * 4
+    arcs = [g for g in geos if isinstance(g, Part.ArcOfCircle)]
+    assert all(abs(g.Radius - 5.0) < 1e-9 for g in arcs)
+    assert sorted((round(g.Center.x, 9), round(g.Center.y, 9)) for g in arcs) == sorted(centres)
+    assert abs(sum(g.length() for g in geos) - (2 * (w - 2 * r) + 2 * (h - 2 * r) + 10 * math.pi)) < 1e-8

@@ -88,7 +88,7 @@ def critical_lines(critical):
 def check_line(check):
     """The report's line saying how the offset curves were checked (``offset_curves.offset_check``)."""
     return ("curves checked against the true offset C + dN at %d points per span (largest error %.2g, "
-            "tolerance %.3g; lines and arcs within it at their true points; sampled, not certified)"
+            "within %.3g; lines and arcs within it at their true points; sampled, not certified)"
             % (check["points_per_span"], check["max_error"], check["tol"]))
 
 

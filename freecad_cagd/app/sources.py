@@ -32,7 +32,7 @@ from freecad_cagd.core.curves.exact_pieces import piece_from_chain
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.precision import model_tolerance
 from freecad_cagd.core.validate import tolerance
-from freecad_cagd.core.offsets.pieces import piece_from_bspline, split_at_corners
+from freecad_cagd.core.offsets.pieces import piece_from_arc, piece_from_bspline, split_at_corners
 
 from . import chain_sketch, samples, sketch_writer
 from .convert import curve_from_part
@@ -199,11 +199,33 @@ def _pieces_of_curve(curve3d, placement, tol, label):
     return [piece_from_bspline(c, label) for c in split_at_corners(c2)]
 
 
+def _arc_piece(edge, placement, tol, label):
+    """The exact piece of a circle's edge (``pieces.piece_from_arc``), its frame mapped into the
+    plane of ``placement``; ``InputError`` when the circle leaves that plane."""
+    circle = edge.Curve
+    centre = np.array(circle.Center)
+    X = np.array(circle.XAxis)
+    Y = np.cross(np.array(circle.Axis), X)
+    rim = centre[None] + circle.Radius * np.array([X, Y, -X, -Y])
+    flat = sketch_writer.to_sketch_coords(placement, np.vstack([centre[None], rim]))
+    back = sketch_writer.from_sketch_coords(placement, flat)
+    gap = float(np.abs(back - np.vstack([centre[None], rim])).max())
+    if gap > max(tol, 1e-9):
+        raise InputError("the source is not planar: a curve leaves the plane by %.3g" % gap)
+    c2 = flat[0]
+    return piece_from_arc(c2, (flat[1] - c2) / circle.Radius, (flat[2] - c2) / circle.Radius, circle.Radius,
+                          edge.ParameterRange, label)
+
+
 def pieces_of_edges(edges, placement, tol):
-    """Pieces (plane coordinates) of Part edges lying in the plane of ``placement``."""
+    """Pieces (plane coordinates) of Part edges lying in the plane of ``placement``: a circle's
+    edge as its exact arc, any other edge from its B-spline form."""
     pieces = []
     for k, edge in enumerate(edges):
         if edge.Length <= 0:
+            continue
+        if isinstance(edge.Curve, Part.Circle):
+            pieces.append(_arc_piece(edge, placement, tol, k))
             continue
         pieces.extend(_pieces_of_curve(curve_from_part(edge), placement, tol, k))
     return pieces

@@ -76,3 +76,4 @@ def test_the_chain_on_sampled_checks_stays_within_its_tolerance_of_the_true_offs
     u = np.linspace(chain.breaks[0], chain.breaks[-1], 2000)
     assert distance_to_offset(chain.evaluate(u)).max() <= 0.5 * TOL
     assert chain.spans < len(nodes)  # the check let it coarsen
+

@@ -158,6 +158,29 @@ def _guess_params(path, run, pos):
     return np.interp(p, at, ts)
 
 
+def _split_at_seams(paths, records):
+    """The stretches ``records`` with each one that passes the seam of its closed path (its
+    positions run beyond the last vertex, ``m``, back onto the first) cut there in two: a run
+    that covers the seam is the offset of a closed piece, whose parameter jumps there from
+    the end of its domain back to its start, so each part gets a chain of its own."""
+    out = []
+    for path_id, run, pts, pos in records:
+        path = paths[path_id]
+        m = len(path.V) - 1
+        p = np.asarray(pos, float)
+        k = int(np.searchsorted(p, m, side="right"))  # the first position beyond the seam
+        if not path.closed or k in (0, len(p)) or path.runs[run][0] != "piece":
+            out.append((path_id, run, pts, pos))
+            continue
+        pts = np.asarray(pts, float)
+        first_p, first_x = p[:k], pts[:k]
+        if first_p[-1] != m:  # the seam vertex ends the first part and starts the second
+            first_p, first_x = np.append(first_p, m), np.vstack([first_x, path.V[m]])
+        out += [(path_id, run, first_x, first_p),
+                (path_id, run, np.vstack([path.V[0], pts[k:]]), np.insert(p[k:] - m, 0, 0.0))]
+    return out
+
+
 def _project(piece, side, distance, X, t):
     """Gauss-Newton on ``|O(t) - X|^2`` from ``t`` (within the piece's domain)."""
     lo, hi = piece.domain
@@ -184,7 +207,7 @@ def offset_curves(chains, distance, tol):
         per_part = []
         for records in chain.runs:
             shapes = []
-            for path_id, run, pts, pos in records:
+            for path_id, run, pts, pos in _split_at_seams(chain.paths, records):
                 if np.hypot(*np.diff(pts, axis=0).T).sum() <= SLIVER * tol:
                     continue  # a stretch of rounding (a cut on a run's end)
                 path = chain.paths[path_id]
@@ -278,11 +301,12 @@ def written_offsets(chains, distance, tol):
 
 def offset_check(shapes, tol):
     """How written offset ``shapes`` were checked against the true offset: ``{"certified": False,
-    "points_per_span": CHECKS, "max_error": e, "tol": tol / 2}``. ``e`` is the largest distance
-    found at the check points of the span chains (``build``: ``CHECKS`` per span) and at the
-    fitting samples of the compact forms (0 without either); a line or an arc is within ``tol / 2``
-    of the true points of the chain it was recognised from. Sampled, not certified."""
+    "points_per_span": CHECKS, "max_error": e, "tol": CHAIN_SHARE tol}``. ``e`` is the largest
+    distance found at the check points of the span chains (``build``: ``CHECKS`` per span, each
+    chain within ``tol / 2``) and at the fitting samples of the compact forms (within
+    ``CHAIN_SHARE tol``), 0 without either; a line or an arc is within ``tol / 2`` of the true
+    points of the chain it was recognised from. Sampled, not certified."""
     errors = [s.check["max_error"] if hasattr(s, "check") else s.error
               for s in shapes if getattr(s, "kind", None) in (None, "bspline")]
     return {"certified": False, "points_per_span": CHECKS, "max_error": float(max(errors, default=0.0)),
-            "tol": 0.5 * tol}
+            "tol": CHAIN_SHARE * tol}

@@ -12,7 +12,8 @@ parameter; from them
 so the offset has a cusp exactly where ``s d k = 1`` (``d`` = radius of curvature on that side).
 
 Pieces come from B-splines (rational ones through their homogeneous derivatives:
-whatever object has ``.domain`` and ``derivatives(u, 2)``), from explicit
+whatever object has ``.domain`` and ``derivatives(u, 2)``), from circular arcs (exactly,
+by cosines), from explicit
 parametrisations (sympy expressions in ``t``), or from implicit curves ``f = 0``
 (points Newton-projected onto ``f = 0`` from a traced polyline; there ``P' = (f_y, -f_x)``
 and ``P'' = DP' . P'`` are the derivatives of the Hamiltonian flow through the point,
@@ -136,6 +137,25 @@ def piece_from_segment(a, b, domain=(0.0, 1.0), label=None):
     piece = Piece(lambda t: batch([t])[0], (t0, t1), (), label, batch)
     piece.min_samples, piece.straight = 1, True
     return piece
+
+
+def piece_from_arc(centre, x_axis, y_axis, radius, domain, label=None):
+    """The circular arc ``P(u) = c + r (cos u X + sin u Y)`` on ``domain`` (``X``, ``Y``
+    orthonormal plane vectors; ``X x Y = -1`` runs clockwise), as OpenCASCADE parametrises a
+    circle's edge: exact points, ``P' = r (-sin u X + cos u Y)`` and ``P'' = c - P``, with no
+    spline evaluation."""
+    c, X, Y = (np.asarray(v, dtype=float)[:2] for v in (centre, x_axis, y_axis))
+    r = float(radius)
+
+    def batch(ts):
+        ts = np.asarray(ts, dtype=float).reshape(-1)
+        cos, sin = np.cos(ts)[:, None], np.sin(ts)[:, None]
+        out = np.empty((len(ts), 3, 2))
+        out[:, 0] = c + r * (cos * X + sin * Y)
+        out[:, 1] = r * (cos * Y - sin * X)
+        out[:, 2] = c - out[:, 0]
+        return out
+    return Piece(lambda t: batch([t])[0], domain, (), label, batch)
 
 
 def split_at_corners(curve):
