@@ -202,32 +202,29 @@ def _newton_double_normals(pieces, pid_a, a, pid_b, b):
 
 def _double_normal_cells(chains, tol):
     """The side-independent part of the collision search: the grid (``_grid``), the dense
-    source samples, ``g1[i, j] = (P_j - P_i) . T_i``, ``g2[i, j] = (P_j - P_i) . T_j`` and the
-    cells ``(I, J)`` of the grid where both change sign."""
+    source samples, ``g1[i, j] = (P_j - P_i) . T_i`` and the cells ``(I, J)`` of the grid where
+    both ``g1`` and ``g2[i, j] = (P_j - P_i) . T_j`` change sign. As ``g2 = -g1^T``, the cell
+    ``(i, j)`` of ``g2`` changes sign exactly when the cell ``(j, i)`` of ``g1`` does: one sign
+    test serves both (``g2`` itself is ``-g1[j, i]`` where asked for)."""
     grid = _grid(chains, tol)
     pieces, chain_ids, P, T = grid[0], grid[3], grid[6], grid[7]
     dense = np.vstack([sample_offset(p, 1, 0.0, tol).P for p in pieces])
-    # with M = T P^T: g1[i, j] = (P_j - P_i) . T_i = M_ij - P_i . T_i, g2[i, j] = P_j . T_j - M_ji
-    own = np.einsum("ik,ik->i", P, T)
-    M = T @ P.T
-    g1 = M - own[:, None]
-    g2 = own[None, :] - M.T
+    # with M = T P^T: g1[i, j] = (P_j - P_i) . T_i = M_ij - P_i . T_i
+    g1 = T @ P.T
+    g1 -= np.einsum("ik,ik->i", P, T)[:, None]
     step_ok = chain_ids[:-1] == chain_ids[1:]
-
-    def changes(g):  # a cell whose corners have g <= 0 and g >= 0
-        up, down = g >= 0, g <= 0
-        up, down = up[:-1] | up[1:], down[:-1] | down[1:]
-        return (up[:, :-1] | up[:, 1:]) & (down[:, :-1] | down[:, 1:])
-    cells = changes(g1) & changes(g2)
+    up, down = g1 >= 0, g1 <= 0  # a cell whose corners have g <= 0 and g >= 0
+    up, down = up[:-1] | up[1:], down[:-1] | down[1:]
+    change = (up[:, :-1] | up[:, 1:]) & (down[:, :-1] | down[:, 1:])
+    cells = np.triu(change & change.T, k=2)
     cells &= step_ok[:, None] & step_ok[None, :]
-    cells &= np.triu(np.ones_like(cells, dtype=bool), k=2)
-    return grid, dense, g1, g2, np.nonzero(cells)
+    return grid, dense, g1, np.nonzero(cells)
 
 
 def collision_distance(chains, side, tol, cells=None):
     """(half the narrowest facing double-normal width on ``side``, (P, Q)) or (None, None).
     ``cells``: ``_double_normal_cells(chains, tol)`` if already computed (for the other side)."""
-    grid, dense, g1, g2, (I, J) = cells or _double_normal_cells(chains, tol)
+    grid, dense, g1, (I, J) = cells or _double_normal_cells(chains, tol)
     pieces, ids, ts, chain_ids, arc, loop, P, T = grid
     size = float(np.ptp(P, axis=0).max()) or 1.0
     best, pair = math.inf, None
@@ -263,8 +260,8 @@ def collision_distance(chains, side, tol, cells=None):
         sol = newton(pos) if inside[pos] else None
         if sol is None:  # across pieces (polylines) or a family (parallel lines): the best
             a, b = min(((a, b) for a in (i, i + 1) for b in (j, j + 1)),   # sample pair
-                       key=lambda ab: abs(g1[ab]) + abs(g2[ab]))
-            if max(abs(g1[a, b]), abs(g2[a, b])) > 2 * spacing:
+                       key=lambda ab: abs(g1[ab]) + abs(g1[ab[::-1]]))  # |g2[a, b]| = |g1[b, a]|
+            if max(abs(g1[a, b]), abs(g1[b, a])) > 2 * spacing:
                 continue
             Pa, Pb, Ta, Tb = P[a], P[b], T[a], T[b]
         else:
