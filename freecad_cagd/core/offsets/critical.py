@@ -114,21 +114,15 @@ def _grid(chains, tol):
         shared = n_piece > 0 and lengths[n_piece - 1][0] == c  # its start = the last piece's end
         if not shared:
             run += 0.0 if not rows else 10.0 * total  # chains far apart along the "arc"
-        arcs = np.linspace(0.0, cum[-1], n)
-        for a, t in zip(arcs, np.interp(arcs, cum, s.t)):
-            if shared and a == 0.0:
-                continue
-            rows.append((c, k, t, run + a))
+        arcs = np.linspace(0.0, cum[-1], n)[1 if shared else 0:]
+        rows.append((np.full(len(arcs), c), np.full(len(arcs), k), np.interp(arcs, cum, s.t), run + arcs))
         run += cum[-1]
         chain_length[c] = chain_length.get(c, 0.0) + cum[-1]
-    chain_ids = np.array([r[0] for r in rows])
-    ids = np.array([r[1] for r in rows])
-    ts = np.array([r[2] for r in rows])
-    arc = np.array([r[3] for r in rows])
+    chain_ids, ids, ts, arc = (np.concatenate(col) for col in zip(*rows))
     # the length of a closed chain, for the way round its seam (0 for open chains)
-    loop = np.array([chain_length[c] if chains[c].closed else 0.0 for c in chain_ids])
-    P = np.empty((len(rows), 2))
-    T = np.empty((len(rows), 2))
+    loop = np.array([chain_length.get(c, 0.0) if ch.closed else 0.0 for c, ch in enumerate(chains)])[chain_ids]
+    P = np.empty((len(ts), 2))
+    T = np.empty((len(ts), 2))
     bounds = np.searchsorted(ids, np.arange(len(pieces) + 1))  # rows come piece by piece
     for k, p in enumerate(pieces):
         sel = slice(bounds[k], bounds[k + 1])
