@@ -233,3 +233,28 @@ def test_sketch_lines_and_arcs_offset_to_lines_and_arcs(doc):
     assert all(abs(g.Radius - 5.0) < 1e-9 for g in arcs)
     assert sorted((round(g.Center.x, 9), round(g.Center.y, 9)) for g in arcs) == sorted(centres)
     assert abs(sum(g.length() for g in geos) - (2 * (w - 2 * r) + 2 * (h - 2 * r) + 10 * math.pi)) < 1e-8
+
+
+def test_no_degenerate_edge_where_a_concave_corner_is_trimmed(doc):
+    """The section of ``tests/data/spline.brep`` by an oblique plane has concave corners; the
+    right-side round offset trims their bridges down to slivers of 2e-8 (below OpenCASCADE's
+    1e-7, where an edge cannot even be discretised). None is written: every edge of the sketch
+    is longer than 1e-7 and discretises, its wires stay closed, and every point is at d."""
+    import os
+    import numpy as np
+    from freecad_cagd.app.section_feature import make_section
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "spline.brep")
+    src = _feature(doc, Part.read(path), "Spline")
+    n = np.array((1.0, 0.3, 0.2)) / np.linalg.norm((1.0, 0.3, 0.2))
+    box = src.Shape.BoundBox
+    corners = np.array([[x, y, z] for x in (box.XMin, box.XMax) for y in (box.YMin, box.YMax)
+                        for z in (box.ZMin, box.ZMax)]) @ n
+    level = corners.min() + 0.25 * (corners.max() - corners.min())
+    sketch = owned_sketches(make_section(src, tuple(n), [float(level)], doc=doc))[0]
+    d = 0.03 * sketch.Shape.BoundBox.DiagonalLength
+    off = make_offset(sketch, d, side="right", join="round")
+    edges = owned_sketches(off)[0].Shape.Edges
+    assert min(e.Length for e in edges) > 1e-7
+    assert all(len(e.discretize(5)) == 5 for e in edges)
+    assert all(w.isClosed() for w in owned_sketches(off)[0].Shape.Wires)
+    assert_at_distance(off, sketch.Shape, d, 1e-5)

@@ -12,6 +12,9 @@
 * ``DOUBLE_RESOLUTION``: a tolerance below this fraction of the model's size cannot be
   met in double precision (points are computed in doubles), and is refused up front
   rather than claimed.
+* ``CONFUSION``: the distance below which OpenCASCADE takes two points as one
+  (``Precision::Confusion``, model units): no curve written into a sketch is shorter, since
+  an edge that short is degenerate there (it cannot be discretised).
 * ``ROOT_IMAGINARY``, ``ROOT_SLACK``: a companion-matrix eigenvalue with
   ``|Im| <= ROOT_IMAGINARY (1 + |z|)`` counts as real, and as in ``[a, b]`` within
   ``ROOT_SLACK`` before Newton polishing (float root finding, not certified).
@@ -23,6 +26,7 @@ MIN_MODEL_SIZE = 1e-9
 JOIN_FACTOR = 10.0
 MIN_JOIN = 1e-12
 CRITICAL_RELATIVE = 1e-8
+CONFUSION = 1e-7
 ROOT_IMAGINARY = 1e-7
 ROOT_SLACK = 1e-7
 

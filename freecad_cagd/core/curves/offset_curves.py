@@ -27,13 +27,14 @@ import math
 import numpy as np
 
 from freecad_cagd.core.offsets.pieces import frame_quantities
+from freecad_cagd.core.precision import CONFUSION
 
 from .build import CHAIN_SHARE, CHECKS, build_chains
 from .compact import compact_forms
 from .primitives import Arc, Line, recognise
 
 GAUSS_NEWTON = 4  # steps projecting a stretch's points onto the true offset
-SLIVER = 1e-3  # stretches shorter than this many tolerances are rounding, not drawn
+SLIVER = 1e-3  # stretches shorter than this many tolerances (or CONFUSION) are rounding, not drawn
 KNOWN_PER_CHECK = 2  # samples per check point a span must hold to be checked at samples
 NODE_STRIDE = 64  # the chain starts from every 64th point and refines where the check asks: the
 # offset's polyline is within tol / 4, so 64 of its steps turn by 64 sqrt(2 tol / R) (0.03 rad at
@@ -208,7 +209,7 @@ def offset_curves(chains, distance, tol):
         for records in chain.runs:
             shapes = []
             for path_id, run, pts, pos in _split_at_seams(chain.paths, records):
-                if np.hypot(*np.diff(pts, axis=0).T).sum() <= SLIVER * tol:
+                if np.hypot(*np.diff(pts, axis=0).T).sum() <= _sliver(tol):
                     continue  # a stretch of rounding (a cut on a run's end)
                 path = chain.paths[path_id]
                 kind, piece, side = path.runs[run]
@@ -245,7 +246,14 @@ def offset_curves(chains, distance, tol):
 
 def _line(pts, tol):
     """The segment between the first and last of ``pts``, or None when they are one point."""
-    return Line(pts[0], pts[-1]) if np.linalg.norm(pts[-1] - pts[0]) > SLIVER * tol else None
+    return Line(pts[0], pts[-1]) if np.linalg.norm(pts[-1] - pts[0]) > _sliver(tol) else None
+
+
+def _sliver(tol):
+    """The length below which a stretch is rounding and is not drawn: ``SLIVER tol``, and never
+    less than ``precision.CONFUSION`` (a shorter edge is degenerate in OpenCASCADE; the gap
+    left between its neighbours is below what it resolves)."""
+    return max(SLIVER * tol, CONFUSION)
 
 
 def _merged(shapes, tol):
