@@ -80,7 +80,7 @@ def _curve_offsets(section, d, side, join, tol, points_tol):
                 "corners": [_point3(placement, c) for c in ch.corners]}
         points = ch.points()  # within tol / 4 of the true offset
         if shapes:
-            form = join_forms([s.to_bspline() for s in shapes])
+            form = join_forms([s.to_bspline() for s in shapes], closed=ch.closed)
             if points_tol:
                 points = sample_form(form, points_tol)
             form["poles"] = from_sketch_coords(placement, form["poles"]).tolist()

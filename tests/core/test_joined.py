@@ -54,3 +54,20 @@ def test_samples_of_a_form_keep_their_chords_within_the_tolerance_of_a_circle():
         sagitta = 3.0 * (1.0 - np.cos(half))
         assert sagitta.max() <= chord_tol and sagitta.max() > 0.2 * chord_tol  # no finer than needed
         assert np.allclose(P[0], arc.point(0.3)) and np.allclose(P[-1], arc.point(4.0))
+
+
+def test_an_arc_passed_clockwise_is_reversed_and_a_closed_run_ends_where_it_starts():
+    """A "D": the segment from (0, -1) up to (0, 1), then the half circle about the origin back
+    down through (1, 0), clockwise, while an arc's form always runs counter-clockwise (here from
+    (0, -1) to (0, 1)). The joined B-spline runs the segment, then the arc from (0, 1), and its
+    last pole is its first: a closed curve, every point of the arc part on the unit circle."""
+    line = Line((0.0, -1.0 + 1e-7), (0.0, 1.0))  # its start a rounding away from the arc's end
+    arc = Arc((0.0, 0.0), 1.0, -math.pi / 2, math.pi / 2)
+    form = join_forms([line.to_bspline(), arc.to_bspline()], closed=True)
+    c = curve(form)
+    a, b = c.domain
+    assert np.array_equal(c.evaluate(a), c.evaluate(b))
+    assert np.allclose(c.evaluate(a + 2.0), (0.0, 1.0), atol=1e-7)  # the junction, after the segment
+    P = c.evaluate(np.linspace(a + 2.0, b, 201))
+    assert np.abs(np.hypot(P[:, 0], P[:, 1]) - 1.0).max() < 1e-6 and P[:, 0].min() > -1e-7
+    assert np.allclose(c.evaluate(a + 2.0 + math.pi / 2), (1.0, 0.0), atol=1e-6)  # (1, 0) halfway round
