@@ -138,3 +138,29 @@ def test_json_gives_the_bspline_and_points_at_points_tol(tmp_path):
         assert c["check"]["max_error"] <= CHAIN_SHARE * tol
         for p in cd["points"][::50]:  # --points-tol 0: on the surface within --tol
             assert Part.Vertex(FreeCAD.Vector(*p)).distToShape(face)[0] <= tol
+
+
+@pytest.mark.parametrize("height", [0.3, 0.55, 0.8])
+def test_closed_components_are_closed_bsplines_in_the_json(height):
+    """``tests/data/spline.brep`` cut at three heights: its closed components' B-splines, built
+    in FreeCAD from the JSON, are closed (OCC ``isClosed``: their ends within 1e-7; the last pole is
+    the first) and lie on OCC's own section within the tolerance."""
+    path = os.path.join(ROOT, "tests", "data", "spline.brep")
+    shape = Part.read(path)
+    level = shape.BoundBox.ZMin + height * shape.BoundBox.ZLength
+    proc = subprocess.run([sys.executable, "-m", "freecad_cagd", "section", path, "--normal", "0", "0", "1",
+                           "--level", repr(level), "--json"], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    res = json.loads(proc.stdout)
+    closed = [c for c in res["planes"][0]["components"] if c["kind"] == "closed"]
+    assert closed
+    occ = Part.Compound(shape.slice(FreeCAD.Vector(0, 0, 1), level))
+    for c in closed:
+        s = c["bspline"]
+        assert s["poles"][0] == s["poles"][-1]
+        curve = Part.BSplineCurve()
+        curve.buildFromPolesMultsKnots([FreeCAD.Vector(*p) for p in s["poles"]], s["mults"], s["knots"], False,
+                                       s["degree"], s["weights"])
+        edge = curve.toShape()
+        assert edge.isClosed()
+        assert max(occ.distToShape(Part.Vertex(p))[0] for p in edge.discretize(80)) <= res["tolerance"]

@@ -138,13 +138,17 @@ class SpanChain:
     def to_bspline(self):
         """The chain as one B-spline: {"degree", "knots", "mults", "poles", "weights"} (lossless):
         each span's inner control points and, at an inner break where the chain is not C1,
-        its end point (multiplicity n there; n - 1 where it is C1)."""
+        its end point (multiplicity n there; n - 1 where it is C1). A closed chain's last pole
+        is its first, so the B-spline is closed exactly (its end point moves by the gap the
+        joining closed, within the join tolerance)."""
         n = self.degree
         joined = self.c1_breaks() & (n >= 2)
         block = self.cp[:, 1:]  # (m, n, dim): inner points, then the span's end
         keep = np.ones(block.shape[:2], bool)
         keep[:-1, n - 1] = ~joined
         poles = np.vstack([self.cp[:1, 0], block[keep]])
+        if self.closed:  # it ends where it starts (the tracer's or the join's last point within rounding)
+            poles[-1] = poles[0]
         mults = [n + 1] + np.where(joined, n - 1, n).tolist() + [n + 1]
         return {"degree": n, "knots": self.breaks.tolist(), "mults": mults, "poles": poles.tolist(),
                 "weights": [1.0] * len(poles)}
