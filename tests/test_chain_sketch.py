@@ -164,3 +164,40 @@ def test_closed_components_are_closed_bsplines_in_the_json(height):
         edge = curve.toShape()
         assert edge.isClosed()
         assert max(occ.distToShape(Part.Vertex(p))[0] for p in edge.discretize(80)) <= res["tolerance"]
+
+
+@pytest.mark.parametrize("normal, level", [((0, 0, 1), 7.28675), ((1, 0.3, 0.2), 7.66869)])
+def test_a_closed_section_sketch_is_one_closed_wire(doc, normal, level):
+    """``tests/data/spline.brep``: where the B-spline face meets the planes at an angle, the
+    section's branches end at the corner computed on each side (the tracer's point and the
+    closed form's), 4e-7 apart, more than OpenCASCADE's 1e-7; the sketch's curves meet there
+    exactly, so its one closed component is one closed wire, each curve still within the
+    tolerance of the model (OCC ``distToShape``)."""
+    src = doc.addObject("Part::Feature", "Spline")
+    src.Shape = Part.read(os.path.join(ROOT, "tests", "data", "spline.brep"))
+    doc.recompute()
+    n = np.array(normal, float) / np.linalg.norm(normal)
+    section = cagd.make_section(src, tuple(n), [level], doc=doc)
+    assert "1 curves (1 closed)" in section.Report[0]
+    sketch = cagd.owned_sketches(section)[0]
+    wires = sketch.Shape.Wires
+    assert len(wires) == 1 and wires[0].isClosed()
+    tol = 1e-7 * src.Shape.BoundBox.DiagonalLength
+    for e in sketch.Shape.Edges:
+        assert max(src.Shape.distToShape(Part.Vertex(p))[0] for p in e.discretize(50)) <= tol
+
+
+def test_a_closed_branch_written_as_one_compact_bspline_ends_where_it_starts(doc):
+    """``sample:revolution`` cut by oblique planes: closed components without corners are one
+    compact quintic B-spline each, fitted with its first point as its last too, so it is closed
+    exactly (its end points equal, not only within rounding)."""
+    src = cagd.make_sample("revolution", doc)
+    n = np.array((1.0, 0.0, 0.3)) / np.linalg.norm((1.0, 0.0, 0.3))
+    box = src.Shape.BoundBox
+    c = np.array([[x, y, z] for x in (box.XMin, box.XMax) for y in (box.YMin, box.YMax)
+                  for z in (box.ZMin, box.ZMax)]) @ n
+    section = cagd.make_section(src, tuple(n), [float(v) for v in np.linspace(c.min(), c.max(), 12)[1:-1]], doc=doc)
+    loops = [g for sk in cagd.owned_sketches(section) for g in sk.Geometry
+             if isinstance(g, Part.BSplineCurve) and (g.StartPoint - g.EndPoint).Length < 1e-6]
+    assert loops
+    assert all(g.StartPoint == g.EndPoint for g in loops)

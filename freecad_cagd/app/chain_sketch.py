@@ -50,7 +50,47 @@ def curve_geometry(shape):
 
 def component_geometries(component, tol):
     """Part geometries of one section component's branches (in order), or None when the
-    component has no chains (an edge lying in the plane: its points are fitted instead)."""
+    component has no chains (an edge lying in the plane: its points are fitted instead);
+    consecutive ones meet exactly (``meet_ends``)."""
     if component.kind == "point" or not component.branches:
         return None
-    return [curve_geometry(s) for s in written_forms(component.branches, tol)]
+    return meet_ends([curve_geometry(s) for s in written_forms(component.branches, tol)],
+                     component.kind == "closed", tol)
+
+
+def meet_ends(geometries, closed, limit):
+    """``geometries`` (consecutive curves of one wire; a ``closed`` one's last meets its first)
+    with every junction closed where its gap is at most ``limit``: two branches meet at a true
+    point computed on each side (two patches, or a patch and a closed form), so their ends differ
+    by rounding or a little more, and OpenCASCADE takes a wire as connected only within 1e-7.
+    The common point is an arc's end (its circle stays exact), else a segment's (an exact point of
+    a closed form), else the mean of the two; a segment's end or a B-spline's end pole moves
+    there. The curve moves by at most the gap, the share of the tolerance a chain leaves."""
+    pairs = [(k, k + 1) for k in range(len(geometries) - 1)]
+    if closed and len(geometries) > 1:
+        pairs.append((len(geometries) - 1, 0))
+    rank = {Part.ArcOfCircle: 0, Part.Circle: 0, Part.LineSegment: 1}
+    for a, b in pairs:
+        ga, gb = geometries[a], geometries[b]
+        end, start = ga.EndPoint, gb.StartPoint
+        gap = (end - start).Length
+        if gap == 0 or gap > limit:
+            continue
+        ra, rb = rank.get(type(ga), 2), rank.get(type(gb), 2)
+        common = end if ra < rb else start if rb < ra else (end + start) * 0.5
+        if ra == rb == 0:
+            continue  # two arcs: neither end can move along its circle to the other
+        _move_end(ga, common, last=True)
+        _move_end(gb, common, last=False)
+    return geometries
+
+
+def _move_end(geometry, point, last):
+    """Move the end (``last``) or start of a segment or B-spline to ``point`` (arcs stay)."""
+    if isinstance(geometry, Part.LineSegment):
+        if last:
+            geometry.EndPoint = point
+        else:
+            geometry.StartPoint = point
+    elif isinstance(geometry, Part.BSplineCurve):
+        geometry.setPole(geometry.NbPoles if last else 1, point)

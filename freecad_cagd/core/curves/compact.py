@@ -10,7 +10,8 @@ few poles as the search below finds within ``tol`` of them:
   is hard to follow); their parameter ``u`` is the cumulative chord. Where a fit span
   holds fewer than ``SAMPLES_PER_FIT_SPAN`` samples, the chain spans it meets get twice as
   many (up to ``MAX_PER_CHAIN_SPAN`` per chain span).
-* *Fit.* The chain's end points are kept. The error is ``max_j |S(u_j) - x_j|`` over the
+* *Fit.* The chain's end points are kept (a closed chain's form ends on its start, like the
+  chain's own B-spline). The error is ``max_j |S(u_j) - x_j|`` over the
   samples: an upper bound of the distance of each true sample to the form and of each
   ``S(u_j)`` to the true curve.
 * *Knots.* First ``K = m // FIRST_RATIO`` spans for a chain of ``m`` spans, their knots at
@@ -173,7 +174,10 @@ def compact_forms(chains, tol):
         N, fp = knots.basis(local, u)
         counts = np.bincount(local)
         first = np.concatenate([[0], np.cumsum(counts)[:-1]])
-        poles = lsq_spline.solve(knots, N, fp, x, x[first], x[first + counts - 1])
+        ends = x[first + counts - 1].copy()
+        loops = np.array([chains[k].closed for k in pending])
+        ends[loops] = x[first][loops]  # a closed chain's form ends where it starts
+        poles = lsq_spline.solve(knots, N, fp, x, x[first], ends)
         gspan = knots.first_span[local] + knots.span_of(local, u)
         sample_err = np.linalg.norm(lsq_spline.values(poles, N, fp) - x, axis=1)
         err = np.zeros(int(knots.spans.sum()))
