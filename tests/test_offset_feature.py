@@ -258,3 +258,27 @@ def test_no_degenerate_edge_where_a_concave_corner_is_trimmed(doc):
     assert all(len(e.discretize(5)) == 5 for e in edges)
     assert all(w.isClosed() for w in owned_sketches(off)[0].Shape.Wires)
     assert_at_distance(off, sketch.Shape, d, 1e-5)
+
+
+@pytest.mark.parametrize("model, normal, level, side", [
+    ("aox", (0, 0, 1), 6.75, "right"),  # round joins of two corners cross at a shallow angle
+    ("spline", (1, 0.3, 0.2), 7.66869, "left"),  # a B-spline and a closed form meet at a corner
+])
+def test_closed_offsets_are_closed_wires(doc, model, normal, level, side):
+    """Every closed curve of the offset is a closed wire of its sketch for OpenCASCADE (ends
+    within 1e-7): the ends of consecutive curves, each found on its own side of a corner, are
+    made to meet (two arcs at the crossing of their circles), and every point stays at d."""
+    import os
+    import re
+    import numpy as np
+    from freecad_cagd.app.section_feature import make_section
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", model + ".brep")
+    src = _feature(doc, Part.read(path), model)
+    n = np.array(normal, float) / np.linalg.norm(normal)
+    sketch = owned_sketches(make_section(src, tuple(n), [level], doc=doc))[0]
+    d = 0.05 * sketch.Shape.BoundBox.DiagonalLength
+    off = make_offset(sketch, d, side=side, join="round")
+    closed = int(re.search(r"\((\d+) closed\)", off.Report[0]).group(1))
+    wires = owned_sketches(off)[0].Shape.Wires
+    assert closed > 0 and sum(w.isClosed() for w in wires) == closed
+    assert_at_distance(off, sketch.Shape, d, 1e-5)

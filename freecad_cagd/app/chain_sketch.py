@@ -10,10 +10,13 @@ The chains are already in sketch coordinates (``core.curves.plane_frame``, the r
 of ``sketch_writer.plane_placement``). Checked in tests (``tests/test_chain_sketch.py``),
 not at run time: no OCC projection here.
 """
+import math
+
 import FreeCAD
 import Part
 
 from freecad_cagd.core.curves.compact import written_forms
+from freecad_cagd.core.precision import join_tolerance
 
 _Z = FreeCAD.Vector(0, 0, 1)
 
@@ -65,24 +68,65 @@ def meet_ends(geometries, closed, limit):
     by rounding or a little more, and OpenCASCADE takes a wire as connected only within 1e-7.
     The common point is an arc's end (its circle stays exact), else a segment's (an exact point of
     a closed form), else the mean of the two; a segment's end or a B-spline's end pole moves
-    there. The curve moves by at most the gap, the share of the tolerance a chain leaves."""
+    there. Two arcs both end at the crossing of their circles, each end moving along its own
+    circle, which loses nothing: up to the join tolerance away (where a polygon found the
+    crossing of two arcs meeting at a shallow angle, its end may be off by more than the gap). The curve moves by at most the gap, the share of the tolerance a chain leaves."""
     pairs = [(k, k + 1) for k in range(len(geometries) - 1)]
     if closed and len(geometries) > 1:
         pairs.append((len(geometries) - 1, 0))
     rank = {Part.ArcOfCircle: 0, Part.Circle: 0, Part.LineSegment: 1}
     for a, b in pairs:
         ga, gb = geometries[a], geometries[b]
-        end, start = ga.EndPoint, gb.StartPoint
-        gap = (end - start).Length
+        # the ends that meet (an arc runs counter-clockwise whichever way its wire passes it)
+        gap, la, lb = min(((ea - eb).Length, ia, ib) for ia, ea in ((False, ga.StartPoint), (True, ga.EndPoint))
+                          for ib, eb in ((False, gb.StartPoint), (True, gb.EndPoint)))
         if gap == 0 or gap > limit:
             continue
+        end, start = (ga.EndPoint if la else ga.StartPoint), (gb.EndPoint if lb else gb.StartPoint)
         ra, rb = rank.get(type(ga), 2), rank.get(type(gb), 2)
+        if ra == rb == 0:  # two arcs: both ends go along their circles to the circles' crossing
+            common = _circle_crossing(ga, gb, (end + start) * 0.5)
+            reach = join_tolerance(limit)  # an end moving along its own circle loses nothing
+            if common is not None and (common - end).Length <= reach and (common - start).Length <= reach:
+                _move_arc_end(ga, common, la)
+                _move_arc_end(gb, common, lb)
+            continue
         common = end if ra < rb else start if rb < ra else (end + start) * 0.5
-        if ra == rb == 0:
-            continue  # two arcs: neither end can move along its circle to the other
-        _move_end(ga, common, last=True)
-        _move_end(gb, common, last=False)
+        _move_end(ga, common, la)
+        _move_end(gb, common, lb)
     return geometries
+
+
+def _circle_crossing(a, b, near):
+    """The crossing of the circles of arcs ``a`` and ``b`` nearest ``near`` (their common chord's
+    foot ``c1 + t u`` plus or minus ``h`` across it; one point where they touch), or None for
+    concentric circles or circles that miss by more than rounding."""
+    c1, c2 = a.Center, b.Center
+    r1, r2 = a.Radius, b.Radius
+    axis = c2 - c1
+    dist = axis.Length
+    if dist == 0:
+        return None
+    u = axis * (1.0 / dist)
+    t = (r1 * r1 - r2 * r2 + dist * dist) / (2 * dist)
+    h2 = r1 * r1 - t * t
+    if h2 < -1e-12 * r1 * r1:
+        return None
+    across = FreeCAD.Vector(-u.y, u.x, 0) * max(h2, 0.0) ** 0.5
+    foot = c1 + u * t
+    return min((foot + across, foot - across), key=lambda p: (p - near).Length)
+
+
+def _move_arc_end(arc, point, last):
+    """Move the end (``last``) or start of an arc along its circle to the angle of ``point``
+    (on that circle), keeping the arc's sweep within a turn of what it was."""
+    angle = arc.Circle.parameter(point)  # on the whole circle: the end may move past the arc
+    first, final = arc.FirstParameter, arc.LastParameter
+    if last:
+        final = first + (angle - first) % (2 * math.pi)
+    else:
+        first = final - (final - angle) % (2 * math.pi)
+    arc.setParameterRange(first, final)
 
 
 def _move_end(geometry, point, last):

@@ -143,14 +143,17 @@ class OffsetFeature(OneSketchFeature):
         result, critical = self.computing(offset_pieces, pieces, d, obj.Side, obj.Join, tol)
         obj.CriticalDistances = critical_lines(critical)
         obj.FirstCritical = [c["first"] if c["first"] is not None else -1.0 for c in critical]
-        shapes = [s for per_chain in written_offsets(result.chains, d, tol) for s in per_chain]
+        per_chain = written_offsets(result.chains, d, tol)
+        shapes = [s for chain_shapes in per_chain for s in chain_shapes]
         report = ["d = %.9g, side %s, join %s: %d curves (%d closed), %d corners"
                   % (d, obj.Side, obj.Join, len(result.chains), sum(c.closed for c in result.chains),
                      len(result.corners()))] + [check_line(offset_check(shapes, tol))] + result.messages
         obj.Report = report
         self.write(obj, placement, [], tol,
                    labels.with_source("Offset %s %s" % (labels.length(d), obj.Side), [obj.Source]),
-                   [chain_sketch.curve_geometry(s) for s in shapes])
+                   [g for chain, chain_shapes in zip(result.chains, per_chain)
+                    for g in chain_sketch.meet_ends([chain_sketch.curve_geometry(s) for s in chain_shapes],
+                                                    chain.closed, tol)])
         FreeCAD.Console.PrintMessage("CAGD Offset %s:\n  %s\n" % (obj.Label, "\n  ".join(report)))
 
 
