@@ -201,3 +201,23 @@ def test_a_closed_branch_written_as_one_compact_bspline_ends_where_it_starts(doc
              if isinstance(g, Part.BSplineCurve) and (g.StartPoint - g.EndPoint).Length < 1e-6]
     assert loops
     assert all(g.StartPoint == g.EndPoint for g in loops)
+
+
+def test_meet_ends_closes_small_gaps_at_the_exact_end_and_leaves_large_ones():
+    """A segment 3e-7 short of an arc's end moves onto it (the arc stays on its circle); a
+    B-spline's end pole moves onto a segment's end; a gap above the limit and a whole circle
+    are left as they are."""
+    from freecad_cagd.app.chain_sketch import meet_ends
+    V = FreeCAD.Vector
+    arc = Part.ArcOfCircle(Part.Circle(V(0, 0, 0), V(0, 0, 1), 1.0), 0.0, math.pi / 2)  # (1, 0) -> (0, 1)
+    line = Part.LineSegment(V(0, 1 + 3e-7, 0), V(-2, 1, 0))
+    spline = Part.BSplineCurve()
+    spline.buildFromPolesMultsKnots([V(-2, 1 + 2e-7, 0), V(-3, 0, 0), V(-2, -1, 0)], [3, 3], [0, 1], False, 2)
+    far = Part.LineSegment(V(-2, -1.5, 0), V(1, 2e-7, 0))  # 0.5 from the spline's end, 2e-7 from the arc's start
+    geos = meet_ends([arc, line, spline, far], True, 1e-6)
+    assert geos[1].StartPoint == arc.EndPoint and abs(arc.EndPoint.Length - 1.0) < 1e-15
+    assert geos[2].StartPoint == geos[1].EndPoint == V(-2, 1, 0)
+    assert (geos[3].StartPoint - geos[2].EndPoint).Length > 0.4  # too far: left
+    assert geos[3].EndPoint == arc.StartPoint  # the closing junction, an arc's end
+    circle = Part.Circle(V(5, 0, 0), V(0, 0, 1), 1.0)
+    assert meet_ends([circle, Part.LineSegment(V(6, 0, 0), V(7, 0, 0))], True, 1e-6)[0] is circle

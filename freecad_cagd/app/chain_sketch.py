@@ -66,17 +66,22 @@ def meet_ends(geometries, closed, limit):
     with every junction closed where its gap is at most ``limit``: two branches meet at a true
     point computed on each side (two patches, or a patch and a closed form), so their ends differ
     by rounding or a little more, and OpenCASCADE takes a wire as connected only within 1e-7.
-    The common point is an arc's end (its circle stays exact), else a segment's (an exact point of
-    a closed form), else the mean of the two; a segment's end or a B-spline's end pole moves
-    there. Two arcs both end at the crossing of their circles, each end moving along its own
-    circle, which loses nothing: up to the join tolerance away (where a polygon found the
-    crossing of two arcs meeting at a shallow angle, its end may be off by more than the gap). The curve moves by at most the gap, the share of the tolerance a chain leaves."""
+    The ends that meet are the nearest pair (an arc runs counter-clockwise whichever way its wire
+    passes it). The common point is an arc's end (its circle stays exact), else a segment's (an
+    exact point of a closed form), else the mean of the two; a segment's end or a B-spline's end
+    pole moves there, so a curve moves by at most the gap, near its end. Two arcs both end at
+    the crossing of their circles, each end moving along its own circle, which loses nothing:
+    up to the join tolerance away (where a polygon found the shallow crossing of two arcs, an
+    end may be off by more than the gap). Gaps above ``limit`` (a model's own gaps, far above its
+    tolerance) and whole circles are left as they are."""
     pairs = [(k, k + 1) for k in range(len(geometries) - 1)]
     if closed and len(geometries) > 1:
         pairs.append((len(geometries) - 1, 0))
-    rank = {Part.ArcOfCircle: 0, Part.Circle: 0, Part.LineSegment: 1}
+    rank = {Part.ArcOfCircle: 0, Part.LineSegment: 1}
     for a, b in pairs:
         ga, gb = geometries[a], geometries[b]
+        if not (hasattr(ga, "StartPoint") and hasattr(gb, "StartPoint")):
+            continue  # a whole circle has no ends
         # the ends that meet (an arc runs counter-clockwise whichever way its wire passes it)
         gap, la, lb = min(((ea - eb).Length, ia, ib) for ia, ea in ((False, ga.StartPoint), (True, ga.EndPoint))
                           for ib, eb in ((False, gb.StartPoint), (True, gb.EndPoint)))
