@@ -188,12 +188,18 @@ def default_tolerance(shape):
     return model_tolerance(shape.BoundBox.DiagonalLength)
 
 
+def _in_plane(placement, points, tol):
+    """Sketch-plane coordinates of 3-D ``points`` lying in the plane of ``placement``;
+    ``InputError`` when one leaves it by more than ``tol``."""
+    flat = sketch_writer.to_sketch_coords(placement, points)
+    gap = float(np.abs(sketch_writer.from_sketch_coords(placement, flat) - points).max())
+    if gap > max(tol, 1e-9):
+        raise InputError("the source is not planar: a curve leaves the plane by %.3g" % gap)
+    return flat
+
+
 def _pieces_of_curve(curve3d, placement, tol, label):
-    poles2d = sketch_writer.to_sketch_coords(placement, curve3d.poles)
-    rot_base = sketch_writer.from_sketch_coords(placement, poles2d)
-    if np.abs(rot_base - curve3d.poles).max() > max(tol, 1e-9):
-        raise InputError("the source is not planar: a curve leaves the plane by %.3g"
-                         % np.abs(rot_base - curve3d.poles).max())
+    poles2d = _in_plane(placement, curve3d.poles, tol)
     c2 = BSplineCurve(curve3d.degree, curve3d.knots, poles2d,
                       curve3d.weights if curve3d.is_rational else None)
     return [piece_from_bspline(c, label) for c in split_at_corners(c2)]
@@ -206,12 +212,7 @@ def _arc_piece(edge, placement, tol, label):
     centre = np.array(circle.Center)
     X = np.array(circle.XAxis)
     Y = np.cross(np.array(circle.Axis), X)
-    rim = centre[None] + circle.Radius * np.array([X, Y, -X, -Y])
-    flat = sketch_writer.to_sketch_coords(placement, np.vstack([centre[None], rim]))
-    back = sketch_writer.from_sketch_coords(placement, flat)
-    gap = float(np.abs(back - np.vstack([centre[None], rim])).max())
-    if gap > max(tol, 1e-9):
-        raise InputError("the source is not planar: a curve leaves the plane by %.3g" % gap)
+    flat = _in_plane(placement, centre[None] + circle.Radius * np.array([[0, 0, 0], X, Y, -X, -Y]), tol)
     c2 = flat[0]
     return piece_from_arc(c2, (flat[1] - c2) / circle.Radius, (flat[2] - c2) / circle.Radius, circle.Radius,
                           edge.ParameterRange, label)

@@ -78,11 +78,10 @@ def _curve_offsets(section, d, side, join, tol, points_tol):
     for ch, shapes in zip(result.chains, written_offsets(result.chains, d, tol)):
         comp = {"kind": "closed" if ch.closed else "open", "length": ch.length(),
                 "corners": [_point3(placement, c) for c in ch.corners]}
-        points = ch.points()  # within tol / 4 of the true offset
-        if shapes:
-            form = join_forms([s.to_bspline() for s in shapes], closed=ch.closed)
-            if points_tol:
-                points = sample_form(form, points_tol)
+        form = join_forms([s.to_bspline() for s in shapes], closed=ch.closed) if shapes else None
+        # the form sampled at --points-tol, or (0, or no form) the trimmed polyline, within tol / 4
+        points = sample_form(form, points_tol) if form is not None and points_tol else ch.points()
+        if form is not None:
             form["poles"] = from_sketch_coords(placement, form["poles"]).tolist()
             comp["bspline"], comp["check"] = form, offset_check(shapes, tol)
         comp["points"] = from_sketch_coords(placement, points).tolist()

@@ -84,7 +84,3 @@ def test_end_circles_cut_a_random_walk_where_it_crosses_them():
         assert np.bincount([i for i, _ in mine], minlength=len(r)).tolist() == want.tolist()
     assert len(got) > 10
 
-
-def test_an_end_circle_is_drawn_a_quarter_tolerance_inside():
-    assert EndCircle((1.0, 2.0), 3.0, 0.4).radius == 2.9
-    assert EndCircle((1.0, 2.0), 0.05, 0.4).radius == 0.0

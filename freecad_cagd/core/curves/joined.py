@@ -21,6 +21,7 @@ midpoints, not bounded).
 """
 import numpy as np
 
+from freecad_cagd.core.geom2d import segment_distances
 from freecad_cagd.core.splines.curve import BSplineCurve
 from freecad_cagd.core.splines.knots import distinct_knots, flat_knots
 
@@ -90,13 +91,6 @@ def join_forms(forms, closed=False):
     return _form(BSplineCurve.from_homogeneous(p, flat_knots(values, mults), Pw))
 
 
-def _chord_error(a, m, b):
-    ab = b - a
-    L2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
-    u = np.clip(np.einsum("ij,ij->i", m - a, ab) / L2, 0.0, 1.0)
-    return np.linalg.norm(m - a - u[:, None] * ab, axis=1)
-
-
 def sample_form(form, chord_tol):
     """Points (k, dim) along the B-spline ``form``, the first and last its end points, whose
     chords are within ``chord_tol`` of it at their midpoints."""
@@ -107,7 +101,7 @@ def sample_form(form, chord_tol):
     for _ in range(MAX_LEVELS):
         mid = 0.5 * (t[:-1] + t[1:])
         M = curve.evaluate(mid)
-        bad = np.nonzero(_chord_error(P[:-1], M, P[1:]) > chord_tol)[0]
+        bad = np.nonzero(segment_distances(M, P[:-1], P[1:]) > chord_tol)[0]
         if not len(bad):
             break
         t = np.insert(t, bad + 1, mid[bad])

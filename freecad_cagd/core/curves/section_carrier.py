@@ -47,18 +47,6 @@ def _frame(normal):
     return frame
 
 
-def _rows(x, n, second=False):
-    """x^0..x^(n-1) and their derivatives (and second derivatives), (k, n) each."""
-    p = power_rows(x, n)
-    dp = np.zeros_like(p)
-    dp[:, 1:] = p[:, :-1] * np.arange(1, n)
-    if not second:
-        return p, dp
-    ddp = np.zeros_like(p)
-    ddp[:, 2:] = p[:, :-2] * (np.arange(2, n) * np.arange(1, n - 1))
-    return p, dp, ddp
-
-
 def _power_jets(x, n, order):
     """Rows ``d^i/dx^i`` of ``x^0 .. x^(n-1)`` for ``i <= order``: (k, order + 1, n)."""
     out = np.zeros((x.size, order + 1, n))
@@ -115,19 +103,11 @@ class SectionCarrier:
     def _values(self, q, ids, grad=True):
         """Values (and first partials) of the five power forms: (k, 5) arrays."""
         P, Q = self.stacks.shape[2:]
-        S, dS = _rows(q[:, 0], P)
-        T, dT = _rows(q[:, 1], Q)
+        S, T = _power_jets(q[:, 0], P, 1), _power_jets(q[:, 1], Q, 1)
+        (S, dS), (T, dT) = (S[:, 0], S[:, 1]), (T[:, 0], T[:, 1])
         if not grad:
             return self._forms([(S, T)], ids)[0]
         return tuple(self._forms([(S, T), (dS, T), (S, dT)], ids))
-
-    def _second(self, q, ids):
-        """Values, first and second partials of the five power forms: six (k, 5) arrays
-        ``v, v_s, v_t, v_ss, v_st, v_tt``."""
-        P, Q = self.stacks.shape[2:]
-        S = _rows(q[:, 0], P, second=True)
-        T = _rows(q[:, 1], Q, second=True)
-        return self._forms([(S[i], T[j]) for i, j in ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2))], ids)
 
     def _jets(self, q, ids, order):
         """All partials ``d^(i+j) / ds^i dt^j`` of the five power forms for ``i, j <= order`` at

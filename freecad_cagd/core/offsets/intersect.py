@@ -141,9 +141,10 @@ def segment_intersections(paths, size=4, live=None):
     return out
 
 
-def _power_of_two_scale(paths):
-    """A power of two near the largest coordinate (dividing by it is exact)."""
-    top = max(float(np.abs(p.V).max()) for p in paths if len(p.V))
+def _power_of_two_scale(paths, reach=0.0):
+    """A power of two near the largest coordinate of the paths, or ``reach`` if larger (dividing
+    by it is exact)."""
+    top = max([float(np.abs(p.V).max()) for p in paths if len(p.V)] + [reach])
     return 2.0 ** math.frexp(top)[1] if top > 0 and math.isfinite(top) else 1.0
 
 
@@ -190,9 +191,7 @@ def circle_crossings(paths, circles):
     out = []
     if not circles:
         return out
-    top = max(max(float(np.abs(c.centre).max()) + c.radius for c in circles),
-              max((float(np.abs(p.V).max()) for p in paths if len(p.V)), default=0.0))
-    scale = 2.0 ** math.frexp(top)[1] if top > 0 and math.isfinite(top) else 1.0
+    scale = _power_of_two_scale(paths, max(float(np.abs(c.centre).max()) + c.radius for c in circles))
     C = np.array([c.centre for c in circles]) / scale
     R = np.array([c.radius for c in circles]) / scale
     for k, path in enumerate(paths):
