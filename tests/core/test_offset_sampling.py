@@ -3,6 +3,9 @@
 * A curve with a kink far below the corner angle (two patches meeting G1 only to 2e-6 rad,
   as on ``sample:die``) is sampled in a few levels, and the sampled offset is within the
   tolerance of the true offset: the two offset lines and the arc of radius ``d`` between them.
+* Sampled first at ``d = 0`` and then at ``d``, an ellipse is probed again only where the
+  bound kept from the first pass fails at ``d``, and its chords at ``+-d`` still lie within
+  ``tol / 4`` of the closed-form offsets.
 * ``maximise`` finds the ellipse's largest curvature ``a / b^2`` (radius ``b^2 / a``) to 1e-12
   in a handful of calls; ``_bisect`` finds simple roots to rounding in about ten.
 """
@@ -59,6 +62,40 @@ def test_a_tiny_kink_is_sampled_in_few_levels_and_the_offset_stays_within_tol():
         ang = np.linspace(0.0, DELTA, 50)  # the arc about the kink joins the two offset lines
         arc = np.array([0.5, 0.0]) + side * D * np.column_stack([-np.sin(ang), np.cos(ang)])
         assert distance_to_polyline(np.vstack([true, arc]), V).max() <= TOL
+
+
+def ellipse_piece(a, b, calls):
+    """``(a cos t, b sin t)`` with its first two derivatives, counting the evaluated points."""
+    def batch(ts):
+        ts = np.asarray(ts, float).reshape(-1)
+        calls.append(len(ts))
+        c, s = np.cos(ts), np.sin(ts)
+        return np.stack([np.column_stack([a * c, b * s]), np.column_stack([-a * s, b * c]),
+                         np.column_stack([-a * c, -b * s])], axis=1)
+    return Piece(lambda t: batch([t])[0], (0.0, 2.0), batch=batch)
+
+
+def test_a_larger_distance_probes_again_only_where_the_kept_bound_fails():
+    a, b, tol, d = 5.0, 3.0, 1e-6, 2.0
+    calls = []
+    piece = ellipse_piece(a, b, calls)
+    t0 = sample_frames(piece, tol, 0.0)[0]
+    calls.clear()
+    t, P, N, _speed, _kappa = sample_frames(piece, tol, d)
+    added = len(t) - len(t0)
+    # probed again: the intervals whose kept bound fails at d (split, or passing the direct chord
+    # test), then the halves; before, every one of the first pass's intervals was probed again
+    assert sum(calls) <= 4 * added < 0.75 * (len(t0) - 1), (sum(calls), added, len(t0))
+    dense = np.linspace(0.0, 2.0, 20001)
+    C = np.column_stack([a * np.cos(dense), b * np.sin(dense)])
+    T = np.column_stack([-a * np.sin(dense), b * np.cos(dense)])
+    n = np.column_stack([-T[:, 1], T[:, 0]]) / np.hypot(*T.T)[:, None]
+    i = np.clip(np.searchsorted(t, dense, side="right") - 1, 0, len(t) - 2)
+    for side in (1.0, -1.0):  # each true point against the chord of its own interval
+        V, Q = P + side * d * N, C + side * d * n
+        A, AB = V[i], V[i + 1] - V[i]
+        u = np.clip(np.einsum("ij,ij->i", Q - A, AB) / np.einsum("ij,ij->i", AB, AB), 0.0, 1.0)
+        assert np.hypot(*(Q - A - u[:, None] * AB).T).max() <= 0.25 * tol * 1.001
 
 
 def test_maximise_finds_the_ellipse_curvature_maximum_in_few_calls():

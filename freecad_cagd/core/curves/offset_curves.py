@@ -134,7 +134,7 @@ class OffsetCarrier:
 def _sampled(piece):
     """The densest sampling ``(t, P, N, speed, kappa)`` cached on ``piece`` (None if none)."""
     best = None
-    for _reach, data in piece.cache.values():
+    for _reach, data, _bounds in piece.cache.values():
         if best is None or len(data[0]) > len(best[0]):
             best = data
     return best

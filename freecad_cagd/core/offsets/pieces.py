@@ -274,8 +274,9 @@ def sample_frames(piece, tol, distance):
     (the first pass also probes the quarter points, which catch symmetric S-shapes), except
     where the chords themselves pass at a kink of the normal (``_kink_within``).
     Starts from ``piece.min_samples`` equal steps between breaks; cached on the piece
-    per tolerance (a larger distance refines the cached samples further). A straight
-    piece needs only its two ends (``e_P = e_N = 0`` on every interval)."""
+    per tolerance with each interval's midpoint ``e_P, e_N``, so that a larger distance
+    probes again only the intervals whose bound it exceeds (and those accepted as kinks).
+    A straight piece needs only its two ends (``e_P = e_N = 0`` on every interval)."""
     if not tol > 0:
         raise InputError("tolerance must be > 0")
     cached = piece.cache.get(tol)
@@ -285,7 +286,7 @@ def sample_frames(piece, tol, distance):
     if piece.straight:
         t = np.array([a, b])
         data = (t,) + _frames(piece, t)
-        piece.cache[tol] = (math.inf, data)
+        piece.cache[tol] = (math.inf, data, None)
         return data
     if cached is None:
         nodes = [a] + list(piece.breaks) + [b]
@@ -293,10 +294,12 @@ def sample_frames(piece, tol, distance):
         t = np.unique(np.concatenate([np.linspace(nodes[i], nodes[i + 1], n + 1)
                                       for i in range(len(nodes) - 1)]))
         data = (t,) + _frames(piece, t)
+        e_mid = np.full((2, len(t) - 1), np.inf)
         first = True
     else:
-        data, first = cached[1], False
-    fresh = np.ones(len(data[0]) - 1, dtype=bool)
+        data, e_mid, first = cached[1], cached[2], False
+    with np.errstate(invalid="ignore"):  # inf * 0 at d = 0: not yet probed
+        fresh = ~(e_mid[0] + distance * e_mid[1] <= 0.25 * tol)
     min_step = 1e-13 * (b - a + abs(a) + abs(b))
     for level in range(MAX_LEVELS):
         budget.check("sampling an offset")
@@ -314,11 +317,15 @@ def sample_frames(piece, tol, distance):
             sl = slice(k * n, (k + 1) * n)
             e_p = _chord_error(P[idx], Pm[sl], P[idx + 1])
             e_n = np.hypot(*(Nm[sl] - ((1 - f) * N[idx] + f * N[idx + 1])).T)
+            if k == 0:
+                e_mid[:, idx] = e_p, e_n
             err = np.maximum(err, e_p + distance * e_n)
         bad = (err > 0.25 * tol) & (t1 - t0 > min_step)
         if distance > 0 and bad.any() and len(fractions) == 1:
-            bad[bad] = ~_kink_within(P, N, kappa, idx[bad], Pm[:n][bad], Nm[:n][bad], kappa_m[:n][bad],
-                                     distance, tol)
+            kink = _kink_within(P, N, kappa, idx[bad], Pm[:n][bad], Nm[:n][bad], kappa_m[:n][bad],
+                                distance, tol)
+            e_mid[1, idx[bad][kink]] = np.inf  # accepted at this distance only
+            bad[bad] = ~kink
         if not bad.any():
             break
         pos = idx[bad] + 1
@@ -328,7 +335,9 @@ def sample_frames(piece, tol, distance):
         flag = np.zeros(len(fresh), dtype=bool)
         flag[idx[bad]] = True
         fresh = np.repeat(flag, np.where(flag, 2, 1))
-    piece.cache[tol] = (distance, data)
+        e_mid = np.repeat(e_mid, np.where(flag, 2, 1), axis=1)
+        e_mid[:, fresh] = np.inf  # both halves are new intervals
+    piece.cache[tol] = (distance, data, e_mid)
     return data
 
 
