@@ -139,7 +139,7 @@ class OffsetFeature(OneSketchFeature):
 
     def execute(self, obj):
         d, tol = check_options(obj.Distance.Value, obj.Side, obj.Join, obj.Tolerance.Value or None)
-        placement, pieces, tol = object_source(obj.Source, tol)
+        placement, pieces, tol = self._source(obj, tol)
         result, critical = self.computing(offset_pieces, pieces, d, obj.Side, obj.Join, tol)
         obj.CriticalDistances = critical_lines(critical)
         obj.FirstCritical = [c["first"] if c["first"] is not None else -1.0 for c in critical]
@@ -156,6 +156,16 @@ class OffsetFeature(OneSketchFeature):
                                                     chain.closed, tol)])
         FreeCAD.Console.PrintMessage("CAGD Offset %s:\n  %s\n" % (obj.Label, "\n  ".join(report)))
 
+    def _source(self, obj, tol):
+        """``object_source(obj.Source, tol)``; the first recompute after ``make_offset`` takes the
+        one ``make_offset`` validated (``validated``: source name, tolerance, result), which is
+        still the source's: it was kept only when neither the source nor anything it depends
+        on was touched, so the recompute that follows does not change them."""
+        validated, self.validated = getattr(self, "validated", None), None
+        if validated is not None and obj.Source is not None and validated[:2] == (obj.Source.Name, tol):
+            return validated[2]
+        return object_source(obj.Source, tol)
+
 
 @accepts_timeout
 def make_offset(source, distance, side="both", join="sharp", tol=None, doc=None):
@@ -167,11 +177,13 @@ def make_offset(source, distance, side="both", join="sharp", tol=None, doc=None)
     unchanged. Returns the feature (its sketch: ``freecad_cagd.app.owned_sketches(feature)[0]``)."""
     d, tol = check_options(distance, side, join, tol)
     source = live_object(source, doc)
-    object_source(source, tol)  # validates: planar, not empty
+    validated = object_source(source, tol)  # validates: planar, not empty
     doc = doc or source.Document
     obj = doc.addObject("Part::FeaturePython", "CAGDOffset")
     try:
         OffsetFeature(obj)
+        if not any("Touched" in o.State for o in [source] + source.OutListRecursive):
+            obj.Proxy.validated = (source.Name, tol, validated)
         attach_view(obj, "CAGD_Offset")  # GUI: icon, the sketch as its tree child
         obj.Label = "CAGD Offset"
         obj.Source = source

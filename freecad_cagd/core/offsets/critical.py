@@ -210,9 +210,10 @@ def _double_normal_cells(chains, tol):
     up, down = g1 >= 0, g1 <= 0  # a cell whose corners have g <= 0 and g >= 0
     up, down = up[:-1] | up[1:], down[:-1] | down[1:]
     change = (up[:, :-1] | up[:, 1:]) & (down[:, :-1] | down[:, 1:])
-    cells = np.triu(change & change.T, k=2)
-    cells &= step_ok[:, None] & step_ok[None, :]
-    return grid, dense, g1, np.nonzero(cells)
+    change &= change.T
+    I, J = np.nonzero(change)  # row by row; the cells above the diagonal's neighbours, on chain steps:
+    keep = (J >= I + 2) & step_ok[I] & step_ok[J]
+    return grid, dense, g1, (I[keep], J[keep])
 
 
 def collision_distance(chains, side, tol, cells=None):
