@@ -211,6 +211,24 @@ def test_a_closed_bspline_trimmed_across_its_seam(doc):
     assert_at_distance(off, src.Shape, 1.0, 1e-6)
 
 
+def test_a_source_changed_but_not_yet_recomputed_is_offset_as_it_becomes(doc):
+    """``make_offset`` validates its source before the recompute that makes the feature; its first
+    recompute may take that validated source only when the source is up to date. Here the
+    source is a mirror of a circle whose radius just changed: the mirror's Shape is still the
+    old circle until the recompute inside ``make_offset`` runs it."""
+    base = _feature(doc, Part.Wire(Part.makeCircle(5.0)), "Base")
+    mirror = doc.addObject("Part::Mirroring", "Mirror")
+    mirror.Source, mirror.Normal = base, FreeCAD.Vector(1, 0, 0)
+    doc.recompute()
+    base.Shape = Part.Wire(Part.makeCircle(7.0))
+    assert abs(mirror.Shape.Edges[0].Curve.Radius - 5.0) < 1e-12  # not recomputed yet
+    off = make_offset(mirror, 1.0, side="right")
+    assert abs(owned_sketches(off)[0].Geometry[0].Radius - 8.0) < 1e-9
+    base.Shape = Part.Wire(Part.makeCircle(9.0))
+    doc.recompute()
+    assert abs(owned_sketches(off)[0].Geometry[0].Radius - 10.0) < 1e-9
+
+
 def test_sketch_lines_and_arcs_offset_to_lines_and_arcs(doc):
     """A rectangle 40 x 20 with corners rounded to radius 3 (lines and circle arcs: exact arc
     pieces, no spline) offset outwards by 2: four lines and four arcs of radius 5 about the
