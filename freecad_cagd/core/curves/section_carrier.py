@@ -142,15 +142,17 @@ class SectionCarrier:
         moved by that step to first order (``P - P_s ds - P_t dt``; the step is second order in
         the one before, so the tangent and curvature there differ from the foot's by rounding).
 
-        The frame, exactly by the chain rule to second order: with ``tau = (-F_t, F_s)`` the
-        curve ``q' = tau`` has ``q'' = (-F_st tau_s - F_tt tau_t, F_ss tau_s + F_st tau_t)``, and
-        ``C = P(q)`` has ``C' = P_s tau_s + P_t tau_t`` and ``C'' = P_ss tau_s^2 +
-        2 P_st tau_s tau_t + P_tt tau_t^2 + P_s q''_s + P_t q''_t``, where ``P = H / W`` gives
-        ``P_s = (H_s - P W_s) / W``, ``P_ss = (H_ss - 2 P_s W_s - P W_ss) / W``,
-        ``P_st = (H_st - P_s W_t - P_t W_s - P W_st) / W``; the curvature of the plane curve
-        is ``(C' x C'') / |C'|^3`` in sketch coordinates (sign: the tangent's orientation).
-        The forms come from :meth:`_jets` (``F = N - d W`` is their last row minus ``d`` times
-        the fourth)."""
+        The frame, exactly by the chain rule to second order along the curve: with
+        ``tau = (-F_t, F_s)`` the curve ``q' = tau`` has ``q'' = (-F_st tau_s - F_tt tau_t,
+        F_ss tau_s + F_st tau_t)``, so each form ``G`` (the homogeneous ``H = (X, Y, Z)`` and
+        ``W``) has ``G' = G_s tau_s + G_t tau_t`` and ``G'' = G_ss tau_s^2 + 2 G_st tau_s tau_t
+        + G_tt tau_t^2 + G_s q''_s + G_t q''_t`` (one contraction of the jet for all five), and
+        ``C = H / W`` has, by the quotient rule along the curve, ``C' = (H' - C W') / W`` and
+        ``C'' = (H'' - 2 C' W' - C W'') / W``; the curvature of the plane curve is
+        ``(C' x C'') / |C'|^3`` in sketch coordinates (sign: the tangent's orientation). The
+        point's first-order move by the step ``delta`` is ``(H_delta - C W_delta) / W``, the same
+        contraction with ``delta``. The forms come from :meth:`_jets` (``F = N - d W`` is their
+        last row minus ``d`` times the fourth)."""
         q = np.array(q, float)
         d = self.levels[ids][:, None, None]
         for _ in range(newton - 1):
@@ -159,23 +161,24 @@ class SectionCarrier:
             q -= newton_correction(F[:, 0, 0], F[:, 1, 0], F[:, 0, 1])
         J = self._jets(q, ids, 2)
         F = J[:, 4] - d * J[:, 3]
-        W = J[:, 3:4]  # (k, 1, 3, 3)
-        H = J[:, :3]
-        P = H[..., 0, 0] / W[..., 0, 0]
-        Ps = (H[..., 1, 0] - P * W[..., 1, 0]) / W[..., 0, 0]
-        Pt = (H[..., 0, 1] - P * W[..., 0, 1]) / W[..., 0, 0]
-        Pss = (H[..., 2, 0] - 2 * Ps * W[..., 1, 0] - P * W[..., 2, 0]) / W[..., 0, 0]
-        Pst = (H[..., 1, 1] - Ps * W[..., 0, 1] - Pt * W[..., 1, 0] - P * W[..., 1, 1]) / W[..., 0, 0]
-        Ptt = (H[..., 0, 2] - 2 * Pt * W[..., 0, 1] - P * W[..., 0, 2]) / W[..., 0, 0]
-        a, b = -F[:, 0, 1, None], F[:, 1, 0, None]
-        qa = -F[:, 1, 1, None] * a - F[:, 0, 2, None] * b
-        qb = F[:, 2, 0, None] * a + F[:, 1, 1, None] * b
-        C1 = (Ps * a + Pt * b) @ self.axes
-        C2 = (Pss * a * a + 2 * Pst * a * b + Ptt * b * b + Ps * qa + Pt * qb) @ self.axes
+        a, b = -F[:, 0, 1], F[:, 1, 0]
+        step = newton_correction(F[:, 0, 0], b, -a)
+        M = np.zeros((len(a), 3, 3, 3))  # the contractions: d/dtau, d2/dtau2, d/dstep
+        M[:, 0, 1, 0], M[:, 0, 0, 1] = a, b
+        M[:, 1, 2, 0], M[:, 1, 1, 1], M[:, 1, 0, 2] = a * a, 2 * a * b, b * b
+        M[:, 1, 1, 0] = -F[:, 1, 1] * a - F[:, 0, 2] * b
+        M[:, 1, 0, 1] = F[:, 2, 0] * a + F[:, 1, 1] * b
+        M[:, 2, 1, 0], M[:, 2, 0, 1] = step[:, 0], step[:, 1]
+        D = (J.reshape(-1, 5, 9) @ M.reshape(-1, 3, 9).transpose(0, 2, 1)).transpose(0, 2, 1)  # (k, 3, 5)
+        W = J[:, 3, 0, 0, None]
+        P = J[:, :3, 0, 0] / W
+        C1 = (D[:, 0, :3] - P * D[:, 0, 3:4]) / W
+        C2 = (D[:, 1, :3] - 2 * C1 * D[:, 0, 3:4] - P * D[:, 1, 3:4]) / W
+        C1, C2 = C1 @ self.axes, C2 @ self.axes
         speed = np.maximum(np.hypot(C1[:, 0], C1[:, 1]), 1e-300)
         kappa = (C1[:, 0] * C2[:, 1] - C1[:, 1] * C2[:, 0]) / speed ** 3
-        step = newton_correction(F[:, 0, 0], F[:, 1, 0], F[:, 0, 1])
-        return self._to_plane(P - Ps * step[:, :1] - Pt * step[:, 1:], ids), C1 / speed[:, None], kappa
+        moved = P - (D[:, 2, :3] - P * D[:, 2, 3:4]) / W
+        return self._to_plane(moved, ids), C1 / speed[:, None], kappa
 
     def _to_plane(self, P, ids):
         return P @ self.axes - (self.levels[ids, None] * self.normal) @ self.axes

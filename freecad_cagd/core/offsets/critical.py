@@ -31,7 +31,7 @@ import math
 
 import numpy as np
 
-from freecad_cagd.core.offsets.pieces import curvatures, maximise, sample_offset
+from freecad_cagd.core.offsets.pieces import frame_quantities, maximise, sample_offset
 from freecad_cagd.core.geom2d import turn_angle
 from freecad_cagd.core.offsets.raw import CORNER_ANGLE, SIDES
 
@@ -66,17 +66,27 @@ def cusp_distance(chains, side, tol):
             if k[i] <= max(best, found[0]) or k[i] * length ** 2 / 8.0 <= 0.5 * tol:
                 continue  # (a sampled bend below half the tolerance: straight, see above)
             lo, hi = s.t[max(i - 1, 0)], s.t[min(i + 1, len(s.t) - 1)]
-            t, kmax = max((maximise(lambda u: side * curvatures(piece, u), a, b)
+            seen = {}  # the points of every parameter evaluated, the best one's among them
+            t, kmax = max((maximise(lambda u: _side_curvatures(piece, side, u, seen), a, b)
                            for a, b in _smooth_brackets(piece, lo, hi)), key=lambda tk: tk[1])
             if kmax < k[i]:
                 t, kmax = s.t[i], k[i]
+                seen[t] = s.P[i]
             if kmax > found[0]:
-                found = (kmax, piece.point(t))
+                found = (kmax, seen[t] if t in seen else piece.point(t))
         if found[0] > best and found[0] * length ** 2 / 8.0 > tol:
             best, where = found
     if best <= 0.0:
         return None, None
     return 1.0 / best, where
+
+
+def _side_curvatures(piece, side, ts, seen):
+    """``side`` times the signed curvatures of ``piece`` at ``ts`` (one batched evaluation), the
+    points recorded in ``seen`` by parameter."""
+    P, D1, D2 = piece.frames(ts)
+    seen.update(zip(np.asarray(ts, float).tolist(), P))
+    return side * frame_quantities(D1, D2)[2]
 
 
 def _smooth_brackets(piece, lo, hi):
