@@ -253,6 +253,26 @@ def test_sketch_lines_and_arcs_offset_to_lines_and_arcs(doc):
     assert abs(sum(g.length() for g in geos) - (2 * (w - 2 * r) + 2 * (h - 2 * r) + 10 * math.pi)) < 1e-8
 
 
+def test_arcs_offset_to_arcs_about_the_same_centre_exactly(doc):
+    """An arc's offset is the arc of radius r -+ d about its centre: written from the arc itself
+    (not fitted to samples), so centre and radius are exact to rounding; an S of two arcs, one
+    counter-clockwise and one clockwise, on its two sides."""
+    V = FreeCAD.Vector
+    sketch = doc.addObject("Sketcher::SketchObject", "S")
+    sketch.addGeometry(Part.ArcOfCircle(Part.Circle(V(0, 0, 0), V(0, 0, 1), 2.0), 0.0, math.pi))
+    sketch.addGeometry(Part.ArcOfCircle(Part.Circle(V(-4, 0, 0), V(0, 0, 1), 2.0), math.pi, 2 * math.pi))
+    doc.recompute()
+    for side in ("left", "right"):
+        geos = owned_sketches(make_offset(sketch, 0.5, side=side, join="round", doc=doc))[0].Geometry
+        arcs = [g for g in geos if isinstance(g, Part.ArcOfCircle) and abs(g.Radius - 0.5) > 1e-6]
+        assert len(arcs) == 2 and not [g for g in geos if isinstance(g, Part.BSplineCurve)]
+        for g in arcs:
+            centre = (g.Center.x, g.Center.y)
+            assert min(math.dist(centre, c) for c in ((0, 0), (-4, 0))) <= 1e-13
+            assert min(abs(g.Radius - r) for r in (1.5, 2.5)) <= 1e-13
+        assert sorted(round(g.Radius, 6) for g in arcs) == [1.5, 2.5]
+
+
 def test_no_degenerate_edge_where_a_concave_corner_is_trimmed(doc):
     """The section of ``tests/data/spline.brep`` by an oblique plane has concave corners; the
     right-side round offset trims their bridges down to slivers of 2e-8 (below OpenCASCADE's

@@ -6,6 +6,8 @@
 * Sampled first at ``d = 0`` and then at ``d``, an ellipse is probed again only where the
   bound kept from the first pass fails at ``d``, and its chords at ``+-d`` still lie within
   ``tol / 4`` of the closed-form offsets.
+* An arc is sampled in closed form: one evaluation of equal steps, as few as keep its
+  chords at ``+-d`` within ``tol / 4`` of the true arcs of radius ``r -+ d``.
 * ``maximise`` finds the ellipse's largest curvature ``a / b^2`` (radius ``b^2 / a``) to 1e-12
   in a handful of calls; ``_bisect`` finds simple roots to rounding in about ten.
 """
@@ -96,6 +98,25 @@ def test_a_larger_distance_probes_again_only_where_the_kept_bound_fails():
         A, AB = V[i], V[i + 1] - V[i]
         u = np.clip(np.einsum("ij,ij->i", Q - A, AB) / np.einsum("ij,ij->i", AB, AB), 0.0, 1.0)
         assert np.hypot(*(Q - A - u[:, None] * AB).T).max() <= 0.25 * tol * 1.001
+
+
+def test_an_arc_is_sampled_in_one_evaluation_of_the_fewest_equal_steps():
+    r, tol, d, sweep = 5.0, 1e-6, 2.0, 2.2
+    piece = offset_pieces.piece_from_arc((1.0, -2.0), (1.0, 0.0), (0.0, 1.0), r, (0.3, 0.3 + sweep))
+    calls = []
+    batch = piece.batch
+    piece.batch = lambda ts: calls.append(len(np.atleast_1d(ts))) or batch(ts)
+    t, P, N, _speed, kappa = sample_frames(piece, tol, d)
+    assert len(calls) == 1 and np.allclose(np.diff(t), np.diff(t)[0], rtol=1e-12, atol=0)
+    for rho in (r + d, r - d, r):  # the chords of P + c N, c = -d, d, 0, sag by rho (1 - cos(h / 2))
+        sag = rho * (1.0 - math.cos(0.5 * (t[1] - t[0])))
+        assert sag <= 0.25 * tol
+    fewer = 2.0 * math.acos(1.0 - 0.25 * tol / (r + d))  # one step less would sag above tol / 4
+    assert (len(t) - 2) * fewer < sweep <= (len(t) - 1) * fewer
+    c = np.array([1.0, -2.0])
+    for side in (1.0, -1.0):
+        assert np.allclose(np.hypot(*(P + side * d * N - c).T), r - side * d, rtol=0, atol=1e-12)
+    assert np.allclose(kappa, 1.0 / r, rtol=1e-12)
 
 
 def test_maximise_finds_the_ellipse_curvature_maximum_in_few_calls():

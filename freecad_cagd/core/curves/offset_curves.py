@@ -12,6 +12,8 @@ Each part of an ``offsets.assemble.OffsetChain`` is made of stretches of one raw
   (``build.build_chains``: exact points and tangents of ``O``, checked against ``O``
   within ``tol / 2``; ``O' = P' (1 - s d k)``); a chain within ``tol / 2`` of a line or a
   circle is that line or arc (``primitives.recognise``);
+* a stretch of a straight or circular piece (``Piece.straight``, ``Piece.circle``) is its
+  segment, or the arc of radius ``r -+ d`` about the same centre, exactly;
 * a join arc or end cap is the arc of radius ``d`` about its centre, exactly;
 * miter legs (and anything else: bridges, cutters) are straight segments, exactly.
 
@@ -213,6 +215,9 @@ def offset_curves(chains, distance, tol):
                     continue  # a stretch of rounding (a cut on a run's end)
                 path = chain.paths[path_id]
                 kind, piece, side = path.runs[run]
+                if kind == "piece" and piece is not None and (piece.straight or piece.circle is not None):
+                    shapes.append(_exact_offset(piece, side, distance, np.asarray(pts, float), tol))
+                    continue
                 if kind == "piece" and piece is not None:
                     t = _guess_params(path, run, pos)
                     if t is not None:
@@ -242,6 +247,17 @@ def offset_curves(chains, distance, tol):
         shape = recognise(chain, 0.5 * tol)
         out[c][p][s] = shape if shape is not None else chain
     return [[_merged([x for x in shapes if x is not None], tol) for shapes in per_part] for per_part in out]
+
+
+def _exact_offset(piece, side, distance, pts, tol):
+    """The stretch ``pts`` of the offset of a straight or circular piece, exactly: the segment
+    between its ends, or the arc about the piece's centre of radius ``|r - s d o|`` (``o`` = +1
+    for a counter-clockwise arc, whose left normal points at the centre) between the angles of
+    its ends."""
+    if piece.straight:
+        return _line(pts, tol)
+    centre, radius, turn = piece.circle
+    return _arc(centre, abs(radius - side * distance * turn), pts)
 
 
 def _line(pts, tol):

@@ -33,6 +33,7 @@ from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.poly.exact import rational_to_sympy, read_polynomial, read_rational, to_dict
 
 MAX_LEVELS = 40
+MAX_CIRCLE_STEPS = 1_000_000  # equal steps of one arc (refused above, as the work budget refuses)
 KINK_TURN = 1e-3  # radians: a normal turn this small within one sample interval may be a kink
 
 
@@ -56,6 +57,7 @@ class Piece:
         self._ends = {}
         self.min_samples = 16  # equal steps between breaks the sampler starts from
         self.straight = False  # a straight segment: its two end samples are exact
+        self.circle = None  # an arc of a circle: (centre, radius, +1 counter-clockwise / -1 clockwise)
 
     def derivs(self, t):
         return np.asarray(self._derivs(float(t)), dtype=float)[:3, :2]
@@ -85,6 +87,8 @@ class Piece:
         rev = Piece(lambda t: sign * self.derivs(a + b - t), (a, b),
                     [a + b - t for t in self.breaks], self.label, batch)
         rev.min_samples, rev.straight = self.min_samples, self.straight
+        if self.circle is not None:
+            rev.circle = (self.circle[0], self.circle[1], -self.circle[2])
         if len(self._ends) == 2:
             rev.know_ends(self._ends[1], self._ends[0])
         return rev
@@ -155,7 +159,9 @@ def piece_from_arc(centre, x_axis, y_axis, radius, domain, label=None):
         out[:, 1] = r * (cos * Y - sin * X)
         out[:, 2] = c - out[:, 0]
         return out
-    return Piece(lambda t: batch([t])[0], domain, (), label, batch)
+    piece = Piece(lambda t: batch([t])[0], domain, (), label, batch)
+    piece.circle = (c, r, 1.0 if X[0] * Y[1] - X[1] * Y[0] > 0 else -1.0)
+    return piece
 
 
 def split_at_corners(curve):
@@ -288,6 +294,10 @@ def sample_frames(piece, tol, distance):
         data = (t,) + _frames(piece, t)
         piece.cache[tol] = (math.inf, data, None)
         return data
+    if piece.circle is not None:
+        data = _circle_samples(piece, tol, distance)
+        piece.cache[tol] = (distance, data, None)
+        return data
     if cached is None:
         nodes = [a] + list(piece.breaks) + [b]
         n = piece.min_samples
@@ -339,6 +349,21 @@ def sample_frames(piece, tol, distance):
         e_mid[:, fresh] = np.inf  # both halves are new intervals
     piece.cache[tol] = (distance, data, e_mid)
     return data
+
+
+def _circle_samples(piece, tol, distance):
+    """The samples of an arc of radius ``r`` (``Piece.circle``, angle parameter) in closed form:
+    ``P + c N`` is an arc of radius ``|r -+ c| <= r + distance``, whose chord over an angle
+    ``h`` sags by ``rho (1 - cos(h / 2))``, so equal steps of at most ``2 acos(1 - tol / (4
+    (r + distance)))`` keep every chord within ``tol / 4``: one evaluation, no probing."""
+    a, b = piece.domain
+    rho = piece.circle[1] + distance
+    step = 2.0 * math.acos(max(1.0 - 0.25 * tol / rho, -1.0))
+    steps = max(int(math.ceil((b - a) / step)), 2)
+    budget.require_at_most(steps, MAX_CIRCLE_STEPS, "samples of an arc of radius %g at tolerance %g"
+                           % (piece.circle[1], tol))
+    t = np.linspace(a, b, steps + 1)
+    return (t,) + _frames(piece, t)
 
 
 def maximise(f, lo, hi, points=17, rounds=5):
