@@ -280,12 +280,14 @@ def collision_distance(chains, side, tol, cells=None):
         Na = np.array([-Ta[1], Ta[0]])
         Nb = np.array([-Tb[1], Tb[0]])
         if side * (Pb - Pa) @ Na > 0 or side * (Pa - Pb) @ Nb > 0:
+            if width / 2 >= best:  # no improvement, whether its disc is empty or not
+                stale += 1
+                continue
             margin = max(10 * tol, 1e-9 * size) if sol is not None else 2 * spacing  # grid pairs
             if not _empty_ball(dense, Pa, Pb, margin):
                 continue
             stale = 0 if width / 2 < best - tol else stale + 1
-            if width / 2 < best:
-                best, pair = width / 2, (Pa, Pb)
+            best, pair = width / 2, (Pa, Pb)
     for E, Q in _end_pairs(chains, grid, side, size, best, spacing):
         if np.linalg.norm(Q - E) / 2 < best and _empty_ball(dense, E, Q, max(10 * tol, 1e-9 * size)):
             best, pair = float(np.linalg.norm(Q - E)) / 2, (E, Q)
