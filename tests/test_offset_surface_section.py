@@ -70,3 +70,25 @@ def test_feature_and_bad_input(doc):
     assert "1 curves" in feat.Report[0]
     pts = [p for e in feat.Shape.Edges for p in e.discretize(40)]
     assert np.abs(_distances([tuple(p) for p in pts], obj.Shape, step=1) - 5.0).max() < 1e-5
+
+
+def test_face_by_face_distance_is_the_distance_to_all_faces():
+    """The trimming's distance, found face by face in the order of the faces' bounding boxes,
+    is OpenCASCADE's distance to all the faces at once: on the 126 faces of ``aox.brep``
+    (planes, cylinders, fillets), at random points of its box and points 1 off its faces
+    (fixed seed)."""
+    import os
+    from freecad_cagd.app.offset_surface_section import FaceDistance
+    shape = Part.read(os.path.join(os.path.dirname(__file__), "data", "aox.brep"))
+    rng = np.random.default_rng(7)
+    bb = shape.BoundBox
+    lo, hi = np.array([bb.XMin, bb.YMin, bb.ZMin]), np.array([bb.XMax, bb.YMax, bb.ZMax])
+    points = list(lo + (hi - lo) * rng.random((15, 3)))
+    for k in rng.choice(len(shape.Faces), 15, replace=False):
+        face = shape.Faces[int(k)]
+        u0, u1, v0, v1 = face.ParameterRange
+        u, v = u0 + (u1 - u0) * rng.random(), v0 + (v1 - v0) * rng.random()
+        points.append(np.array(face.valueAt(u, v)) + np.array(face.normalAt(u, v)))
+    compound = Part.makeCompound(shape.Faces)
+    truth = _distances(np.array(points), compound, step=1)
+    assert np.abs(FaceDistance(shape.Faces)(points) - truth).max() <= 1e-12 * (1 + truth.max())

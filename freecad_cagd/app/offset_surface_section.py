@@ -19,6 +19,8 @@ Labels: ``Ball-centre z = 40 mm, r = 5 mm front (SOURCE)``, its sketch ``Ball-ce
 sketch ...`` (``labels``). Documents saved when the plane position was the property ``Offset`` migrate to
 ``Level`` when opened.
 """
+import math
+
 import numpy as np
 
 import FreeCAD
@@ -84,6 +86,33 @@ def focal_lines(focal):
             for k, f in enumerate(focal)]
 
 
+class FaceDistance:
+    """Distances of 3-D points to Part ``faces``, OpenCASCADE's ``distToShape`` face by face:
+    for each point the faces are visited in the order of the distance to their bounding
+    boxes, which bounds the distance to the face from below, and the visit stops at the first
+    box farther than the nearest face found (the same minimum as ``distToShape`` of all the
+    faces at once, which measures every face: on a 126-face model about 5 ms a point, where a
+    point near a few faces takes a few face distances)."""
+
+    def __init__(self, faces):
+        self.faces = list(faces)
+        boxes = [f.BoundBox for f in self.faces]
+        self.lo = np.array([[b.XMin, b.YMin, b.ZMin] for b in boxes])
+        self.hi = np.array([[b.XMax, b.YMax, b.ZMax] for b in boxes])
+
+    def __call__(self, points):
+        out = []
+        for p in np.asarray(points, float).reshape(-1, 3):
+            gap = np.hypot.reduce(np.maximum(np.maximum(self.lo - p, p - self.hi), 0.0), axis=1)
+            vertex, best = Part.Vertex(FreeCAD.Vector(*p)), math.inf
+            for k in np.argsort(gap, kind="stable"):
+                if gap[k] >= best:
+                    break
+                best = min(best, self.faces[k].distToShape(vertex)[0])
+            out.append(best)
+        return np.array(out)
+
+
 def offset_surface_section(faces, normal, level, distance, tol=None, side="front", progress=None):
     """``SurfaceSection`` of the offset of Part ``faces`` (the ball-centre path), see core.offsets.surface.
 
@@ -115,8 +144,7 @@ def offset_surface_section(faces, normal, level, distance, tol=None, side="front
     e1 = np.array(placement.Rotation.multVec(FreeCAD.Vector(1, 0, 0)))
     e2 = np.array(placement.Rotation.multVec(FreeCAD.Vector(0, 1, 0)))
 
-    def distance_to_surface(points):
-        return np.array([shell.distToShape(Part.Vertex(FreeCAD.Vector(*p)))[0] for p in points])
+    distance_to_surface = FaceDistance(faces)
     chains, messages = trimmed_section_of_offset(lines, d, tol, distance_to_surface, (origin, e1, e2))
     comps = [SurfaceComponent(ch) for ch in chains]
     return SurfaceSection(tuple(n), level, d, side, comps, messages, focal)
