@@ -92,3 +92,28 @@ def test_face_by_face_distance_is_the_distance_to_all_faces():
     compound = Part.makeCompound(shape.Faces)
     truth = _distances(np.array(points), compound, step=1)
     assert np.abs(FaceDistance(shape.Faces)(points) - truth).max() <= 1e-12 * (1 + truth.max())
+
+
+@pytest.mark.parametrize("normal", [(0.0, 0.0, 1.0), (1.0, 0.3, 0.2)])
+def test_trimmed_faces_give_only_their_own_ball_centres(doc, normal):
+    """``spline.brep`` has two faces on one B-spline surface, each trimmed to its half: the ball
+    centres come from each face's own region only, so every point of the section is at distance
+    d from the model (OpenCASCADE), and the two halves join into one of the four curves. Before, the traces of
+    the whole surface were kept: points up to 0.7 farther than d, and on the plane at 0.6 of the
+    height a doubled curve whose sketch could not be written."""
+    import os
+    shape = Part.read(os.path.join(os.path.dirname(__file__), "data", "spline.brep"))
+    obj = doc.addObject("Part::Feature", "Spline")
+    obj.Shape = shape
+    doc.recompute()
+    n = np.array(normal) / np.linalg.norm(normal)
+    bb = shape.BoundBox
+    heights = np.array([[x, y, z] for x in (bb.XMin, bb.XMax) for y in (bb.YMin, bb.YMax)
+                        for z in (bb.ZMin, bb.ZMax)]) @ n
+    d = 0.02 * bb.DiagonalLength
+    feature = make_offset_surface_section(obj, tuple(n), heights.min() + 0.6 * np.ptp(heights), d, doc=doc)
+    edges = feature.Shape.Edges
+    assert len(edges) == 4 and feature.Report[0].endswith("4 curves (0 closed)")
+    faces = Part.makeCompound(shape.Faces)
+    points = [p for e in edges for p in e.discretize(60)]
+    assert np.abs(_distances(np.array([[p.x, p.y, p.z] for p in points]), faces, step=1) - d).max() <= 1e-6

@@ -4,7 +4,10 @@
 doc=None)`` (``offset=`` is the old name of ``level``, still accepted) creates a
 ``Part::FeaturePython`` whose proxy is :class:`OffsetSurfaceSectionFeature`: the
 section by the plane ``n.x = level`` of the offset at ``distance`` of the source's
-faces (``core.offsets.surface``), which is not the 2D offset of the section.
+faces (``core.offsets.surface``), which is not the 2D offset of the section. A trimmed
+face contributes the ball centres over its own region only (its loops from
+``convert.face_data``); the distances that trim the offset are OpenCASCADE's to the
+faces (:class:`FaceDistance`).
 
 * inputs: ``Source`` (faces or whole shapes), ``Normal``, ``Level``, ``Distance``
   (the ball radius), ``Side`` (``front``: along the face normals, or ``back``),
@@ -133,9 +136,10 @@ def offset_surface_section(faces, normal, level, distance, tol=None, side="front
     try:
         for k, face in enumerate(faces):
             s = _face_sign(face, side)
-            surf = face_data(face).surface
-            lines.extend(trace_sheets(offset_sheets(surf, d, s), n, level, tol))
-            focal.append(focal_distance(surf, s))
+            data = face_data(face)
+            lines.extend(trace_sheets(offset_sheets(data.surface, d, s), n, level, tol,
+                                      contains=None if data.is_natural else data.contains))
+            focal.append(focal_distance(data.surface, s))
             step(k + 1)
     finally:
         stop()

@@ -23,6 +23,8 @@ derivatives are used), and along each crease the ball rolls over the edge: its c
 is on ``E(t) + d slerp(N-(t), N+(t), lam)``, ``lam`` in [0, 1], traced the same way. On a
 concave crease those points are closer than ``d`` to the surface and are trimmed
 (by the distance test of ``core.offsets.trim``) together with overlapping offset parts.
+A trimmed face offsets only its own region: the traces are clipped where their surface
+points (a crease's: its edge point) leave the face's parameter loops (``clip_to_region``).
 Not included: the ball rolling around the outer boundary of the face, and the
 spheres about the points where several creases meet (a small gap there).
 """
@@ -36,10 +38,13 @@ NUDGE = 1e-9
 
 
 class Sheet:
-    """A piece ``X(a, b)`` (vectorised: arrays -> (k, 3)) of the offset surface on a rectangle."""
+    """A piece ``X(a, b)`` (vectorised: arrays -> (k, 3)) of the offset surface on a rectangle;
+    ``foot(ab) -> (k, 2)`` gives the surface parameters ``(u, v)`` its points offset (a face
+    sheet's own parameters; a crease's edge point ``(k, t)`` or ``(t, k)``)."""
 
-    def __init__(self, func, domain, label):
+    def __init__(self, func, domain, label, foot=None):
         self.func, self.domain, self.label = func, domain, label
+        self.foot = foot or (lambda ab: np.asarray(ab, float).reshape(-1, 2))
 
     def __call__(self, a, b):
         return np.asarray(self.func(np.asarray(a, float), np.asarray(b, float)), dtype=float).reshape(-1, 3)
@@ -124,7 +129,11 @@ def _crease(surface, sd, along, k, before, after, lo, hi, label):
             P, n0 = _unit_normals(surface, t, np.full_like(t, k - eps_b))
             _, n1 = _unit_normals(surface, t, np.full_like(t, k + eps_a))
         return P + sd * _slerp(n0, n1, np.clip(lam, 0.0, 1.0))
-    return Sheet(func, ((lo, hi), (0.0, 1.0)), ("crease", along) + label)
+
+    def foot(ab):
+        t = np.asarray(ab, float).reshape(-1, 2)[:, 0]
+        return np.column_stack([np.full_like(t, k), t] if along == "u" else [t, np.full_like(t, k)])
+    return Sheet(func, ((lo, hi), (0.0, 1.0)), ("crease", along) + label, foot)
 
 
 # ---------------------------------------------------------------- tracing g = 0
@@ -263,12 +272,37 @@ def join_polylines(lines, gap):
                     break
                 if grown:
                     break
+        cur = _without_spurs(cur, gap)
         length = float(np.linalg.norm(np.diff(cur, axis=0), axis=1).sum())
         closed = len(cur) > 3 and np.linalg.norm(cur[0] - cur[-1]) <= gap and length > 10 * gap
         if closed:
+            cur = _without_spurs_at_seam(cur, gap)
             cur[-1] = cur[0]
         done.append((cur, closed))
     return done
+
+
+def _without_spurs(X, gap):
+    """``X`` without its out-and-back excursions: two traces that share a stretch (the trace of a
+    crease's ball along its boundary, where it meets the trace of the face's own offset) join
+    into a path that runs along it and back, ``... B, C, B ...``. A point that comes back within
+    ``gap`` of the one before the last drops the last (the tip) and itself, so a longer shared
+    stretch unwinds point by point."""
+    out = []
+    for p in X:
+        if len(out) >= 2 and np.linalg.norm(p - out[-2]) <= gap:
+            out.pop()
+            continue
+        out.append(p)
+    return np.array(out)
+
+
+def _without_spurs_at_seam(X, gap):
+    """A closed path (``X[0] = X[-1]`` within ``gap``) without an excursion across its seam: while
+    the points on either side of the seam meet, the seam point is a tip and goes."""
+    while len(X) > 4 and np.linalg.norm(X[1] - X[-2]) <= gap:
+        X = X[1:-1]
+    return X
 
 
 def focal_distance(surface, side=1, grid=24):
@@ -301,16 +335,65 @@ def focal_distance(surface, side=1, grid=24):
     return None if best <= 0 else 1.0 / best
 
 
-def trace_sheets(sheets, normal, offset, tol, grid=32):
-    """``[(points (k, 3), closed)]``: the curves ``n . X = D`` traced on every sheet."""
+def trace_sheets(sheets, normal, offset, tol, grid=32, contains=None):
+    """``[(points (k, 3), closed)]``: the curves ``n . X = D`` traced on every sheet; with
+    ``contains(u, v) -> bool array`` (a trimmed face's region in its surface's parameters) only
+    their parts whose surface points (``Sheet.foot``) lie in it (``clip_to_region``)."""
     n = np.asarray(normal, dtype=float)
     n = n / np.linalg.norm(n)
     if not math.isfinite(offset):
         raise InputError("the plane offset must be finite")
     lines = []
     for sheet in sheets:
-        lines.extend((X, closed) for _ab, X, closed in trace_sheet(sheet, n, offset, tol, grid))
+        for ab, X, closed in trace_sheet(sheet, n, offset, tol, grid):
+            if contains is None:
+                lines.append((X, closed))
+            else:
+                lines.extend(clip_to_region(sheet, n, offset, ab, X, closed, contains))
     return lines
+
+
+def clip_to_region(sheet, normal, offset, ab, X, closed, contains, bisections=30):
+    """The parts of one traced curve (sheet parameters ``ab``, points ``X``) whose surface points
+    lie in the region ``contains``: runs of consecutive inside points, each end extended to where
+    the curve leaves the region, found by bisection on the parameter segment between the last
+    point inside and the first outside (to ``2^-bisections`` of it) and projected onto ``g = 0``
+    (the trace's chords are within ``tol / 4``, so the segment is that close to the curve in
+    the plane, and the crossing moves by as little). A closed curve wholly inside stays closed;
+    one that leaves the region opens there, its runs across the seam joined."""
+    inside = np.asarray(contains(*sheet.foot(ab).T), bool).reshape(-1)
+    if inside.all():
+        return [(X, closed)]
+    if not inside.any():
+        return []
+    m = len(ab)
+    if closed:  # start at a point outside, so that no run crosses the seam
+        k = int(np.nonzero(~inside)[0][0])
+        order = np.r_[np.arange(k, m - 1), np.arange(0, k + 1)]
+        ab, X, inside = ab[order], X[order], inside[order]
+    starts = np.nonzero(inside & ~np.r_[False, inside[:-1]])[0]
+    ends = np.nonzero(inside & ~np.r_[inside[1:], False])[0]
+    before = starts[starts > 0]  # runs entered from the point before them
+    after = ends[ends < len(ab) - 1]  # runs left towards the point after them
+    pairs = np.vstack([np.column_stack([before, before - 1]), np.column_stack([after, after + 1])])
+    lo, hi = ab[pairs[:, 0]].copy(), ab[pairs[:, 1]].copy()  # inside, outside
+    for _ in range(bisections):
+        mid = 0.5 * (lo + hi)
+        ok = np.asarray(contains(*sheet.foot(mid).T), bool).reshape(-1)
+        lo[ok], hi[~ok] = mid[ok], mid[~ok]
+    lo = _project(sheet, normal, offset, lo, iterations=2)
+    edge = dict(zip(map(tuple, pairs.tolist()), sheet(lo[:, 0], lo[:, 1])))
+    out = []
+    for a, b in zip(starts, ends):
+        parts = [X[a:b + 1]]
+        if (a, a - 1) in edge:
+            parts.insert(0, edge[(a, a - 1)][None])
+        if (b, b + 1) in edge:
+            parts.append(edge[(b, b + 1)][None])
+        run = np.vstack(parts)
+        if len(run) >= 2:
+            out.append((run, False))
+    return out
 
 
 def section_of_offset(lines, tol):
