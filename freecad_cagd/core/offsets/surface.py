@@ -272,37 +272,12 @@ def join_polylines(lines, gap):
                     break
                 if grown:
                     break
-        cur = _without_spurs(cur, gap)
         length = float(np.linalg.norm(np.diff(cur, axis=0), axis=1).sum())
         closed = len(cur) > 3 and np.linalg.norm(cur[0] - cur[-1]) <= gap and length > 10 * gap
         if closed:
-            cur = _without_spurs_at_seam(cur, gap)
             cur[-1] = cur[0]
         done.append((cur, closed))
     return done
-
-
-def _without_spurs(X, gap):
-    """``X`` without its out-and-back excursions: two traces that share a stretch (the trace of a
-    crease's ball along its boundary, where it meets the trace of the face's own offset) join
-    into a path that runs along it and back, ``... B, C, B ...``. A point that comes back within
-    ``gap`` of the one before the last drops the last (the tip) and itself, so a longer shared
-    stretch unwinds point by point."""
-    out = []
-    for p in X:
-        if len(out) >= 2 and np.linalg.norm(p - out[-2]) <= gap:
-            out.pop()
-            continue
-        out.append(p)
-    return np.array(out)
-
-
-def _without_spurs_at_seam(X, gap):
-    """A closed path (``X[0] = X[-1]`` within ``gap``) without an excursion across its seam: while
-    the points on either side of the seam meet, the seam point is a tip and goes."""
-    while len(X) > 4 and np.linalg.norm(X[1] - X[-2]) <= gap:
-        X = X[1:-1]
-    return X
 
 
 def focal_distance(surface, side=1, grid=24):
