@@ -117,3 +117,23 @@ def test_trimmed_faces_give_only_their_own_ball_centres(doc, normal):
     faces = Part.makeCompound(shape.Faces)
     points = [p for e in edges for p in e.discretize(60)]
     assert np.abs(_distances(np.array([[p.x, p.y, p.z] for p in points]), faces, step=1) - d).max() <= 1e-6
+
+
+def test_a_closed_ball_centre_path_on_the_hammer_model(doc):
+    """OCCT's ``hammer.brep`` (see ``tests/data/README.md``): its B-spline surfaces reach 0.003
+    beyond their faces. At a third of its height the ball centres of the faces' own regions
+    make one closed curve, every point at distance d from the model (OpenCASCADE). Before, the
+    strips outside the faces were traced too: two open curves, 9.3 apart at both ends."""
+    import os
+    shape = Part.read(os.path.join(os.path.dirname(__file__), "data", "hammer.brep"))
+    obj = doc.addObject("Part::Feature", "Hammer")
+    obj.Shape = shape
+    doc.recompute()
+    bb = shape.BoundBox
+    d = 0.02 * bb.DiagonalLength
+    feature = make_offset_surface_section(obj, (0, 0, 1), bb.ZMin + 0.3 * (bb.ZMax - bb.ZMin), d, doc=doc)
+    assert feature.Report[0].endswith("1 curves (1 closed)")
+    (edge,) = feature.Shape.Edges
+    assert edge.isClosed()
+    points = np.array([[p.x, p.y, p.z] for p in edge.discretize(50)])
+    assert np.abs(_distances(points, Part.makeCompound(shape.Faces), step=1) - d).max() <= 1e-8 * d
