@@ -6,7 +6,9 @@ chamfers, a loft of B-spline sections, a sweep of a circle along a B-spline path
 B-spline shell with holes, the filleted box through a STEP export and import, and a
 compound of the elementary solids (torus, cone, sphere, cylinder). Public ones
 (``tests/data``, provenance and licence in ``tests/data/README.md``): FreeCAD's own
-model-refine test shapes ``filletBox``, ``spline``, ``Y_Rod_Mount`` and ``aox``.
+model-refine test shapes ``filletBox``, ``spline``, ``Y_Rod_Mount`` and ``aox``, and OCCT's
+sample ``screw.step``, written by Matra Datavision's EUCLID (planes, cones, tori and a
+cylinder; B-spline edges; edge tolerances 3e-4).
 
 ``planes(shape, direction, count)``: ``count`` levels spread across the shape's
 extent in ``direction`` (fixed offsets, avoiding the extremes).
@@ -106,6 +108,13 @@ def _brep(name):
     return read
 
 
+def _step(name):
+    def read():
+        return Part.read(os.path.join(DATA, name + ".step"))
+    read.__doc__ = "tests/data/%s.step" % name
+    return read
+
+
 MODELS = {
     "bspline_solid_fused": bspline_solid_fused,
     "filleted_chamfered_box": filleted_chamfered_box,
@@ -118,6 +127,7 @@ MODELS = {
     "spline": _brep("spline"),
     "Y_Rod_Mount": _brep("Y_Rod_Mount"),
     "aox": _brep("aox"),
+    "screw": _step("screw"),
 }
 
 

@@ -5,7 +5,10 @@
 * pieces of two faces ending at the same key are joined whatever the gap between
   their own ends (the key's one point is used);
 * the torus ``(sqrt(x^2+y^2) - 3)^2 + z^2 = 1`` against the plane ``x = c``: circles,
-  lobes, node and isolated point where the closed form says.
+  lobes, node and isolated point where the closed form says;
+* the parameters of points of a spindle torus (minor radius above the major one, as a
+  screw's rounded head: EUCLID's ``screw.step``) and of a cone's nappe beyond its apex
+  give those points back, so section carriers locate the face's edge crossings there.
 """
 import math
 
@@ -92,3 +95,30 @@ def test_sphere_circle_radius():
     (circle,) = sec.carriers
     p = circle.points(circle.t0, circle.t1, 1e-9)
     assert np.allclose(np.hypot(p[:, 0], p[:, 1]), math.sqrt(4 - 1.44), atol=1e-12)
+
+
+@pytest.mark.parametrize("major, minor", [(3.0, 1.0), (8.25, 54.873718663856)])
+def test_torus_parameters_give_their_points_back(major, minor):
+    """Points ``P(u, v)`` of a ring torus and of a spindle torus (fixed seed), the inner part of
+    the spindle (``R + r cos v < 0``) included: ``parameters`` returns ``(u', v')`` with
+    ``P(u', v') = P``. Before, the inner part got the parameters of another point."""
+    surf = analytic.TorusSurface(FRAME, major, minor)
+    rng = np.random.default_rng(3)
+    u, v = rng.uniform(-math.pi, math.pi, 400), rng.uniform(0.0, 2 * math.pi, 400)
+    P = surf.point(u, v)
+    back = surf.point(*surf.parameters(P))
+    assert np.abs(back - P).max() <= 1e-12 * (major + minor)
+    assert (major + minor * np.cos(v) < 0).any() == (minor > major)
+
+
+def test_a_section_of_a_cone_beyond_its_apex_locates_its_own_points():
+    """The cone ``R = 7.5``, half-angle 45 degrees, on ``v`` in ``[-24.75, -17.68]`` (the nappe
+    beyond the apex at ``v = -10.6``: the screw's countersunk head), cut by ``x = -5.37``: the
+    hyperbola's carrier locates each of its points at its own parameter. Before, the polar
+    angle there was taken for ``u`` (it is ``u + pi``), so the face's edge crossings were never
+    found on the carrier and the piece ran past the face."""
+    surf = analytic.ConeSurface(analytic.Frame((0, 0, 0), (0, 0, -1), (1, 0, 0), (0, -1, 0)), 7.5, math.pi / 4)
+    sec = analytic.cone_section(surf, np.array([1.0, 0.0, 0.0]), -5.37, (-24.76, -17.67), 1e-9)
+    (carrier,) = sec.carriers
+    for t in np.linspace(carrier.t0, carrier.t1, 9)[1:-1]:
+        assert abs(carrier.locator(carrier.xyz(np.array([t]))[0]) - t) <= 1e-12

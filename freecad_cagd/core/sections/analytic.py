@@ -124,12 +124,16 @@ def plane_section(frame, n, d, uv_box, tol):
     return AnalyticSection([FunctionCarrier(xyz, uv, rng[0], rng[1], straight=True, locator=locate)])
 
 
-def _angle_locator(frame, t0, t1, offset=0.0):
+def _angle_locator(frame, t0, t1, offset=0.0, inverted=None):
     """Locator ``x -> u`` (polar angle about the axis, minus ``offset``) shifted by whole
-    turns to the nearest of the interval ``[t0, t1]``."""
+    turns to the nearest of the interval ``[t0, t1]``. ``inverted(local point) -> bool``:
+    where the ring's radius is negative there (a cone's nappe beyond its apex, whose point
+    ``u`` lies at the polar angle ``u + pi``)."""
     def locate(x):
         loc = frame.local(x)[0]
         u = math.atan2(loc[1], loc[0]) - offset
+        if inverted is not None and inverted(loc):
+            u += math.pi
         u = t0 + (u - t0) % TWO_PI
         if u > t1 and (u - t1) > (t0 - (u - TWO_PI)):
             u -= TWO_PI
@@ -232,13 +236,17 @@ def cone_section(surf, n, d, v_range, tol):
         t = np.asarray(t, float)
         return np.stack([t, v_of(t)], axis=-1)
 
+    def beyond_apex(loc):  # the ring radius R + v sin a at the point's height v cos a
+        return surf.R + loc[2] / ca * sa < 0.0
+
     carriers = []
     for a, b in intervals:
         mid = 0.5 * (a + b)
         den = sa * (gx * math.cos(mid) + gy * math.sin(mid)) + ca * om
         if den == 0.0 or not vlo <= float(v_of(np.array([mid]))[0]) <= vhi:
             continue
-        carriers.append(FunctionCarrier(xyz, uv, a, b, closed=closed, locator=_angle_locator(f, a, b)))
+        carriers.append(FunctionCarrier(xyz, uv, a, b, closed=closed,
+                                        locator=_angle_locator(f, a, b, inverted=beyond_apex)))
     return AnalyticSection(carriers)
 
 
@@ -286,8 +294,17 @@ class TorusSurface:
         return ("torus", self.frame.C, self.frame.A, self.R, self.r)
 
     def parameters(self, x):
+        """``(u, v)`` of points ``x`` on the torus. With ``rho`` the distance from the axis and
+        ``z`` the height, a point is ``(u, v)`` with ``R + r cos v = rho`` when ``(rho - R, z)``
+        lies on the tube's circle, and ``(u + pi, v)`` with ``R + r cos v = -rho`` when
+        ``(-rho - R, z)`` does: the inner part of a spindle torus (``r > R``, as the rounded
+        heads of screws are), which passes through the axis. Each point takes the form whose
+        circle it is nearer to (a ring torus, ``r < R``, only ever the first)."""
         loc = self.frame.local(x)
-        return np.arctan2(loc[:, 1], loc[:, 0]), np.arctan2(loc[:, 2], np.hypot(loc[:, 0], loc[:, 1]) - self.R)
+        rho, z = np.hypot(loc[:, 0], loc[:, 1]), loc[:, 2]
+        inner = np.abs(np.hypot(rho + self.R, z) - self.r) < np.abs(np.hypot(rho - self.R, z) - self.r)
+        u = np.where(inner, np.arctan2(-loc[:, 1], -loc[:, 0]), np.arctan2(loc[:, 1], loc[:, 0]))
+        return u, np.arctan2(z, np.where(inner, -rho, rho) - self.R)
 
 
 def _circle_carrier(surf, v0):
