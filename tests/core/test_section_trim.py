@@ -122,3 +122,16 @@ def test_a_section_of_a_cone_beyond_its_apex_locates_its_own_points():
     (carrier,) = sec.carriers
     for t in np.linspace(carrier.t0, carrier.t1, 9)[1:-1]:
         assert abs(carrier.locator(carrier.xyz(np.array([t]))[0]) - t) <= 1e-12
+
+
+def test_a_circle_of_a_spindle_torus_inner_part_locates_its_own_points():
+    """The spindle torus ``R = 1``, ``r = 3`` cut across its axis at height 2.5: its circles lie at
+    ``v`` with ``sin v = 5/6``, the one at ``v = pi - asin(5/6)`` on the inner part
+    (``R + r cos v < 0``), where a point's polar angle is ``u + pi``; both carriers locate
+    each of their points at its own parameter."""
+    surf = analytic.TorusSurface(FRAME, 1.0, 3.0)
+    sec = analytic.torus_section(surf, np.array([0.0, 0.0, 1.0]), 2.5, 1e-9)
+    assert len(sec.carriers) == 2
+    for carrier in sec.carriers:
+        for t in np.linspace(0.3, 6.0, 7):
+            assert abs(carrier.locator(carrier.xyz(np.array([t]))[0]) - t) <= 1e-12

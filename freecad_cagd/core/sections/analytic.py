@@ -316,7 +316,9 @@ def _circle_carrier(surf, v0):
         t = np.asarray(t, float)
         return np.stack([t, np.full(t.shape, v0)], axis=-1)
 
-    return FunctionCarrier(xyz, uv, 0.0, TWO_PI, closed=True, locator=_angle_locator(surf.frame, 0.0, TWO_PI))
+    inner = surf.R + surf.r * math.cos(v0) < 0.0  # a circle of a spindle torus's inner part
+    return FunctionCarrier(xyz, uv, 0.0, TWO_PI, closed=True,
+                           locator=_angle_locator(surf.frame, 0.0, TWO_PI, inverted=(lambda loc: inner)))
 
 
 def _torus_arc(surf, k_of, phi, sign, va, vb, keys, closed=False):
