@@ -211,3 +211,21 @@ def test_sphere_tangent_plane_at_the_pole_gives_an_isolated_point():
     sec = compute_sections(Part.makeSphere(1.5), (0, 0, 1), [1.5])[0]
     assert [c.kind for c in sec.components] == ["point"]
     assert np.allclose(sec.components[0].points[0], (0, 0, 1.5), atol=1e-12)
+
+
+def test_a_plane_through_a_face_gives_its_loops_edge_by_edge():
+    """OCCT's ``face2.brep``: one planar face at z = 56 with seven loops, most of its edges
+    reversed and listing their vertices against their parameter's order. Cut by its own plane,
+    the section is its seven loops: each a closed curve of its wire's length, every edge
+    (sampled by OCC) on the curves. Before, an edge's points were tagged with the vertices the
+    other way round, so the loops were joined across chords (the outer one lost three lines
+    and gained two chords of 60.7 and 48.4)."""
+    import os
+    shape = Part.read(os.path.join(os.path.dirname(__file__), "data", "face2.brep"))
+    sec = compute_sections(shape, (0, 0, 1), [56.0])[0]
+    assert [c.kind for c in sec.components] == ["closed"] * 7
+    assert sorted(c.length for c in sec.components) == pytest.approx(sorted(w.Length for w in shape.Wires),
+                                                                     rel=1e-5)  # curved edges: chords
+    points = np.array([[p.x, p.y, p.z] for e in shape.Edges for p in e.discretize(20)])
+    tol = default_tolerance(shape.Faces)
+    assert np.max(_distance_to_curves(points, sec.components)) <= 10 * tol

@@ -308,12 +308,19 @@ class EdgeCrossings:
 
     def in_plane_polyline(self, k):
         """Points of edge k (in the plane) within ``tol`` (OCC's deflection), with its
-        vertices' indices: (points (m, 3), (v0, v1), closed)."""
+        vertices' indices: (points (m, 3), (v0, v1), closed). The points run along the edge's
+        parameter; ``v0`` is the vertex at the first of them (an edge's ``Vertexes`` follow
+        its orientation, which a reversed edge has the other way)."""
         e = self.index.edges[k]
         if isinstance(e.Curve, (Part.Line, Part.LineSegment)):
             pts = np.array([_vec(e.valueAt(e.FirstParameter)), _vec(e.valueAt(e.LastParameter))])
         else:
             pts = np.array([_vec(p) for p in e.discretize(Deflection=self.tol)])
         v0, v1 = self.index.edge_vertices[k]
+        if v0 >= 0 and v1 != v0:
+            V = self.index.vertices
+            if np.linalg.norm(V[v0] - pts[0]) + np.linalg.norm(V[v1] - pts[-1]) > \
+                    np.linalg.norm(V[v1] - pts[0]) + np.linalg.norm(V[v0] - pts[-1]):
+                v0, v1 = v1, v0
         return pts, (v0, v1), e.isClosed()
 
