@@ -135,3 +135,21 @@ def test_a_circle_of_a_spindle_torus_inner_part_locates_its_own_points():
     for carrier in sec.carriers:
         for t in np.linspace(0.3, 6.0, 7):
             assert abs(carrier.locator(carrier.xyz(np.array([t]))[0]) - t) <= 1e-12
+
+
+def test_a_closed_torus_carrier_runs_on_periodically():
+    """The torus ``R = 3``, ``r = 1`` cut along its axis at ``y = 1`` (the plane ``y = 1``
+    cuts the tube into two closed loops, each a full turn of ``v``): a closed carrier's point at
+    ``s + 1`` is its point at ``s``, and each point is located at its own ``s``, as the
+    trimming takes a closed carrier's pieces across ``s = 1``. Before, the full turn used the
+    turning-point parametrisation, which runs back after ``s = 1``: a quarter-tube fillet
+    (OCCT's ``Axis_of_bearing.brep``) lost the piece that crossed it."""
+    surf = analytic.TorusSurface(FRAME, 3.0, 1.0)
+    sec = analytic.torus_section(surf, np.array([0.0, 1.0, 0.0]), 1.0, 1e-9)
+    closed = [c for c in sec.carriers if c.closed]
+    assert len(closed) == 2
+    s = np.linspace(0.05, 0.95, 7)
+    for carrier in closed:
+        assert np.allclose(carrier.xyz(s + 1.0), carrier.xyz(s), rtol=0, atol=1e-12)
+        for t in s:
+            assert abs(carrier.locator(carrier.xyz(np.array([t]))[0]) - t) <= 1e-12

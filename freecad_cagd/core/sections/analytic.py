@@ -324,10 +324,15 @@ def _circle_carrier(surf, v0):
 def _torus_arc(surf, k_of, phi, sign, va, vb, keys, closed=False):
     """Branch ``u = phi + sign acos k(v)`` for ``v`` in ``[va, vb]``, parametrised by
     ``s`` in [0, 1] with ``v = va + (vb - va)(1 - cos(pi s)) / 2`` (smooth through the
-    square-root behaviour of ``u`` at turning points); ``closed`` for a full turn of ``v``."""
+    square-root behaviour of ``u`` at turning points); ``closed`` for a full turn of ``v``
+    (no turning point): then ``v = va + 2 pi s``, so that ``s`` runs on periodically
+    (``s + 1`` is the same point, as the trimming takes a closed carrier's pieces across
+    ``s = 1``)."""
     L = vb - va
 
     def v_of(s):
+        if closed:
+            return va + L * np.asarray(s, float)
         return va + L * 0.5 * (1.0 - np.cos(np.pi * np.asarray(s, float)))
 
     def uv(s):
@@ -341,6 +346,8 @@ def _torus_arc(surf, k_of, phi, sign, va, vb, keys, closed=False):
     def locate(x):
         _, v = surf.parameters(np.atleast_2d(x))
         v = va + (float(v[0]) - va) % TWO_PI
+        if closed:
+            return (v - va) / L
         if v > vb:
             v = vb if v - vb < (va + TWO_PI) - v else va
         return math.acos(np.clip(1.0 - 2.0 * (v - va) / L, -1.0, 1.0)) / math.pi
