@@ -153,3 +153,23 @@ def test_a_closed_torus_carrier_runs_on_periodically():
         assert np.allclose(carrier.xyz(s + 1.0), carrier.xyz(s), rtol=0, atol=1e-12)
         for t in s:
             assert abs(carrier.locator(carrier.xyz(np.array([t]))[0]) - t) <= 1e-12
+
+
+def test_a_point_near_a_steep_carrier_is_located_at_its_foot():
+    """A cylinder of radius 10 whose axis is tilted 1.5e-7 from the cutting plane (OCCT's
+    ``Bottom.brep``): its section over the face is an ellipse arc that runs about 7e7 along
+    the axis per radian of ``u``. A crossing 1e-5 off the curve (an edge within its
+    tolerance) read by its own ``u`` lands units away; Gauss-Newton from there finds the foot,
+    1e-5 away. Before, such crossings were never located and the piece ran past the face."""
+    A = np.array([0.0, -1.0, -1.5e-7])
+    A /= np.linalg.norm(A)
+    X = np.array([1.0, 0.0, 0.0])
+    frame = analytic.Frame((0, 0, 0), A, X, np.cross(A, X))
+    surf = analytic.ConeSurface(frame, 10.0, 0.0)
+    sec = analytic.cone_section(surf, np.array([0.0, 0.0, 1.0]), 0.641, (-21.2, -5.98), 1e-9)
+    assert sec.carriers
+    for carrier in sec.carriers:
+        t = carrier.t0 + 0.37 * (carrier.t1 - carrier.t0)
+        P = carrier.xyz(np.array([t]))[0]
+        off = P + 1e-5 * np.cross(A, P / np.linalg.norm(P))  # across the curve, along the circle
+        assert carrier.locate(off)[1] <= 1.2e-5

@@ -60,8 +60,11 @@ class FunctionCarrier:
     """A carrier given in closed form: ``xyz(t)`` (k,) -> (k, 3), ``uv(t)`` -> (k, 2).
 
     ``straight``: the carrier is a line segment (pieces are their two ends);
-    ``locator(x) -> t``: closed-form inverse (optional; else nearest sampled point
-    refined by Newton on ``|xyz(t) - x|^2``)."""
+    ``locator(x) -> t``: closed-form inverse (optional; else nearest sampled point).
+    Either start is refined by Gauss-Newton on ``|xyz(t) - x|^2`` (a closed-form inverse reads
+    the point's own parameter, which a point off the carrier - a crossing within the edge's
+    tolerance - maps far along a carrier that is steep in it: a cylinder cut almost along
+    its axis, whose ellipse runs 1e7 along the axis per radian)."""
 
     def __init__(self, xyz, uv, t0, t1, closed=False, straight=False, locator=None,
                  start_key=None, end_key=None):
@@ -90,17 +93,20 @@ class FunctionCarrier:
             k, _ = nearest_on_polyline(pts, x)
             i = min(int(k), len(ts) - 2)
             t = ts[i] + (k - i) * (ts[i + 1] - ts[i])
-            h = 1e-7 * max(self.period, 1e-300)
-            for _ in range(8):  # Newton on g(t) = (xyz(t) - x) . xyz'(t)
-                p3 = self.xyz(np.array([t - h, t, t + h]))
-                d1 = (p3[2] - p3[0]) / (2 * h)
-                d2 = (p3[2] - 2 * p3[1] + p3[0]) / (h * h)
-                g = (p3[1] - x) @ d1
-                dg = d1 @ d1 + (p3[1] - x) @ d2
-                if dg <= 0.0:
-                    break
-                t = self._wrap(t - g / dg)
-        return t, float(np.linalg.norm(self.xyz(np.array([t]))[0] - x))
+        dist = float(np.linalg.norm(self.xyz(np.array([t]))[0] - x))
+        h = 1e-7 * max(self.period, 1e-300)
+        for _ in range(8):  # Gauss-Newton on |xyz(t) - x|^2, while it comes nearer
+            p2 = self.xyz(np.array([t - h, t + h]))
+            d1 = (p2[1] - p2[0]) / (2 * h)
+            dg = d1 @ d1
+            if not dg > 0.0:
+                break
+            step = self._wrap(t - (self.xyz(np.array([t]))[0] - x) @ d1 / dg)
+            near = float(np.linalg.norm(self.xyz(np.array([step]))[0] - x))
+            if not near < dist:
+                break
+            t, dist = step, near
+        return t, dist
 
     def uv_at(self, t):
         return self.uv(np.array([t], float))[0]
