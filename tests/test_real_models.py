@@ -229,3 +229,21 @@ def test_a_plane_through_a_face_gives_its_loops_edge_by_edge():
     points = np.array([[p.x, p.y, p.z] for e in shape.Edges for p in e.discretize(20)])
     tol = default_tolerance(shape.Faces)
     assert np.max(_distance_to_curves(points, sec.components)) <= 10 * tol
+
+
+def test_a_curve_on_a_degenerate_part_of_a_surface_is_refined_within_bounds():
+    """A face of OCCT's ``linkrods.step`` (``tests/data/linkrods_face35.brep``): the plane misses
+    the face but cuts its untrimmed surface where the projections of check points fail. The
+    spans there are not split any further (their error is kept), so the section ends and
+    agrees with OCC: nothing on the face. Before, each level of refinement split those spans
+    again, doubling them, and the section never returned."""
+    import os
+    face = Part.read(os.path.join(os.path.dirname(__file__), "data", "linkrods_face35.brep")).Faces[0]
+    n = np.array([0.3, 0.5, 0.8]) / np.linalg.norm([0.3, 0.5, 0.8])
+    assert not face.slice(FreeCAD.Vector(*n), 3.6773)
+    sec = compute_sections(face, n, [3.6773])[0]
+    assert sec.components == [] and sec.messages == ["plane misses the shape"]
+    low = compute_sections(face, n, [3.75])[0]  # a plane across the face: OCC's slice, but for
+    assert [c.kind for c in low.components] == ["open"]  # its ends, each within an edge's tolerance
+    slice_length = sum(e.Length for w in face.slice(FreeCAD.Vector(*n), 3.75) for e in w.Edges)
+    assert low.components[0].length == pytest.approx(slice_length, abs=2 * max(e.Tolerance for e in face.Edges))

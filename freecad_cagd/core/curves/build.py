@@ -53,6 +53,7 @@ from .chain import SpanChain
 CHAIN_SHARE = 0.75  # share of a sketch's tolerance a section chain may use (the rest: its written form)
 CHECKS = 5  # interior check points per span (odd: the middle one is the split point)
 MAX_LEVELS = 40
+MAX_GROWTH = 64  # refinement stops once the nodes of a build have grown this many times
 MAX_PASSES = 24
 PREDICT_SLACK = 2.0  # a removal is tried where (e_left^(1/4) + e_right^(1/4))^4 <= PREDICT_SLACK tol
 
@@ -187,8 +188,12 @@ def _check(nodes, a, b, extra=None, extra_span=None):
 
 def _refine(nodes, tol, checked):
     """Split spans above ``tol`` until none is; a span checked once and found within ``tol``
-    is not checked again (its two nodes, by label, stay as they are)."""
+    is not checked again (its two nodes, by label, stay as they are). A span is not split
+    where its middle check point is no true point (its projection failed: a degenerate
+    patch, where the parameters barely move the point), nor once the nodes have grown
+    ``MAX_GROWTH`` times: such spans keep their error, which ``check["max_error"]`` reports."""
     passed = np.zeros(0, np.int64)  # label pairs of the spans found within tol
+    limit = MAX_GROWTH * len(nodes.ids) + MAX_GROWTH
     for _ in range(MAX_LEVELS):
         budget.check("refining curve spans")
         s = nodes.span_starts()
@@ -202,12 +207,21 @@ def _refine(nodes, tol, checked):
         # a span no longer than tol is within tol of the curve near it: not split again
         # (at a singular point the tangent is undefined and the check never passes)
         bad = (err > tol) & (np.linalg.norm(nodes.P[s + 1] - nodes.P[s], axis=1) > tol)
+        mid = qt[:, CHECKS // 2]
+        bad &= np.isfinite(truth[:, CHECKS // 2]).all(axis=1) & _projected_near(nodes, s, mid)
         passed = np.union1d(passed, key[~bad])
-        if not bad.any():
+        if not bad.any() or len(nodes.ids) + int(bad.sum()) > limit:
             return
         split = s[bad]
-        mid = qt[bad, CHECKS // 2]
-        nodes.insert(split, mid, nodes.ids[split])
+        nodes.insert(split, mid[bad], nodes.ids[split])
+
+
+def _projected_near(nodes, s, mid):
+    """Whether the middle check points ``mid`` of the spans ``s`` stayed within half the span's
+    parameter reach of its ends' midpoint (what ``_check`` accepts of a projection)."""
+    q0, q1 = nodes.q[s], nodes.q[s + 1]
+    reach = np.linalg.norm(q1 - q0, axis=1)
+    return np.isfinite(mid).all(axis=1) & (np.linalg.norm(mid - 0.5 * (q0 + q1), axis=1) <= reach)
 
 
 def _coarsen(nodes, tol, checked):
