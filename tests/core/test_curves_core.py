@@ -128,3 +128,18 @@ def test_chord_samples_of_many_chains_together():
         assert (r - np.linalg.norm(mid, axis=1)).max() <= chord + 1e-9
         true = carrier.points(q, np.full(len(q), 0 if r == 0.8 else 1))
         assert np.abs(np.linalg.norm(true, axis=1) - r).max() <= 1e-7
+
+
+def test_refinement_that_runs_out_of_levels_still_checks_every_span(monkeypatch):
+    """With the refinement cut short (``MAX_LEVELS`` of 1, as a span that never converges
+    meets its 40), the spans made by the last split are checked too: coarsening and the chain
+    then read every span's check, and the error left is reported. Before, the last split's
+    spans were never checked and coarsening failed on them (an IndexError, seen offsetting a
+    section of OCCT's ``bottle.brep``)."""
+    from freecad_cagd.core.curves import build
+    monkeypatch.setattr(build, "MAX_LEVELS", 1)
+    d, tol = 0.64, 1e-12
+    chain = build_chains(paraboloid_carrier([d]), [arc_nodes(0.8, 3)], tol)[0]
+    u = np.linspace(chain.breaks[0], chain.breaks[-1], 401)
+    truth = np.abs(np.hypot(*chain.evaluate(u).T) - 0.8).max()  # the true circle, radius 0.8
+    assert chain.check["max_error"] > tol and truth <= 4 * chain.check["max_error"]

@@ -194,7 +194,7 @@ def _refine(nodes, tol, checked):
     ``MAX_GROWTH`` times: such spans keep their error, which ``check["max_error"]`` reports."""
     passed = np.zeros(0, np.int64)  # label pairs of the spans found within tol
     limit = MAX_GROWTH * len(nodes.ids) + MAX_GROWTH
-    for _ in range(MAX_LEVELS):
+    for level in range(MAX_LEVELS + 1):  # the last level only checks (every span is checked)
         budget.check("refining curve spans")
         s = nodes.span_starts()
         key = checked.key(nodes, s, s + 1)
@@ -210,7 +210,7 @@ def _refine(nodes, tol, checked):
         mid = qt[:, CHECKS // 2]
         bad &= np.isfinite(truth[:, CHECKS // 2]).all(axis=1) & _projected_near(nodes, s, mid)
         passed = np.union1d(passed, key[~bad])
-        if not bad.any() or len(nodes.ids) + int(bad.sum()) > limit:
+        if not bad.any() or len(nodes.ids) + int(bad.sum()) > limit or level == MAX_LEVELS:
             return
         split = s[bad]
         nodes.insert(split, mid[bad], nodes.ids[split])
