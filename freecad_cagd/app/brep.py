@@ -309,8 +309,8 @@ class EdgeCrossings:
     def in_plane_polyline(self, k):
         """Points of edge k (in the plane) within ``tol`` (OCC's deflection), with its
         vertices' indices: (points (m, 3), (v0, v1), closed). The points run along the edge's
-        parameter; ``v0`` is the vertex at the first of them (an edge's ``Vertexes`` follow
-        its orientation, which a reversed edge has the other way)."""
+        parameter; ``v0`` is the vertex at the first of them, whichever way the edge's
+        ``Vertexes`` list them (they follow the order the file stores them in)."""
         e = self.index.edges[k]
         if isinstance(e.Curve, (Part.Line, Part.LineSegment)):
             pts = np.array([_vec(e.valueAt(e.FirstParameter)), _vec(e.valueAt(e.LastParameter))])

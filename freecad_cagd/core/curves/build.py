@@ -217,8 +217,8 @@ def _refine(nodes, tol, checked):
 
 
 def _projected_near(nodes, s, mid):
-    """Whether the middle check points ``mid`` of the spans ``s`` stayed within half the span's
-    parameter reach of its ends' midpoint (what ``_check`` accepts of a projection)."""
+    """Whether the middle check points ``mid`` of the spans ``s`` are finite and within the span's
+    parameter reach (the distance between its end parameters) of its ends' midpoint."""
     q0, q1 = nodes.q[s], nodes.q[s + 1]
     reach = np.linalg.norm(q1 - q0, axis=1)
     return np.isfinite(mid).all(axis=1) & (np.linalg.norm(mid - 0.5 * (q0 + q1), axis=1) <= reach)

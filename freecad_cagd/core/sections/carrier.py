@@ -93,7 +93,8 @@ class FunctionCarrier:
             k, _ = nearest_on_polyline(pts, x)
             i = min(int(k), len(ts) - 2)
             t = ts[i] + (k - i) * (ts[i + 1] - ts[i])
-        dist = float(np.linalg.norm(self.xyz(np.array([t]))[0] - x))
+        p = self.xyz(np.array([t]))[0]
+        dist = float(np.linalg.norm(p - x))
         h = 1e-7 * max(self.period, 1e-300)
         for _ in range(8):  # Gauss-Newton on |xyz(t) - x|^2, while it comes nearer
             p2 = self.xyz(np.array([t - h, t + h]))
@@ -101,11 +102,12 @@ class FunctionCarrier:
             dg = d1 @ d1
             if not dg > 0.0:
                 break
-            step = self._wrap(t - (self.xyz(np.array([t]))[0] - x) @ d1 / dg)
-            near = float(np.linalg.norm(self.xyz(np.array([step]))[0] - x))
+            step = self._wrap(t - (p - x) @ d1 / dg)
+            q = self.xyz(np.array([step]))[0]
+            near = float(np.linalg.norm(q - x))
             if not near < dist:
                 break
-            t, dist = step, near
+            t, p, dist = step, q, near
         return t, dist
 
     def uv_at(self, t):
