@@ -75,10 +75,16 @@ def hermite_cubic(p0, d0, p1, d1):
 def power_coefficients(cp):
     """Power-basis coefficients (m, n+1, dim) of spans ``cp``: ``B(w) = sum_j a_j w^j``,
     ``a_j = C(n, j) sum_i (-1)^(j-i) C(j, i) cp_i``."""
-    n = cp.shape[1] - 1
+    return np.einsum("ji,mid->mjd", _power_matrix(cp.shape[1] - 1), cp)
+
+
+@functools.lru_cache(maxsize=None)
+def _power_matrix(n):
+    """``M[j, i] = C(n, j) C(j, i) (-1)^(j - i)`` (``i <= j``): Bernstein to power basis (read-only)."""
     M = np.array([[comb(n, j) * comb(j, i) * (-1) ** (j - i) if i <= j else 0 for i in range(n + 1)]
                   for j in range(n + 1)], float)
-    return np.einsum("ji,mid->mjd", M, cp)
+    M.setflags(write=False)
+    return M
 
 
 def _horner(a, w):
@@ -102,14 +108,14 @@ def foot_points(cp, c, w0, iterations=4):
     Returns (w (m, k), distance (m, k)); the span ends are candidates too, so a target
     beyond an end gets its distance to that end."""
     a = power_coefficients(cp)
-    w = np.clip(np.asarray(w0, float), 0.0, 1.0)
+    w = np.minimum(np.maximum(np.asarray(w0, float), 0.0), 1.0)
     for _ in range(iterations):
         b, t, acc = _horner(a, w)
         r = b - c
         g = np.einsum("mkd,mkd->mk", t, r)
         dg = np.einsum("mkd,mkd->mk", t, t) + np.einsum("mkd,mkd->mk", acc, r)
         step = np.where(dg > 0, g / np.where(dg > 0, dg, 1.0), 0.0)
-        w = np.clip(w - step, 0.0, 1.0)
+        w = np.minimum(np.maximum(w - step, 0.0), 1.0)
     dist = np.linalg.norm(_horner(a, w)[0] - c, axis=-1)
     ends = np.minimum(np.linalg.norm(cp[:, None, 0] - c, axis=-1), np.linalg.norm(cp[:, None, -1] - c, axis=-1))
     return w, np.minimum(dist, ends)

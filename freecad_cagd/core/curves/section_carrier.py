@@ -48,23 +48,23 @@ def _frame(normal):
 
 
 def _power_jets(x, n, order):
-    """Rows ``d^i/dx^i`` of ``x^0 .. x^(n-1)`` for ``i <= order``: (k, order + 1, n)."""
-    out = np.zeros((x.size, order + 1, n))
-    out[:, 0] = power_rows(x, n)
-    for i in range(1, order + 1):  # d^i x^m = m (m-1) ... (m-i+1) x^(m-i)
-        out[:, i, i:] = out[:, 0, :n - i] * _falling(n, i)[i:]
-    return out
+    """Rows ``d^i/dx^i`` of ``x^0 .. x^(n-1)`` for ``i <= order``: (k, order + 1, n), each
+    ``d^i x^m = m (m-1) ... (m-i+1) x^(m-i)`` read from the power row (``_jet_table``)."""
+    shift, falling = _jet_table(n, order)
+    return power_rows(x, n)[:, shift] * falling
 
 
 @functools.lru_cache(maxsize=None)
-def _falling(n, i):
-    """``m (m-1) ... (m-i+1)`` for ``m < n`` (read-only)."""
-    e = np.arange(n, dtype=float)
-    out = np.ones(n)
-    for j in range(i):
-        out *= e - j
-    out.setflags(write=False)
-    return out
+def _jet_table(n, order):
+    """(``m - i`` clamped at 0, ``m (m-1) ... (m-i+1)``), each (order + 1, n), read-only: the
+    power and factor of ``d^i x^m`` (the factor is 0 for ``m < i``)."""
+    m = np.arange(n)
+    shift = np.array([np.maximum(m - i, 0) for i in range(order + 1)])
+    falling = np.array([np.prod([m - j for j in range(i)], axis=0) if i else np.ones(n)
+                        for i in range(order + 1)], float)
+    for a in (shift, falling):
+        a.setflags(write=False)
+    return shift, falling
 
 
 def _point_partials(v, vs, vt):
@@ -121,7 +121,7 @@ class SectionCarrier:
         pid = self.patch_of[ids]
         k, o1 = len(ids), order + 1
         out = np.empty((k, five, o1, o1))
-        patches = np.unique(pid)
+        patches = pid[:1] if pid.size and (pid == pid[0]).all() else np.unique(pid)
         if len(patches) == 1 or (len(patches) <= JET_GROUPS and k >= JET_GROUP_ROWS * len(patches)):
             for g in patches:
                 rows = np.nonzero(pid == g)[0] if len(patches) > 1 else slice(None)
@@ -163,21 +163,20 @@ class SectionCarrier:
         F = J[:, 4] - d * J[:, 3]
         a, b = -F[:, 0, 1], F[:, 1, 0]
         step = newton_correction(F[:, 0, 0], b, -a)
-        M = np.zeros((len(a), 3, 3, 3))  # the contractions: d/dtau, d2/dtau2, d/dstep
-        M[:, 0, 1, 0], M[:, 0, 0, 1] = a, b
-        M[:, 1, 2, 0], M[:, 1, 1, 1], M[:, 1, 0, 2] = a * a, 2 * a * b, b * b
-        M[:, 1, 1, 0] = -F[:, 1, 1] * a - F[:, 0, 2] * b
-        M[:, 1, 0, 1] = F[:, 2, 0] * a + F[:, 1, 1] * b
-        M[:, 2, 1, 0], M[:, 2, 0, 1] = step[:, 0], step[:, 1]
-        D = (J.reshape(-1, 5, 9) @ M.reshape(-1, 3, 9).transpose(0, 2, 1)).transpose(0, 2, 1)  # (k, 3, 5)
+        Js, Jt = J[:, :, 1, 0], J[:, :, 0, 1]  # the contractions, all five forms at once
+        a_, b_ = a[:, None], b[:, None]
+        D1 = a_ * Js + b_ * Jt
+        D2 = (a_ * a_) * J[:, :, 2, 0] + (2 * a_ * b_) * J[:, :, 1, 1] + (b_ * b_) * J[:, :, 0, 2] \
+            + (-F[:, 1, 1] * a - F[:, 0, 2] * b)[:, None] * Js + (F[:, 2, 0] * a + F[:, 1, 1] * b)[:, None] * Jt
+        Dstep = step[:, :1] * Js + step[:, 1:] * Jt
         W = J[:, 3, 0, 0, None]
         P = J[:, :3, 0, 0] / W
-        C1 = (D[:, 0, :3] - P * D[:, 0, 3:4]) / W
-        C2 = (D[:, 1, :3] - 2 * C1 * D[:, 0, 3:4] - P * D[:, 1, 3:4]) / W
+        C1 = (D1[:, :3] - P * D1[:, 3:4]) / W
+        C2 = (D2[:, :3] - 2 * C1 * D1[:, 3:4] - P * D2[:, 3:4]) / W
         C1, C2 = C1 @ self.axes, C2 @ self.axes
         speed = np.maximum(np.hypot(C1[:, 0], C1[:, 1]), 1e-300)
         kappa = (C1[:, 0] * C2[:, 1] - C1[:, 1] * C2[:, 0]) / speed ** 3
-        moved = P - (D[:, 2, :3] - P * D[:, 2, 3:4]) / W
+        moved = P - (Dstep[:, :3] - P * Dstep[:, 3:4]) / W
         return self._to_plane(moved, ids), C1 / speed[:, None], kappa
 
     def _to_plane(self, P, ids):

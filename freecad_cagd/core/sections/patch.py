@@ -48,8 +48,10 @@ def newton_correction(f, fs, ft):
     """The Newton step onto ``F = 0`` along ``grad F`` from values ``f`` and partials ``fs``,
     ``ft`` (rows): ``f grad F / |grad F|^2`` (zero where the gradient vanishes)."""
     g2 = fs * fs + ft * ft
-    g2 = np.where(g2 > 1e-300, g2, np.inf)
-    return np.stack([f * fs / g2, f * ft / g2], axis=-1)
+    r = np.where(g2 > 1e-300, f / np.where(g2 > 1e-300, g2, 1.0), 0.0)
+    out = np.empty(np.shape(r) + (2,))
+    out[..., 0], out[..., 1] = r * fs, r * ft
+    return out
 
 
 def height_of(Pw, normal):
