@@ -109,3 +109,37 @@ def test_circle_and_arc_offset_to_circles_and_arcs(doc):
     assert [f[0] for f in found] == [w[0] for w in want]
     for (_, r, c), (_, r0, c0) in zip(found, want):
         assert abs(r - r0) <= 1e-7 and abs(c[0] - c0[0]) <= 1e-7 and abs(c[1] - c0[1]) <= 1e-7
+
+
+def test_offset_across_a_small_fillet_follows_the_true_offset(doc):
+    """16 faces of OCCT's ``bottle.brep`` (``tests/data/bottle_cut16.brep``: planes, cylinders
+    and tori) cut by an oblique plane give a closed curve whose straight stretches meet at
+    fillets of radius 1.97 turning by 0.013 rad. Offset inwards by 1.7647 (``1 - d k = 0.1``
+    there) the offset turns sharply at each fillet, where the parameter guesses of a span's
+    check points crowded at its end (``dt/du`` ten times larger at one node than at the other):
+    the checks missed the fillet and its span stayed 2.5e-3 nearer than ``d``, or its
+    refinement cut one sample off a level and ran out of levels (the report said 1.3e-4
+    against a tolerance of 4.4e-6). Now the report's largest error is within its tolerance,
+    and every point of the offset sketch is at distance ``d`` from OCC's own section of the
+    faces within twice the tolerance: the offset is within it of the section's true curve,
+    and OCC's slice of the tori (an approximation itself) lies up to 6.8e-6 from ours."""
+    import os
+    import re
+    shape = Part.Shape()
+    shape.read(os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "bottle_cut16.brep"))
+    obj = doc.addObject("Part::Feature", "Bottle")
+    obj.Shape = shape
+    doc.recompute()
+    normal = FreeCAD.Vector(1, 0.3, 0.2).normalize()
+    (sketch,) = owned_sketches(make_section(obj, tuple(normal), [-15.9923], doc=doc))
+    d = 1.7647308545
+    offset = make_offset(sketch, d, side="left", doc=doc)
+    tol = object_source(sketch)[2]
+    largest, within = map(float, re.search(r"largest error ([^,]+), within ([^;]+);", offset.Report[1]).groups())
+    assert largest <= within
+    occ = Part.Compound(shape.slice(normal, -15.9923))
+    (out,) = owned_sketches(offset)
+    assert len(out.Shape.Edges) >= 3
+    for edge in out.Shape.Edges:
+        for p in edge.discretize(60):
+            assert abs(Part.Vertex(p).distToShape(occ)[0] - d) <= 2 * tol

@@ -12,7 +12,13 @@ of each row (all curves are processed together, vectorised):
   the benchmark faces), and ``project_points(q, ids, iterations) -> (q, points)``;
 * ``points(q, ids) -> points``;
 * optionally ``monotone = True``: the parameter runs monotonically along each curve, so
-  the parameter guesses of a span are clamped between its end parameters;
+  a span whose parameter guesses do not run from its start parameter to its end one in
+  steps of ``SPREAD`` times the equal step at least and at most ``1 / SPREAD`` times it takes
+  equal parameter steps instead (the Hermite guess overshoots or crowds where ``dq/du``
+  changes fast along the span: on an offset, ``dt/du = 1 / (|P'| (1 - s d k))`` at a node on a
+  tight bend of radius ``1/k`` just above ``d`` is ten times its value a span later; checks
+  crowded at one end miss the error elsewhere, and the split at the middle check then cuts
+  off one sample a level);
 * optionally ``check_points(q_a, q_b, guess, ids) -> (q, points)``: true check points of
   the spans from ``q_a`` to ``q_b`` near the guesses (m, CHECKS, 2), in place of their
   projections (a carrier that holds true points already, such as sampled offsets).
@@ -55,6 +61,7 @@ CHECKS = 5  # interior check points per span (odd: the middle one is the split p
 MAX_LEVELS = 40
 MAX_GROWTH = 64  # refinement stops once the nodes of a build have grown this many times
 MAX_PASSES = 24
+SPREAD = 0.25  # a monotone carrier's guesses keep steps within this factor of equal ones (see above)
 PREDICT_SLACK = 2.0  # a removal is tried where (e_left^(1/4) + e_right^(1/4))^4 <= PREDICT_SLACK tol
 
 
@@ -161,8 +168,13 @@ def _check(nodes, a, b, extra=None, extra_span=None):
     cp, h, g0, g1 = nodes.spans(a, b)
     w = np.arange(1, CHECKS + 1) / (CHECKS + 1.0)
     guess = _param_hermite(nodes.q[a], g0, nodes.q[b], g1, w)
-    if getattr(nodes.carrier, "monotone", False):  # the parameter runs monotonically along each span
-        guess = np.clip(guess, np.minimum(nodes.q[a], nodes.q[b])[:, None], np.maximum(nodes.q[a], nodes.q[b])[:, None])
+    if getattr(nodes.carrier, "monotone", False):  # guesses crowded or out of order: equal steps
+        qa, qb = nodes.q[a], nodes.q[b]
+        chord = qb - qa
+        steps = np.einsum("mkd,md->mk", np.diff(np.concatenate([qa[:, None], guess, qb[:, None]], axis=1), axis=1),
+                          chord) * ((CHECKS + 1) / np.maximum(np.einsum("md,md->m", chord, chord), 1e-300))[:, None]
+        spread = ((steps >= SPREAD) & (steps <= 1.0 / SPREAD)).all(axis=1)
+        guess = np.where(spread[:, None, None], guess, qa[:, None] + w[None, :, None] * chord[:, None])
     if hasattr(nodes.carrier, "check_points"):  # true points the carrier knows already
         qt, truth = nodes.carrier.check_points(nodes.q[a], nodes.q[b], guess, nodes.ids[a])
     else:

@@ -37,7 +37,7 @@ from .primitives import Arc, Line, recognise
 
 GAUSS_NEWTON = 4  # steps projecting a stretch's points onto the true offset
 SLIVER = 1e-3  # stretches shorter than this many tolerances (or CONFUSION) are rounding, not drawn
-KNOWN_PER_CHECK = 2  # samples per check point a span must hold to be checked at samples
+NEAR_SAMPLE = 0.25  # a sample stands in for a check point within this share of the check points' spacing
 NODE_STRIDE = 64  # the chain starts from every 64th point and refines where the check asks: the
 # offset's polyline is within tol / 4, so 64 of its steps turn by 64 sqrt(2 tol / R) (0.03 rad at
 # tol = 1e-7 R), where a cubic Hermite span is orders of magnitude within tol / 2 and its check,
@@ -50,9 +50,9 @@ class OffsetCarrier:
 
     The offset sampler's exact frames of each piece (``pieces.sample_frames``, cached on the
     piece) are true points of ``O`` already: a node at a sampled parameter takes its frame
-    from there, and a span holding at least ``KNOWN_PER_CHECK`` samples per check point is
-    checked at the samples nearest to its guesses (``check_points``) rather than at new
-    evaluations."""
+    from there, and a span's check point takes the sample nearest to its guess when that sample
+    lies within ``NEAR_SAMPLE`` of the spacing of the guesses (``check_points``) rather than a
+    new evaluation."""
     monotone = True
 
     def __init__(self, curves, distance):
@@ -110,8 +110,11 @@ class OffsetCarrier:
 
     def check_points(self, qa, qb, guess, ids):
         """True check points of the spans ``qa -> qb`` (see the class docstring): each guess
-        moved to the nearest sample strictly inside its span where the span holds at least
-        ``KNOWN_PER_CHECK`` samples per guess, evaluated where it does not."""
+        moved to the sample strictly inside its span nearest to it where that sample is within
+        ``NEAR_SAMPLE`` times the guesses' spacing ``|t_b - t_a| / (checks + 1)``, evaluated where
+        none is. (Samples crowd where the curve bends and thin out where it is straight: the
+        nearest one of a span may be far from its guess, and checks all taken in the crowd
+        would miss the span's error elsewhere.)"""
         q = np.array(guess, float)
         checks = q.shape[1]
         for i in np.unique(ids):
@@ -122,14 +125,16 @@ class OffsetCarrier:
             rows = np.nonzero(ids == i)[0]
             lo, hi = np.minimum(qa[rows, 0], qb[rows, 0]), np.maximum(qa[rows, 0], qb[rows, 0])
             first, last = np.searchsorted(kt, lo, side="right"), np.searchsorted(kt, hi, side="left") - 1
-            dense = last - first + 1 >= KNOWN_PER_CHECK * checks
-            if not dense.any():
+            inside = last >= first
+            if not inside.any():
                 continue
-            rows, first, last = rows[dense], first[dense], last[dense]
+            rows, first, last, lo, hi = rows[inside], first[inside], last[inside], lo[inside], hi[inside]
             t = q[rows, :, 0]
-            j = np.clip(np.searchsorted(kt, t), 1, len(kt) - 1)
+            j = np.minimum(np.maximum(np.searchsorted(kt, t), 1), len(kt) - 1)
             j = np.where(np.abs(kt[j - 1] - t) <= np.abs(kt[j] - t), j - 1, j)
-            q[rows, :, 0] = kt[np.clip(j, first[:, None], last[:, None])]
+            j = np.minimum(np.maximum(j, first[:, None]), last[:, None])
+            near = np.abs(kt[j] - t) <= (NEAR_SAMPLE / (checks + 1)) * (hi - lo)[:, None]
+            q[rows, :, 0] = np.where(near, kt[j], t)
         return q, self.points(q.reshape(-1, 2), np.repeat(ids, checks)).reshape(q.shape[0], checks, -1)
 
 
