@@ -143,3 +143,55 @@ def test_offset_across_a_small_fillet_follows_the_true_offset(doc):
     for edge in out.Shape.Edges:
         for p in edge.discretize(60):
             assert abs(Part.Vertex(p).distToShape(occ)[0] - d) <= 2 * tol
+
+
+def test_a_section_cut_inside_a_span_starts_its_offset_at_the_cut(doc):
+    """39 faces of OCCT's ``bottle.brep`` (``tests/data/bottle_cut_oblique.brep``, two of them
+    B-spline surfaces) cut by the plane ``(0.2, 1, 0.1) . x = -2.147 |(0.2, 1, 0.1)|``: a face boundary
+    cuts a section chain inside a span. The cut chain's parameter image there was cut by de
+    Casteljau at the same ``w`` as its points, and its true point lay 1e-4 along the curve from
+    the cut point (tolerance 8.8e-6): the offset's round join about that end and a 1e-4 bridge
+    came up to 1e-4 nearer than ``d``. Now each exact piece evaluates its ends within the
+    tolerance of the chain's own end points, and every point of the offset is at ``d`` from the
+    section sketch (OCC's distance) within twice the tolerance: the offset is within it of the
+    true offset of the section's true curve, and the sketch within it of that curve."""
+    import os
+    from freecad_cagd.app.sources import object_source
+    shape = Part.Shape()
+    shape.read(os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "bottle_cut_oblique.brep"))
+    obj = doc.addObject("Part::Feature", "Bottle")
+    obj.Shape = shape
+    doc.recompute()
+    normal = FreeCAD.Vector(0.2, 1, 0.1).normalize()
+    level = -2.1469801605
+    (sketch,) = owned_sketches(make_section(obj, tuple(normal), [level], doc=doc))
+    tol, d = 8.7807e-6, 0.439035009
+    for piece in object_source(sketch, tol)[1]:
+        for end, known in ((piece.domain[0], piece.start()), (piece.domain[1], piece.end())):
+            assert abs(piece.point(end) - known).max() <= tol
+    (out,) = owned_sketches(make_offset(sketch, d, side="right", join="round", doc=doc, tol=tol))
+    for edge in out.Shape.Edges:
+        for p in edge.discretize(24):
+            assert abs(Part.Vertex(p).distToShape(sketch.Shape)[0] - d) <= 2 * tol
+
+
+def test_a_piece_that_leaves_the_near_set_without_a_cut_is_cut_where_it_does(doc):
+    """The faces of ``tests/data/bottle_cut_oblique.brep`` cut by ``(0.2, 1, 0.1) . x = 7.5144
+    |(0.2, 1, 0.1)|`` (five open curves, their ends near each other), offset to the left by 8.745
+    with sharp joins: a piece of the raw offset between two cuts entered the near set without
+    crossing any raw path (its probes disagreed), the median of its probes kept it whole and a
+    miter leg 0.62 nearer than ``d`` stayed. Now such a piece is cut where its distance passes
+    ``d``: no point of the offset is nearer than ``d`` to the section sketch (OCC's distance) by
+    more than twice the tolerance."""
+    import os
+    shape = Part.Shape()
+    shape.read(os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "bottle_cut_oblique.brep"))
+    obj = doc.addObject("Part::Feature", "Bottle")
+    obj.Shape = shape
+    doc.recompute()
+    normal = FreeCAD.Vector(0.2, 1, 0.1).normalize()
+    (sketch,) = owned_sketches(make_section(obj, tuple(normal), [7.5144305617], doc=doc))
+    tol, d = 8.745368e-6, 8.74536816627
+    (out,) = owned_sketches(make_offset(sketch, d, side="left", join="sharp", doc=doc, tol=tol))
+    nearest = min(Part.Vertex(p).distToShape(sketch.Shape)[0] for e in out.Shape.Edges for p in e.discretize(24))
+    assert nearest >= d - 2 * tol

@@ -320,3 +320,30 @@ def test_closed_offsets_are_closed_wires(doc, model, normal, level, side):
     wires = owned_sketches(off)[0].Shape.Wires
     assert closed > 0 and sum(w.isClosed() for w in wires) == closed
     assert_at_distance(off, sketch.Shape, d, 1e-5)
+
+
+def test_components_sharing_an_edge_are_trimmed_where_their_offsets_coincide(doc):
+    """Two rectangles sharing part of an edge (A = [0, 10] x [0, 4], B = [2, 8] x [-3, 0]; sections
+    of real models do this where two faces meet in the plane), offset by d = 0.5 outside: their
+    offsets of the shared edge coincide, and parallel segments never cross, so B's join arcs at
+    (2, 0) and (8, 0) ran into A's side of the edge uncut and were kept (points at distance 0).
+    Now no point is nearer than d; with round joins every point is at d, the union's outline is one
+    closed curve of length 34 - 4d + 3 pi d (two concave and six convex right angles), and the
+    offsets of the shared edge inside A and inside B are its stretches at d: 6 and 6 - 2d long."""
+    sketch = doc.addObject("Sketcher::SketchObject", "Shared")
+    for loop in ([(0, 0), (10, 0), (10, 4), (0, 4)], [(2, 0), (2, -3), (8, -3), (8, 0)]):
+        for a, b in zip(loop, loop[1:] + loop[:1]):
+            sketch.addGeometry(Part.LineSegment(FreeCAD.Vector(*a, 0), FreeCAD.Vector(*b, 0)))
+    doc.recompute()
+    d = 0.5
+    for side, join in (("right", "round"), ("both", "round"), ("right", "sharp")):
+        (out,) = owned_sketches(make_offset(sketch, d, side=side, join=join, doc=doc))
+        gaps = [sketch.Shape.distToShape(Part.Vertex(p))[0] - d for e in out.Shape.Edges for p in e.discretize(50)]
+        assert min(gaps) >= -1e-9, (side, join, min(gaps))
+        if join == "round":
+            assert max(gaps) <= 1e-9
+        if side == "right" and join == "round":
+            wires = sorted((Part.Wire(es) for es in Part.sortEdges(out.Shape.Edges)), key=lambda w: w.Length)
+            assert [w.isClosed() for w in wires] == [False, False, True]
+            want = [6 - 2 * d, 6.0, 34 - 4 * d + 3 * math.pi * d]
+            assert [w.Length for w in wires] == pytest.approx(want, abs=1e-9)

@@ -172,9 +172,32 @@ class SpanChain:
         idx = np.arange(i0, i1 + 1)
         wa, wb = np.zeros(idx.size), np.ones(idx.size)
         wa[0], wb[-1] = w0, w1
+        cp = bezier_spans.segments(self.cp[idx], wa, wb)
         qcp = None if self.qcp is None else bezier_spans.segments(self.qcp[idx], wa, wb)
-        return SpanChain(bezier_spans.segments(self.cp[idx], wa, wb), breaks, False, self.carriers,
-                         self.span_carrier[idx], self.curve_ids[idx], qcp, self.check)
+        if qcp is not None:
+            for row, end, cut in ((0, 0, w0 > SLIVER), (-1, -1, w1 < 1.0 - SLIVER)):
+                if cut:
+                    self._true_cut(qcp, cp, idx, row, end)
+        return SpanChain(cp, breaks, False, self.carriers, self.span_carrier[idx], self.curve_ids[idx], qcp,
+                         self.check)
+
+    def _true_cut(self, qcp, cp, idx, row, end):
+        """Give a cut end of ``piece`` the parameter of the true point nearest the cut point.
+
+        De Casteljau cuts the spans and their parameter images at the same ``w``, but the image
+        is the parameter Hermite of the nodes, not the parameter of the span's point: its
+        projection onto the curve lies along the curve from the cut point (1e-4 on a cut span of a
+        section of OCCT's bottle, tolerance 9e-6), and an offset would start its end there. Where
+        the carrier finds the nearest true point (``foot_parameters``), that parameter replaces the
+        image's end control point, and the next control point moves with it (same end tangent)."""
+        carrier = self.carriers[self.span_carrier[idx[row]]]
+        if not hasattr(carrier, "foot_parameters") or not np.isfinite(qcp[row]).all():
+            return
+        q = carrier.foot_parameters(qcp[row, end][None], self.curve_ids[idx[row]][None], cp[row, end][None])[0]
+        if np.isfinite(q).all():
+            inner = 1 if end == 0 else -2
+            qcp[row, inner] += q - qcp[row, end]
+            qcp[row, end] = q
 
     def _sample_params(self, chord_tol):
         """(span index, w) of the chord samples after the start point."""

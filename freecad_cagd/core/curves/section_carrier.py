@@ -115,19 +115,25 @@ class SectionCarrier:
         (``A = T stack^T``, then ``A S^T``, with ``S``, ``T`` the rows of ``d^i/dx^i x^n``); with
         more than ``JET_GROUPS`` patches among the rows, or fewer than ``JET_GROUP_ROWS`` rows per
         patch, the rows' patches are gathered instead (in blocks of ``GATHER_ROWS``). A few dozen array operations however many rows, which
-        is what small batches cost."""
+        is what small batches cost. Patch by patch the products come out ordered (row, t-order,
+        form, s-order): the result is then a transposed view of them, not a copy."""
         c, five, P, Q = self.stacks.shape
         S, T = _power_jets(q[:, 0], P, order), _power_jets(q[:, 1], Q, order)
         pid = self.patch_of[ids]
         k, o1 = len(ids), order + 1
-        out = np.empty((k, five, o1, o1))
         patches = pid[:1] if pid.size and (pid == pid[0]).all() else np.unique(pid)
         if len(patches) == 1 or (len(patches) <= JET_GROUPS and k >= JET_GROUP_ROWS * len(patches)):
-            for g in patches:
-                rows = np.nonzero(pid == g)[0] if len(patches) > 1 else slice(None)
+            def products(g, rows):
                 A = (T[rows].reshape(-1, Q) @ self.stacks[g].reshape(five * P, Q).T).reshape(-1, o1 * five, P)
-                out[rows] = (A @ S[rows].transpose(0, 2, 1)).reshape(-1, o1, five, o1).transpose(0, 2, 3, 1)
-            return out
+                return (A @ S[rows].transpose(0, 2, 1)).reshape(-1, o1, five, o1)
+            if len(patches) == 1:
+                return products(patches[0], slice(None)).transpose(0, 2, 3, 1)
+            by_t = np.empty((k, o1, five, o1))
+            for g in patches:
+                rows = np.nonzero(pid == g)[0]
+                by_t[rows] = products(g, rows)
+            return by_t.transpose(0, 2, 3, 1)
+        out = np.empty((k, five, o1, o1))
         flat = self.stacks.reshape(c, five * P, Q)
         for lo in range(0, k, GATHER_ROWS):
             rows = slice(lo, lo + GATHER_ROWS)
@@ -210,6 +216,17 @@ class SectionCarrier:
         dP = Ps * tau[:, :1] + Pt * tau[:, 1:]
         speed = np.maximum(np.linalg.norm(dP, axis=1), 1e-300)[:, None]
         return self._to_plane(P, ids), (dP / speed) @ self.axes, tau / speed
+
+    def foot_parameters(self, q, ids, points, iterations=3):
+        """Parameters ON the curves ``ids`` whose sketch-plane points are nearest ``points``, from
+        ``q`` near them: projected onto ``F = 0``, then ``iterations`` times moved along the curve
+        by the gap's tangential part, ``q += (dq/du) ((X - P) . T)`` (``u`` the arc length: Newton
+        on ``(P(u) - X) . T = 0``), and projected again."""
+        q = self.project(q, ids)
+        for _ in range(iterations):
+            P, T, D = self.jet(q, ids)
+            q = self.project(q + D * np.einsum("kd,kd->k", np.asarray(points, float) - P, T)[:, None], ids)
+        return q
 
     def _newton(self, q, ids, iterations):
         """(q after ``iterations`` Newton steps onto ``F = 0`` along ``grad F``, the five forms'

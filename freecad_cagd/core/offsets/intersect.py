@@ -20,6 +20,7 @@ from freecad_cagd.core import budget
 from freecad_cagd.core.offsets.pieces import offset_point
 
 MAX_CHUNK_PAIRS = 20_000_000  # bounding-box pairs the intersection search may examine
+COLLINEAR = 1e-12  # relative: parallel segments this near one line overlap (``_overlap_ends``)
 SIMPLE_TURN = 0.9 * math.pi  # a stretch of one path turning less than this (rounding margin) is simple
 
 
@@ -138,6 +139,43 @@ def segment_intersections(paths, size=4, live=None):
         for n in np.nonzero(hit)[0]:
             out.append((int(kk[0]), int(ia[sel][n]), float(alpha[n]),
                         int(kk[1]), int(ib[sel][n]), float(beta[n])))
+        out += _overlap_ends(kk, ia[sel], ib[sel], A0, r, B0, s_, den, m_of, closed)
+    return list(dict.fromkeys(out))  # an overlap's vertex is found from both segments at it
+
+
+def _overlap_ends(kk, ia, ib, A0, r, B0, s, den, m_of, closed):
+    """Cuts where two collinear segments overlap: each end vertex of one lying strictly inside the
+    other, ``A0 + alpha r`` with ``alpha = (V - A0) . r / r . r`` in (0, 1), as crossings ``(k1, i1,
+    a1, k2, i2, a2)`` at that vertex (position ``i + 0`` on its own path; the end of an open path
+    is no cut). Parallel segments never cross, so the raw offsets of two components that share an
+    edge (they coincide there) would otherwise meet without a cut: a piece running from inside the
+    near set onto the shared offset would be kept or dropped whole. Collinear means parallel and
+    both ends of each on the line of the other to ``COLLINEAR`` of the (scaled) coordinates."""
+    rr, ss = np.einsum("kd,kd->k", r, r), np.einsum("kd,kd->k", s, s)
+    parallel = (np.abs(den) <= COLLINEAR * np.sqrt(rr * ss)) & (rr > 0) & (ss > 0)
+    if not parallel.any():
+        return []
+    scale = 1.0 + np.abs(A0).max(axis=1) + np.abs(B0).max(axis=1)
+
+    def off(P, O, d, dd):  # distances of the points P from the lines O + t d
+        return np.abs((P - O)[:, 0] * d[:, 1] - (P - O)[:, 1] * d[:, 0]) / np.sqrt(np.maximum(dd, 1e-300))
+    line = parallel & (off(B0, A0, r, rr) <= COLLINEAR * scale) & (off(B0 + s, A0, r, rr) <= COLLINEAR * scale)
+    out = []
+    for n in np.nonzero(line)[0]:
+        for (k_on, i_on, O, d, dd), (k_v, i_v, V0, e) in (((kk[0], ia[n], A0[n], r[n], rr[n]), (kk[1], ib[n], B0[n], s[n])),
+                                                          ((kk[1], ib[n], B0[n], s[n], ss[n]), (kk[0], ia[n], A0[n], r[n]))):
+            for end, V in ((0, V0), (1, V0 + e)):
+                vertex = int(i_v) + end
+                if vertex == m_of[k_v]:
+                    if not closed[k_v]:
+                        continue
+                    vertex = 0
+                a = float((V - O) @ d / dd)
+                if 0.0 < a < 1.0:
+                    if k_on == kk[0]:
+                        out.append((int(k_on), int(i_on), a, int(k_v), vertex, 0.0))
+                    else:
+                        out.append((int(k_v), vertex, 0.0, int(k_on), int(i_on), a))
     return out
 
 

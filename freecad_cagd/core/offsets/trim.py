@@ -126,14 +126,71 @@ def trim(paths, dist, distance, tol, cutters=(), circles=()):
     every = list(paths) + list(cutters)
     cuts = crossing_cuts(every, distance, circles, live=len(paths))
     subs = [sub for sub in _split(every, cuts) if sub.path_id < len(paths) and len(sub.pts) >= 2]
-    keep_tol = keep_tolerance(tol, distance)
+    floor = distance - keep_tolerance(tol, distance)
     kept = []
     for sub in subs:
         budget.check("trimming the offset")
-        probes = _probe_points(sub.pts)
-        if np.median(dist(probes)) >= distance - keep_tol:
+        far = dist(_probe_points(sub.pts)) >= floor
+        if far.all():
             kept.append(sub)
+        elif far.any():
+            kept += _far_parts(sub, dist, floor)
     return assemble(every, kept)
+
+
+def _far_parts(sub, dist, floor):
+    """The parts at distance ``>= floor`` of a piece whose probes disagree.
+
+    A piece between two cuts lies on one side of the near set's boundary unless it meets that
+    boundary without crossing a raw path there (it touches another raw offset, or runs along one
+    without a cut). Such a piece is cut where its distance passes ``floor``: on each segment
+    with a vertex on either side, by bisection (40 halvings), and each run of vertices at or
+    above it becomes a piece of its own; its ends there are free (shared with no other piece). On a
+    closed path without cuts the runs through its seam are one piece (positions beyond the last
+    vertex continue from it, as ``offset_curves`` reads them)."""
+    far = dist(sub.pts) >= floor
+    m = len(far) - 1  # segments
+    cut = {}
+    for i in np.flatnonzero(far[1:] != far[:-1]):
+        a, b = sub.pts[i], sub.pts[i + 1]
+        near_end, far_end = (0.0, 1.0) if not far[i] else (1.0, 0.0)
+        for _ in range(40):
+            mid = 0.5 * (near_end + far_end)
+            if dist((a + mid * (b - a))[None])[0] >= floor:
+                far_end = mid
+            else:
+                near_end = mid
+        cut[int(i)] = far_end
+    out = []
+
+    def crossing(k):  # the point and path position where segment k passes floor
+        f = cut[k]
+        return (sub.pts[k] + f * (sub.pts[k + 1] - sub.pts[k]), sub.pos[k] + f * (sub.pos[k + 1] - sub.pos[k]))
+    i = 0
+    while i <= m:
+        if not far[i]:
+            i += 1
+            continue
+        j = i  # the far run of vertices i..j; a near vertex before it (i > 0) and after it (j < m)
+        while j < m and far[j + 1]:
+            j += 1
+        pts, pos, runs = list(sub.pts[i:j + 1]), list(sub.pos[i:j + 1]), list(sub.runs[i:j])
+        if i > 0:
+            x, t = crossing(i - 1)
+            pts, pos, runs = [x] + pts, [t] + pos, [sub.runs[i - 1]] + runs
+        if j < m:
+            x, t = crossing(j)
+            pts, pos, runs = pts + [x], pos + [t], runs + [sub.runs[j]]
+        if len(pts) >= 2:
+            out.append(_Sub(sub.path_id, np.array(pts), np.array(runs, dtype=int), sub.n0 if i == 0 else None,
+                            sub.n1 if j == m else None, sub.seq, sub.next_seq if j == m else None,
+                            pos=np.array(pos)))
+        i = j + 1
+    if sub.loop and len(out) > 1 and far[0] and far[m]:  # a closed path's runs through its seam are one
+        last, first = out.pop(), out.pop(0)
+        out.append(_Sub(sub.path_id, np.vstack([last.pts, first.pts[1:]]), np.concatenate([last.runs, first.runs]),
+                        last.n0, first.n1, last.seq, first.next_seq, pos=np.concatenate([last.pos, first.pos[1:] + m])))
+    return out
 
 
 class OffsetResult:
