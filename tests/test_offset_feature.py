@@ -347,3 +347,29 @@ def test_components_sharing_an_edge_are_trimmed_where_their_offsets_coincide(doc
             assert [w.isClosed() for w in wires] == [False, False, True]
             want = [6 - 2 * d, 6.0, 34 - 4 * d + 3 * math.pi * d]
             assert [w.Length for w in wires] == pytest.approx(want, abs=1e-9)
+
+
+def test_no_edge_below_occ_resolution_where_two_cuts_meet(doc):
+    """Five faces of OCCT's ``Axis_of_bearing.brep`` (``tests/data/axis_bearing_faces5.brep``)
+    cut by an oblique plane, offset by 0.44: raw offsets cross at points within rounding of each
+    other, and the stretch between two such cuts, projected onto the true offset, was written as
+    a B-spline 4e-9 to 8e-8 long, which OCC cannot even discretize. Now no edge of the offset
+    sketch is shorter than OCC's confusion (1e-7), every edge discretizes, and no point is nearer
+    than ``d`` to the section sketch by more than twice the tolerance (round joins: at ``d``)."""
+    import os
+    from freecad_cagd.app.section_feature import make_section
+    shape = Part.Shape()
+    shape.read(os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "axis_bearing_faces5.brep"))
+    obj = doc.addObject("Part::Feature", "Axis")
+    obj.Shape = shape
+    doc.recompute()
+    normal = FreeCAD.Vector(1, 0.3, 0.2).normalize()
+    (sketch,) = owned_sketches(make_section(obj, tuple(normal), [-85.41939655], doc=doc))
+    d, tol = 0.440385377, 8.8077e-6
+    for side, join in (("left", "sharp"), ("right", "round")):
+        (out,) = owned_sketches(make_offset(sketch, d, side=side, join=join, doc=doc, tol=tol))
+        assert min(e.Length for e in out.Shape.Edges) > 1e-7
+        gaps = [sketch.Shape.distToShape(Part.Vertex(p))[0] - d for e in out.Shape.Edges for p in e.discretize(12)]
+        assert min(gaps) >= -2 * tol
+        if join == "round":
+            assert max(gaps) <= 2 * tol

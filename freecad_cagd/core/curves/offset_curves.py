@@ -248,6 +248,9 @@ def offset_curves(chains, distance, tol):
         if chain is None:  # its nodes were one point
             out[c][p][s] = _line(pts, tol)
             continue
+        if chain.length() <= _sliver(tol):  # its ends projected onto the offset are one point:
+            out[c][p][s] = None  # a stretch between two cuts within rounding of each other
+            continue
         chain.closed = bool(closed)
         shape = recognise(chain, 0.5 * tol)
         out[c][p][s] = shape if shape is not None else chain
