@@ -247,3 +247,22 @@ def test_a_curve_on_a_degenerate_part_of_a_surface_is_refined_within_bounds():
     assert [c.kind for c in low.components] == ["open"]  # its ends, each within an edge's tolerance
     slice_length = sum(e.Length for w in face.slice(FreeCAD.Vector(*n), 3.75) for e in w.Edges)
     assert low.components[0].length == pytest.approx(slice_length, abs=2 * max(e.Tolerance for e in face.Edges))
+
+
+def test_a_face_running_twice_round_its_cylinder_keeps_both_turns():
+    """The root face of the thread of OCCT's bottle (face 5 of ``tests/data/bottle_cut_oblique.brep``)
+    is a helical strip on a cylinder whose parameter range in u is 12.32, almost two periods: the
+    plane ``(0.2, 1, 0.1) . x = -2.147 |(0.2, 1, 0.1)|`` crosses it four times. A query of its
+    trimming loops was moved into the first period only, so the two pieces on the second turn were
+    judged outside and lost. Now the section has OCC's four pieces, of OCC's lengths."""
+    import os
+    shape = Part.Shape()
+    shape.read(os.path.join(os.path.dirname(__file__), "data", "bottle_cut_oblique.brep"))
+    face = shape.Faces[5]
+    u0, u1, _, _ = face.ParameterRange
+    assert isinstance(face.Surface, Part.Cylinder) and u1 - u0 > 1.9 * math.pi
+    n = np.array([0.2, 1.0, 0.1]) / np.linalg.norm([0.2, 1.0, 0.1])
+    occ = face.slice(FreeCAD.Vector(*n), -2.1469801605)
+    (sec,) = compute_sections(face, n, [-2.1469801605])
+    assert len(occ) == 4 and [c.kind for c in sec.components] == ["open"] * 4
+    assert sorted(c.length for c in sec.components) == pytest.approx(sorted(w.Length for w in occ), abs=1e-7)

@@ -19,6 +19,8 @@
 * ``FaceLoops(face)``: the same loops in the face's *own* surface parameters (for
   planes, cylinders, cones, spheres and tori, sectioned without conversion).
 """
+import math
+
 import numpy as np
 
 import FreeCAD
@@ -351,7 +353,10 @@ class FaceLoops:
     """A face's trimming loops in its *own* surface parameters (no conversion):
     ``loops`` as in ``FaceData``, ``contains(u, v)`` (even-odd rule), ``box`` (the
     loops' parameter bounds). Periodic directions: a query is first moved by whole
-    periods into the face's parameter range."""
+    periods into the face's parameter range, and where that range is longer than one period
+    (a helical strip on a cylinder, running round it twice: the root face of a bottle's
+    thread) each further whole period within it is tried too; the face never overlaps
+    itself, so at most one of them is inside."""
 
     def __init__(self, face, loop_tol=1e-6):
         u0, u1, v0, v1 = face.ParameterRange
@@ -366,29 +371,40 @@ class FaceLoops:
                     float(allpts[:, 1].min()), float(allpts[:, 1].max()))
         self._index = LoopIndex(self.loops)
 
+    def _candidates(self, k, w):
+        """The parameters ``w`` (array) of direction ``k`` moved into the face's range, and the
+        further whole periods that stay within its box: a list of arrays."""
+        period = self.periods[k]
+        if not period:
+            return [w]
+        lo = self.lows[k] - 1e-9 * period
+        base = lo + (w - lo) % period
+        top = self.box[2 * k + 1]
+        turns = max(1, int(math.ceil((top - lo) / period - 1e-12)))
+        return [base + j * period for j in range(turns)]
+
     def contains_one(self, u, v):
         """Whether the single point ``(u, v)`` lies in the face (scalar arithmetic)."""
-        u, v = float(u), float(v)
-        if self.periods[0]:
-            lo = self.lows[0] - 1e-9 * self.periods[0]
-            u = lo + (u - lo) % self.periods[0]
-        if self.periods[1]:
-            lo = self.lows[1] - 1e-9 * self.periods[1]
-            v = lo + (v - lo) % self.periods[1]
         u0, u1, v0, v1 = self.box
-        return u0 <= u <= u1 and v0 <= v <= v1 and self._index.contains_one(u, v)
+        for cu in self._candidates(0, np.array([float(u)])):
+            for cv in self._candidates(1, np.array([float(v)])):
+                uu, vv = float(cu[0]), float(cv[0])
+                if u0 <= uu <= u1 and v0 <= vv <= v1 and self._index.contains_one(uu, vv):
+                    return True
+        return False
 
     def contains(self, u, v):
         u, v = np.broadcast_arrays(np.atleast_1d(np.asarray(u, float)), np.atleast_1d(np.asarray(v, float)))
         u, v = u.astype(float).ravel(), v.astype(float).ravel()
-        for k, w in enumerate((u, v)):
-            period = self.periods[k]
-            if period:
-                lo = self.lows[k] - 1e-9 * period
-                w[:] = lo + (w - lo) % period
         u0, u1, v0, v1 = self.box
-        inside = (u >= u0) & (u <= u1) & (v >= v0) & (v <= v1)
-        return inside & self._index.contains(u, v)
+        inside = np.zeros(u.size, bool)
+        for cu in self._candidates(0, u):
+            for cv in self._candidates(1, v):
+                test = ~inside & (cu >= u0) & (cu <= u1) & (cv >= v0) & (cv <= v1)
+                if test.any():
+                    idx = np.flatnonzero(test)
+                    inside[idx] = self._index.contains(cu[idx], cv[idx])
+        return inside
 
 
 def face_data(face, loop_tol=1e-6):
