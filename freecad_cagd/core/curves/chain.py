@@ -156,7 +156,8 @@ class SpanChain:
     def piece(self, u0, u1):
         """The sub-chain over the global parameters ``[u0, u1]`` (inside ``[breaks[0], breaks[-1]]``,
         ``u0 < u1``): the spans it crosses, the end ones cut by de Casteljau (exact; the
-        parameter images ``qcp`` cut the same way; its ``truth`` made on demand). A piece within
+        parameter images ``qcp`` cut the same way, a cut end's then moved to the parameter of
+        the true point nearest the cut point, ``_true_cut``; its ``truth`` made on demand). A piece within
         rounding of the whole chain is the chain's own spans (and truth) on ``[u0, u1]``."""
         i, w = self.locate([u0, u1])
         (i0, i1), (w0, w1) = i.tolist(), w.tolist()

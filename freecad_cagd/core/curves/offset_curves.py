@@ -248,9 +248,9 @@ def offset_curves(chains, distance, tol):
         if chain is None:  # its nodes were one point
             out[c][p][s] = _line(pts, tol)
             continue
-        if chain.length() <= _sliver(tol):  # its ends projected onto the offset are one point:
-            out[c][p][s] = None  # a stretch between two cuts within rounding of each other
-            continue
+        if np.hypot(*np.diff(chain.cp, axis=1).reshape(-1, 2).T).sum() <= _sliver(tol):
+            out[c][p][s] = None  # its control polygon (no shorter than it) is below the sliver: the
+            continue  # stretch between two cuts within rounding of each other, projected onto the offset
         chain.closed = bool(closed)
         shape = recognise(chain, 0.5 * tol)
         out[c][p][s] = shape if shape is not None else chain

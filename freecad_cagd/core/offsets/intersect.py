@@ -8,9 +8,11 @@ and ``B0 + beta s`` cross where ``alpha = (B0 - A0) x s / (r x s)`` and
 ``beta = (B0 - A0) x r / (r x s)`` both lie in ``[0, 1)`` (``x``: the 2D cross product),
 computed on coordinates divided by a power of two (exact) so that nothing overflows.
 Where both segments lie on piece offsets, the crossing is refined by Newton on
-``O_a(t1) = O_b(t2)`` with the exact offsets ``O = P + s d N``. The circles about open
-ends cut the paths exactly (``circle_crossings``: a quadratic per segment), with no
-polygon of their own.
+``O_a(t1) = O_b(t2)`` with the exact offsets ``O = P + s d N``. Collinear segments that
+overlap (the coinciding offsets of an edge two components share) cut each other at the end
+vertices of one lying inside the other (``_overlap_ends``). The circles about open ends cut
+the paths exactly (``circle_crossings``: a quadratic per segment), with no polygon of their
+own.
 """
 import math
 

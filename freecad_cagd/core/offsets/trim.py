@@ -15,7 +15,8 @@ make up the boundary of the dilation ``{dist >= d}``. So the offset is trimmed b
    corners (``offsets.raw``);
 2. cutting all raw polylines at all their mutual intersections (``offsets.intersect``);
 3. keeping the pieces between cuts whose points are at distance ``>= d - tol`` from
-   the source (``offsets.distance``), dropping the rest;
+   the source (``offsets.distance``), dropping the rest (a piece whose probes disagree is
+   cut where its distance passes ``d - tol``);
 4. joining the kept pieces at the cut points they share (``offsets.assemble``): those
    points are the corners of the offset (where two trims meet). Closed input gives
    closed output.
@@ -119,10 +120,12 @@ def trim(paths, dist, distance, tol, cutters=(), circles=()):
     open chain (the point is on the circle of radius ``d`` about it). So when the paths,
     cutters and circles hold the raw offsets of *both* sides and the circles about the open
     ends, a piece between two cuts never crosses that boundary: it lies wholly in the
-    near set or wholly outside it (touching it at most), and the median distance of 7
-    probes over its interior decides it. (At a corner the nearest point may be the corner
-    itself only on the convex side, where the join is the boundary: the round join's arc
-    of that circle, or the sharp join's miter, whose kite ``dist`` counts as near.)"""
+    near set or wholly outside it (touching it at most), and 7 probes over its interior
+    decide it. (At a corner the nearest point may be the corner itself only on the convex
+    side, where the join is the boundary: the round join's arc of that circle, or the sharp
+    join's miter, whose kite ``dist`` counts as near.) A piece that touches the boundary
+    where it meets another raw offset without crossing it has probes on both sides; it is
+    cut where its distance passes ``d`` (``_far_parts``)."""
     every = list(paths) + list(cutters)
     cuts = crossing_cuts(every, distance, circles, live=len(paths))
     subs = [sub for sub in _split(every, cuts) if sub.path_id < len(paths) and len(sub.pts) >= 2]
