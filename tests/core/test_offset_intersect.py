@@ -84,3 +84,18 @@ def test_end_circles_cut_a_random_walk_where_it_crosses_them():
         assert np.bincount([i for i, _ in mine], minlength=len(r)).tolist() == want.tolist()
     assert len(got) > 10
 
+
+
+def test_collinear_overlapping_segments_are_cut_at_the_ends_of_the_overlap():
+    """Parallel segments never cross, so two raw offsets that coincide along a stretch (the
+    offsets of an edge two components share) must be cut where one's end vertices lie inside
+    the other's segment: here B = (2, 0) -> (8, 0) -> (8, 3) runs along A = (0, 0) -> (10, 0)."""
+    a = path_of(np.array([[0.0, 0.0], [10.0, 0.0]]))
+    b = path_of(np.array([[2.0, 0.0], [8.0, 0.0], [8.0, 3.0]]))
+    cuts = segment_intersections([a, b])
+    on_a = sorted(round(i + f, 12) for k1, i, f, k2, j, g in cuts)
+    on_b = sorted(round(j + g, 12) for k1, i, f, k2, j, g in cuts)
+    assert on_a == [0.2, 0.8] and on_b == [0.0, 1.0]
+    # a parallel segment off the line is no overlap
+    c = path_of(np.array([[2.0, 1e-6], [8.0, 1e-6]]))
+    assert segment_intersections([a, c]) == []

@@ -161,3 +161,16 @@ def test_sharp_offset_of_a_zigzag_is_its_exact_trimmed_set(V, d, side):
     length = sum(ch.length() for ch in result.chains)
     exact = sum(np.linalg.norm(b - a) for a, b in truth)
     assert abs(length - exact) <= 1e-5 * (1 + exact)
+
+
+def test_turning_of_a_part_skips_segments_of_no_length():
+    """A cut landing on a vertex leaves a segment of length 0 in a kept piece; the turning of a
+    join arc between its first and last segments with a length is still measured (it was NaN,
+    with numpy's warning on every such offset)."""
+    import warnings
+    from freecad_cagd.core.offsets.assemble import _turning
+    pts = np.array([[0.0, 0.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [1.0, 1.0]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert _turning(pts) == pytest.approx(np.pi / 2, abs=1e-15)
+        assert _turning(pts[:2]) == 0.0

@@ -131,9 +131,13 @@ def _chain_of(paths, kept, seq, succ, closed):
 
 
 def _turning(pts):
-    """Absolute angle between the first and the last segment of a polyline."""
-    if len(pts) < 3:
+    """Absolute angle between the first and the last segment of a polyline that have a length
+    (a cut landing on a vertex leaves a segment of none); 0 with fewer than two."""
+    steps = np.diff(pts, axis=0)
+    lengths = np.hypot(steps[:, 0], steps[:, 1])
+    live = np.flatnonzero(lengths > 0)
+    if len(live) < 2:
         return 0.0
-    t0, t1 = pts[1] - pts[0], pts[-1] - pts[-2]
-    return abs(turn_angle(t0 / np.linalg.norm(t0), t1 / np.linalg.norm(t1)))
+    t0, t1 = steps[live[0]] / lengths[live[0]], steps[live[-1]] / lengths[live[-1]]
+    return abs(turn_angle(t0, t1))
 
