@@ -307,7 +307,7 @@ def _end_pairs(chains, grid, side, size, best, spacing):
     it, ``(Q - E) . P'(b) = 0``, whose normal on ``side`` points at ``E`` and which lies farther
     from ``E`` along its own chain than from it in the plane: sign changes of ``(P_j - E) . T_j``
     along the grid (only those whose sampled half-width could beat ``best``, facing ``E`` at a
-    sample), refined together per piece by Newton on ``h(t) = (P(t) - E) . P'(t)``,
+    sample, and not the cells at ``E``'s own sample, where ``h`` vanishes at ``E``), refined together per piece by Newton on ``h(t) = (P(t) - E) . P'(t)``,
     ``h' = |P'|^2 + (P - E) . P''``, within the grid step (each foot until its own step is
     rounding)."""
     pieces, ids, ts, chain_ids, arc, loop, P, T = grid
@@ -321,7 +321,9 @@ def _end_pairs(chains, grid, side, size, best, spacing):
         facing = side * np.einsum("jk,jk->j", -D, N) > 0
         width = np.hypot(*D.T)
         along = np.where(chain_ids == chain_ids[e], np.abs(arc - arc[e]), np.inf)
-        cand = ((ids[:-1] == ids[1:]) & (np.sign(h[:-1]) * np.sign(h[1:]) <= 0) & (facing[:-1] | facing[1:])
+        own = np.zeros(len(h) - 1, bool)  # the cells at E itself: h(E) = 0 there, its foot is E
+        own[max(e - 1, 0):e + 1] = True
+        cand = (~own & (ids[:-1] == ids[1:]) & (np.sign(h[:-1]) * np.sign(h[1:]) <= 0) & (facing[:-1] | facing[1:])
                 & (np.minimum(width[:-1], width[1:]) / 2 < best + 2 * spacing)
                 & (np.maximum(along[:-1], along[1:]) > np.minimum(width[:-1], width[1:])))
         j = np.nonzero(cand)[0]
