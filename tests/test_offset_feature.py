@@ -373,3 +373,26 @@ def test_no_edge_below_occ_resolution_where_two_cuts_meet(doc):
         assert min(gaps) >= -2 * tol
         if join == "round":
             assert max(gaps) <= 2 * tol
+
+
+def test_a_straight_stretch_the_near_set_dips_into_is_cut_there(doc):
+    """``tests/data/aox.brep`` cut at z = 4.5, offset inwards (left) by 3 % of the section's size
+    with sharp joins: a straight stretch of a raw offset is one segment, and where the near set of
+    another part of the section dips into its middle both its ends still lie outside it. Pieces
+    whose probes disagree were cut at their vertices only, so such stretches were kept whole,
+    0.044 nearer than ``d``. Now they are cut where their distance passes ``d`` (checked on points
+    at most ``d / 8`` apart): no point of the offset is nearer than ``d`` to the section sketch
+    by more than twice the tolerance."""
+    import os
+    from freecad_cagd.app.section_feature import make_section
+    shape = Part.Shape()
+    shape.read(os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "aox.brep"))
+    obj = doc.addObject("Part::Feature", "Aox")
+    obj.Shape = shape
+    doc.recompute()
+    (sketch,) = owned_sketches(make_section(obj, (0, 0, 1), [4.5], doc=doc))
+    d = 0.03 * sketch.Shape.BoundBox.DiagonalLength
+    tol = 1e-7 * sketch.Shape.BoundBox.DiagonalLength
+    (out,) = owned_sketches(make_offset(sketch, d, side="left", join="sharp", doc=doc))
+    nearest = min(sketch.Shape.distToShape(Part.Vertex(p))[0] for e in out.Shape.Edges for p in e.discretize(24))
+    assert nearest >= d - 2 * tol

@@ -129,34 +129,60 @@ def trim(paths, dist, distance, tol, cutters=(), circles=()):
     every = list(paths) + list(cutters)
     cuts = crossing_cuts(every, distance, circles, live=len(paths))
     subs = [sub for sub in _split(every, cuts) if sub.path_id < len(paths) and len(sub.pts) >= 2]
-    floor = distance - keep_tolerance(tol, distance)
+    keep = keep_tolerance(tol, distance)
+    floor, clear = distance - keep, distance - 2 * keep
     kept = []
     for sub in subs:
         budget.check("trimming the offset")
-        far = dist(_probe_points(sub.pts)) >= floor
-        if far.all():
+        probes = dist(_probe_points(sub.pts))
+        if (probes >= floor).any() and (probes < clear).any():
+            kept += _far_parts(_densified(sub, distance), dist, floor, clear)
+        elif np.median(probes) >= floor:
             kept.append(sub)
-        elif far.any():
-            kept += _far_parts(sub, dist, floor)
     return assemble(every, kept)
 
 
-def _far_parts(sub, dist, floor):
-    """The parts at distance ``>= floor`` of a piece whose probes disagree.
+def _densified(sub, distance):
+    """``sub`` with points inserted on its segments so that none is longer than ``d / 8``, nor
+    than 1/64 of the piece (and no more than 4096 steps in all): a straight stretch of a raw
+    offset is one segment whatever its length, and the near set may dip into its middle."""
+    steps = np.hypot(*np.diff(sub.pts, axis=0).T)
+    total = float(steps.sum())
+    if total == 0:
+        return sub
+    step = max(min(distance / 8.0, total / 64.0), total / 4096.0)
+    counts = np.maximum(np.ceil(steps / step).astype(int), 1)
+    seg = np.repeat(np.arange(len(steps)), counts)
+    frac = (np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)) / counts[seg]
+    pts = np.vstack([sub.pts[seg] + frac[:, None] * (sub.pts[seg + 1] - sub.pts[seg]), sub.pts[-1:]])
+    pos = np.concatenate([sub.pos[seg] + frac * (sub.pos[seg + 1] - sub.pos[seg]), sub.pos[-1:]])
+    return _Sub(sub.path_id, pts, sub.runs[seg], sub.n0, sub.n1, sub.seq, sub.next_seq, sub.loop, pos)
 
-    A piece between two cuts lies on one side of the near set's boundary unless it meets that
-    boundary without crossing a raw path there (it touches another raw offset, or runs along one
-    without a cut). Such a piece is cut where its distance passes ``floor``: on each segment
-    with a vertex on either side, by bisection (40 halvings), and each run of vertices at or
-    above it becomes a piece of its own; its ends there are free (shared with no other piece). On a
-    closed path without cuts the runs through its seam are one piece (positions beyond the last
-    vertex continue from it, as ``offset_curves`` reads them)."""
-    far = dist(sub.pts) >= floor
+
+def _far_parts(sub, dist, floor, clear):
+    """The parts at distance ``>= floor`` of a piece with probes on both sides of the near set's
+    boundary (some at ``floor`` or more, some below ``clear``, well inside it).
+
+    A piece between two cuts lies on one side of that boundary unless it meets it without
+    crossing a raw path there (it touches another raw offset, or runs along one without a cut).
+    Such a piece (``_densified`` first) is cut where its distance passes ``floor`` next to each
+    vertex below ``clear``:
+    on the segment between that vertex and its neighbour at or above ``floor`` (or the nearest
+    one, past vertices within the tolerance band), by bisection (40 halvings); each run of
+    vertices not below ``clear`` becomes a piece of its own, its ends there free (shared with no
+    other piece). The band between ``clear`` and ``floor`` is the polylines' own error: a dip
+    into it cuts nothing. On a closed path without cuts the runs through its seam are one piece
+    (positions beyond the last vertex continue from it, as ``offset_curves`` reads them)."""
+    values = dist(sub.pts)
+    far = values >= clear
     m = len(far) - 1  # segments
     cut = {}
     for i in np.flatnonzero(far[1:] != far[:-1]):
         a, b = sub.pts[i], sub.pts[i + 1]
         near_end, far_end = (0.0, 1.0) if not far[i] else (1.0, 0.0)
+        if values[i + (0 if far[i] else 1)] < floor:  # its far vertex is in the band: cut at it
+            cut[int(i)] = far_end
+            continue
         for _ in range(40):
             mid = 0.5 * (near_end + far_end)
             if dist((a + mid * (b - a))[None])[0] >= floor:
