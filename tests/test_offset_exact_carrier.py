@@ -195,3 +195,24 @@ def test_a_piece_that_leaves_the_near_set_without_a_cut_is_cut_where_it_does(doc
     (out,) = owned_sketches(make_offset(sketch, d, side="left", join="sharp", doc=doc, tol=tol))
     nearest = min(Part.Vertex(p).distToShape(sketch.Shape)[0] for e in out.Shape.Edges for p in e.discretize(24))
     assert nearest >= d - 2 * tol
+
+
+def test_a_miter_cut_where_the_near_set_dips_keeps_its_two_legs(doc):
+    """The faces of ``tests/data/bottle_cut_oblique.brep`` cut by ``(1, 0.3, 0.2) . x = 13.64
+    |(1, 0.3, 0.2)|``, offset to the left by 6.487 with sharp joins: a piece of a miter that the
+    near set dips into is cut, with the points inserted along its legs to find where, and then
+    has more than its three points. It was written as one straight line from its first point to
+    its last, across the miter point and 0.095 nearer than ``d``; now each leg is a line of its
+    own: no point is nearer than ``d`` to the section sketch by more than twice the tolerance."""
+    import os
+    shape = Part.Shape()
+    shape.read(os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "bottle_cut_oblique.brep"))
+    obj = doc.addObject("Part::Feature", "Bottle")
+    obj.Shape = shape
+    doc.recompute()
+    normal = FreeCAD.Vector(1, 0.3, 0.2).normalize()
+    (sketch,) = owned_sketches(make_section(obj, tuple(normal), [13.6404525916], doc=doc))
+    tol, d = 6.4873e-6, 6.48730739
+    (out,) = owned_sketches(make_offset(sketch, d, side="left", join="sharp", doc=doc, tol=tol))
+    nearest = min(Part.Vertex(p).distToShape(sketch.Shape)[0] for e in out.Shape.Edges for p in e.discretize(24))
+    assert nearest >= d - 2 * tol

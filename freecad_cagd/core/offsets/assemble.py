@@ -104,9 +104,11 @@ def _chain_of(paths, kept, seq, succ, closed):
             kind = runs[sub.runs[start]][0]
             pts, pos = sub.pts[start:i + 1], sub.pos[start:i + 1]
             record = (sub.path_id, int(sub.runs[start]))
-            if kind == "miter" and len(pts) == 3:
-                pieces.append((pts[:2], "line", corner and start == 0, [record + (pts[:2], pos[:2])]))
-                pieces.append((pts[1:], "line", True, [record + (pts[1:], pos[1:])]))
+            apex = [j for j in range(1, len(pts) - 1) if pos[j] == math.floor(pos[j])] if kind == "miter" else []
+            if apex:  # its two legs meet at the miter point, the path vertex inside it
+                j = apex[0]
+                pieces.append((pts[:j + 1], "line", corner and start == 0, [record + (pts[:j + 1], pos[:j + 1])]))
+                pieces.append((pts[j:], "line", True, [record + (pts[j:], pos[j:])]))
             else:
                 pieces.append((pts, kind, corner and start == 0, [record + (pts, pos)]))
             start = i
