@@ -140,3 +140,24 @@ def planes(shape, direction, count):
     h = np.array([[x, y, z] for x in (b.XMin, b.XMax) for y in (b.YMin, b.YMax) for z in (b.ZMin, b.ZMax)]) @ n
     lo, hi = h.min(), h.max()
     return list(lo + (hi - lo) * (np.arange(1, count + 1) - 0.5 + 0.137) / (count + 0.3))
+
+
+def section_sketch(doc, name, normal, level):
+    """``(shape, n, sketch)``: the BREP ``tests/data/<name>`` in a ``Part::Feature`` of ``doc`` and
+    the one sketch of its ``make_section`` by ``n . x = level`` (``n``: ``normal`` made a unit
+    ``FreeCAD.Vector``)."""
+    from freecad_cagd.app import make_section, owned_sketches
+    shape = Part.Shape()
+    shape.read(os.path.join(DATA, name))
+    obj = doc.addObject("Part::Feature", "Model")
+    obj.Shape = shape
+    doc.recompute()
+    n = FreeCAD.Vector(*normal).normalize()
+    (sketch,) = owned_sketches(make_section(obj, (n.x, n.y, n.z), [level], doc=doc))
+    return shape, n, sketch
+
+
+def gaps_to(shape, sketch, distance, per_edge=24):
+    """OCC's distances from ``per_edge`` points of each edge of ``sketch`` to ``shape``, minus
+    ``distance`` (an offset's points against its source: 0 on the true offset)."""
+    return [Part.Vertex(p).distToShape(shape)[0] - distance for e in sketch.Shape.Edges for p in e.discretize(per_edge)]

@@ -20,6 +20,7 @@ from freecad_cagd.app.section_compute import compute_sections
 from freecad_cagd.app.sources import object_source, section_pieces
 from freecad_cagd.core.offsets.critical import cusp_distance
 from freecad_cagd.core.offsets.pieces import chain_pieces
+from real_models import gaps_to, section_sketch
 
 
 def parabolic_cylinder():
@@ -123,26 +124,16 @@ def test_offset_across_a_small_fillet_follows_the_true_offset(doc):
     and every point of the offset sketch is at distance ``d`` from OCC's own section of the
     faces within twice the tolerance: the offset is within it of the section's true curve,
     and OCC's slice of the tori (an approximation itself) lies up to 6.8e-6 from ours."""
-    import os
     import re
-    shape = Part.Shape()
-    shape.read(os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "bottle_cut16.brep"))
-    obj = doc.addObject("Part::Feature", "Bottle")
-    obj.Shape = shape
-    doc.recompute()
-    normal = FreeCAD.Vector(1, 0.3, 0.2).normalize()
-    (sketch,) = owned_sketches(make_section(obj, tuple(normal), [-15.9923], doc=doc))
+    shape, normal, sketch = section_sketch(doc, "bottle_cut16.brep", (1, 0.3, 0.2), -15.9923)
     d = 1.7647308545
     offset = make_offset(sketch, d, side="left", doc=doc)
     tol = object_source(sketch)[2]
     largest, within = map(float, re.search(r"largest error ([^,]+), within ([^;]+);", offset.Report[1]).groups())
     assert largest <= within
-    occ = Part.Compound(shape.slice(normal, -15.9923))
     (out,) = owned_sketches(offset)
     assert len(out.Shape.Edges) >= 3
-    for edge in out.Shape.Edges:
-        for p in edge.discretize(60):
-            assert abs(Part.Vertex(p).distToShape(occ)[0] - d) <= 2 * tol
+    assert max(map(abs, gaps_to(Part.Compound(shape.slice(normal, -15.9923)), out, d, 60))) <= 2 * tol
 
 
 def test_a_section_cut_inside_a_span_starts_its_offset_at_the_cut(doc):
@@ -155,24 +146,13 @@ def test_a_section_cut_inside_a_span_starts_its_offset_at_the_cut(doc):
     tolerance of the chain's own end points, and every point of the offset is at ``d`` from the
     section sketch (OCC's distance) within twice the tolerance: the offset is within it of the
     true offset of the section's true curve, and the sketch within it of that curve."""
-    import os
-    from freecad_cagd.app.sources import object_source
-    shape = Part.Shape()
-    shape.read(os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "bottle_cut_oblique.brep"))
-    obj = doc.addObject("Part::Feature", "Bottle")
-    obj.Shape = shape
-    doc.recompute()
-    normal = FreeCAD.Vector(0.2, 1, 0.1).normalize()
-    level = -2.1469801605
-    (sketch,) = owned_sketches(make_section(obj, tuple(normal), [level], doc=doc))
+    _, _, sketch = section_sketch(doc, "bottle_cut_oblique.brep", (0.2, 1, 0.1), -2.1469801605)
     tol, d = 8.7807e-6, 0.439035009
     for piece in object_source(sketch, tol)[1]:
         for end, known in ((piece.domain[0], piece.start()), (piece.domain[1], piece.end())):
             assert abs(piece.point(end) - known).max() <= tol
     (out,) = owned_sketches(make_offset(sketch, d, side="right", join="round", doc=doc, tol=tol))
-    for edge in out.Shape.Edges:
-        for p in edge.discretize(24):
-            assert abs(Part.Vertex(p).distToShape(sketch.Shape)[0] - d) <= 2 * tol
+    assert max(map(abs, gaps_to(sketch.Shape, out, d))) <= 2 * tol
 
 
 def test_a_piece_that_leaves_the_near_set_without_a_cut_is_cut_where_it_does(doc):
@@ -183,18 +163,10 @@ def test_a_piece_that_leaves_the_near_set_without_a_cut_is_cut_where_it_does(doc
     miter leg 0.62 nearer than ``d`` stayed. Now such a piece is cut where its distance passes
     ``d``: no point of the offset is nearer than ``d`` to the section sketch (OCC's distance) by
     more than twice the tolerance."""
-    import os
-    shape = Part.Shape()
-    shape.read(os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "bottle_cut_oblique.brep"))
-    obj = doc.addObject("Part::Feature", "Bottle")
-    obj.Shape = shape
-    doc.recompute()
-    normal = FreeCAD.Vector(0.2, 1, 0.1).normalize()
-    (sketch,) = owned_sketches(make_section(obj, tuple(normal), [7.5144305617], doc=doc))
+    _, _, sketch = section_sketch(doc, "bottle_cut_oblique.brep", (0.2, 1, 0.1), 7.5144305617)
     tol, d = 8.745368e-6, 8.74536816627
     (out,) = owned_sketches(make_offset(sketch, d, side="left", join="sharp", doc=doc, tol=tol))
-    nearest = min(Part.Vertex(p).distToShape(sketch.Shape)[0] for e in out.Shape.Edges for p in e.discretize(24))
-    assert nearest >= d - 2 * tol
+    assert min(gaps_to(sketch.Shape, out, d)) >= -2 * tol
 
 
 def test_a_miter_cut_where_the_near_set_dips_keeps_its_two_legs(doc):
@@ -204,15 +176,7 @@ def test_a_miter_cut_where_the_near_set_dips_keeps_its_two_legs(doc):
     has more than its three points. It was written as one straight line from its first point to
     its last, across the miter point and 0.095 nearer than ``d``; now each leg is a line of its
     own: no point is nearer than ``d`` to the section sketch by more than twice the tolerance."""
-    import os
-    shape = Part.Shape()
-    shape.read(os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "bottle_cut_oblique.brep"))
-    obj = doc.addObject("Part::Feature", "Bottle")
-    obj.Shape = shape
-    doc.recompute()
-    normal = FreeCAD.Vector(1, 0.3, 0.2).normalize()
-    (sketch,) = owned_sketches(make_section(obj, tuple(normal), [13.6404525916], doc=doc))
+    _, _, sketch = section_sketch(doc, "bottle_cut_oblique.brep", (1, 0.3, 0.2), 13.6404525916)
     tol, d = 6.4873e-6, 6.48730739
     (out,) = owned_sketches(make_offset(sketch, d, side="left", join="sharp", doc=doc, tol=tol))
-    nearest = min(Part.Vertex(p).distToShape(sketch.Shape)[0] for e in out.Shape.Edges for p in e.discretize(24))
-    assert nearest >= d - 2 * tol
+    assert min(gaps_to(sketch.Shape, out, d)) >= -2 * tol

@@ -19,6 +19,7 @@ from freecad_cagd.app.offset_feature import make_offset
 from freecad_cagd.app.ownership import owned_sketches
 from freecad_cagd.app.samples import sample_face
 from freecad_cagd.core.errors import InputError
+from real_models import gaps_to, section_sketch
 
 
 def _feature(doc, shape, name="Src"):
@@ -356,20 +357,12 @@ def test_no_edge_below_occ_resolution_where_two_cuts_meet(doc):
     a B-spline 4e-9 to 8e-8 long, which OCC cannot even discretize. Now no edge of the offset
     sketch is shorter than OCC's confusion (1e-7), every edge discretizes, and no point is nearer
     than ``d`` to the section sketch by more than twice the tolerance (round joins: at ``d``)."""
-    import os
-    from freecad_cagd.app.section_feature import make_section
-    shape = Part.Shape()
-    shape.read(os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "axis_bearing_faces5.brep"))
-    obj = doc.addObject("Part::Feature", "Axis")
-    obj.Shape = shape
-    doc.recompute()
-    normal = FreeCAD.Vector(1, 0.3, 0.2).normalize()
-    (sketch,) = owned_sketches(make_section(obj, tuple(normal), [-85.41939655], doc=doc))
+    _, _, sketch = section_sketch(doc, "axis_bearing_faces5.brep", (1, 0.3, 0.2), -85.41939655)
     d, tol = 0.440385377, 8.8077e-6
     for side, join in (("left", "sharp"), ("right", "round")):
         (out,) = owned_sketches(make_offset(sketch, d, side=side, join=join, doc=doc, tol=tol))
         assert min(e.Length for e in out.Shape.Edges) > 1e-7
-        gaps = [sketch.Shape.distToShape(Part.Vertex(p))[0] - d for e in out.Shape.Edges for p in e.discretize(12)]
+        gaps = gaps_to(sketch.Shape, out, d, 12)
         assert min(gaps) >= -2 * tol
         if join == "round":
             assert max(gaps) <= 2 * tol
@@ -383,16 +376,8 @@ def test_a_straight_stretch_the_near_set_dips_into_is_cut_there(doc):
     0.044 nearer than ``d``. Now they are cut where their distance passes ``d`` (checked on points
     at most ``d / 8`` apart): no point of the offset is nearer than ``d`` to the section sketch
     by more than twice the tolerance."""
-    import os
-    from freecad_cagd.app.section_feature import make_section
-    shape = Part.Shape()
-    shape.read(os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "aox.brep"))
-    obj = doc.addObject("Part::Feature", "Aox")
-    obj.Shape = shape
-    doc.recompute()
-    (sketch,) = owned_sketches(make_section(obj, (0, 0, 1), [4.5], doc=doc))
+    _, _, sketch = section_sketch(doc, "aox.brep", (0, 0, 1), 4.5)
     d = 0.03 * sketch.Shape.BoundBox.DiagonalLength
     tol = 1e-7 * sketch.Shape.BoundBox.DiagonalLength
     (out,) = owned_sketches(make_offset(sketch, d, side="left", join="sharp", doc=doc))
-    nearest = min(sketch.Shape.distToShape(Part.Vertex(p))[0] for e in out.Shape.Edges for p in e.discretize(24))
-    assert nearest >= d - 2 * tol
+    assert min(gaps_to(sketch.Shape, out, d)) >= -2 * tol
