@@ -45,6 +45,7 @@ class SpanChain:
         self.check = dict(check or {})
         self._truth = None if truth is None else np.asarray(truth, float)
         self.written = (None, None)  # (tol, the form a sketch writes): cached by compact.written_forms
+        self.cut_ends = (False, False)  # whether ``piece`` cut it inside a span at its start, its end
 
     @property
     def truth(self):
@@ -157,7 +158,8 @@ class SpanChain:
         """The sub-chain over the global parameters ``[u0, u1]`` (inside ``[breaks[0], breaks[-1]]``,
         ``u0 < u1``): the spans it crosses, the end ones cut by de Casteljau (exact; the
         parameter images ``qcp`` cut the same way, a cut end's then moved to the parameter of
-        the true point nearest the cut point, ``_true_cut``; its ``truth`` made on demand). A piece within
+        the true point nearest the cut point by :func:`true_cut_ends`, which the caller runs on
+        all its pieces at once: ``cut_ends`` says which ends were cut; its ``truth`` made on demand). A piece within
         rounding of the whole chain is the chain's own spans (and truth) on ``[u0, u1]``."""
         i, w = self.locate([u0, u1])
         (i0, i1), (w0, w1) = i.tolist(), w.tolist()
@@ -173,32 +175,11 @@ class SpanChain:
         idx = np.arange(i0, i1 + 1)
         wa, wb = np.zeros(idx.size), np.ones(idx.size)
         wa[0], wb[-1] = w0, w1
-        cp = bezier_spans.segments(self.cp[idx], wa, wb)
         qcp = None if self.qcp is None else bezier_spans.segments(self.qcp[idx], wa, wb)
-        if qcp is not None:
-            for row, end, cut in ((0, 0, w0 > SLIVER), (-1, -1, w1 < 1.0 - SLIVER)):
-                if cut:
-                    self._true_cut(qcp, cp, idx, row, end)
-        return SpanChain(cp, breaks, False, self.carriers, self.span_carrier[idx], self.curve_ids[idx], qcp,
-                         self.check)
-
-    def _true_cut(self, qcp, cp, idx, row, end):
-        """Give a cut end of ``piece`` the parameter of the true point nearest the cut point.
-
-        De Casteljau cuts the spans and their parameter images at the same ``w``, but the image
-        is the parameter Hermite of the nodes, not the parameter of the span's point: its
-        projection onto the curve lies along the curve from the cut point (1e-4 on a cut span of a
-        section of OCCT's bottle, tolerance 9e-6), and an offset would start its end there. Where
-        the carrier finds the nearest true point (``foot_parameters``), that parameter replaces the
-        image's end control point, and the next control point moves with it (same end tangent)."""
-        carrier = self.carriers[self.span_carrier[idx[row]]]
-        if not hasattr(carrier, "foot_parameters") or not np.isfinite(qcp[row]).all():
-            return
-        q = carrier.foot_parameters(qcp[row, end][None], self.curve_ids[idx[row]][None], cp[row, end][None])[0]
-        if np.isfinite(q).all():
-            inner = 1 if end == 0 else -2
-            qcp[row, inner] += q - qcp[row, end]
-            qcp[row, end] = q
+        out = SpanChain(bezier_spans.segments(self.cp[idx], wa, wb), breaks, False, self.carriers,
+                        self.span_carrier[idx], self.curve_ids[idx], qcp, self.check)
+        out.cut_ends = (w0 > SLIVER, w1 < 1.0 - SLIVER)
+        return out
 
     def _sample_params(self, chord_tol):
         """(span index, w) of the chord samples after the start point."""
@@ -253,6 +234,37 @@ def by_carrier(chains, idx_list, w_list):
                 entry[3].append(q[rows])
     for carrier, parts, ids, qs in groups.values():
         yield carrier, parts, np.concatenate(ids), np.vstack(qs)
+
+
+def true_cut_ends(chains):
+    """Give every cut end of the ``chains`` (``SpanChain.piece``'s ``cut_ends``; None entries are
+    skipped) the parameter of the true point nearest the cut point, all ends of one carrier in one
+    call of its ``foot_parameters`` (carriers without it are left as they are).
+
+    De Casteljau cuts the spans and their parameter images at the same ``w``, but the image is the
+    parameter Hermite of the nodes, not the parameter of the span's point: its projection onto the
+    curve lies along the curve from the cut point (1e-4 on a cut span of a section of OCCT's bottle,
+    tolerance 9e-6), and an offset would start its end there. The found parameter replaces the
+    image's end control point, and the next control point moves with it (same end tangent)."""
+    groups = {}
+    for chain in chains:
+        if chain is None or chain.qcp is None:
+            continue
+        for row, end, cut in ((0, 0, chain.cut_ends[0]), (chain.spans - 1, -1, chain.cut_ends[1])):
+            carrier = chain.carriers[chain.span_carrier[row]] if cut else None
+            if carrier is None or not hasattr(carrier, "foot_parameters") or not np.isfinite(chain.qcp[row]).all():
+                continue
+            groups.setdefault(id(carrier), (carrier, []))[1].append((chain, row, end))
+    for carrier, ends in groups.values():
+        q = carrier.foot_parameters(np.array([c.qcp[r, e] for c, r, e in ends]),
+                                    np.array([c.curve_ids[r] for c, r, e in ends]),
+                                    np.array([c.cp[r, e] for c, r, e in ends]))
+        for (chain, row, end), qe in zip(ends, q):
+            if np.isfinite(qe).all():
+                chain.qcp[row, 1 if end == 0 else -2] += qe - chain.qcp[row, end]
+                chain.qcp[row, end] = qe
+        for chain, _row, _end in ends:
+            chain.cut_ends = (False, False)
 
 
 def span_steps(counts, first=1):

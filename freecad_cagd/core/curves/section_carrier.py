@@ -217,15 +217,18 @@ class SectionCarrier:
         speed = np.maximum(np.linalg.norm(dP, axis=1), 1e-300)[:, None]
         return self._to_plane(P, ids), (dP / speed) @ self.axes, tau / speed
 
-    def foot_parameters(self, q, ids, points, iterations=3):
+    def foot_parameters(self, q, ids, points, iterations=2):
         """Parameters ON the curves ``ids`` whose sketch-plane points are nearest ``points``, from
-        ``q`` near them: projected onto ``F = 0``, then ``iterations`` times moved along the curve
-        by the gap's tangential part, ``q += (dq/du) ((X - P) . T)`` (``u`` the arc length: Newton
-        on ``(P(u) - X) . T = 0``), and projected again."""
-        q = self.project(q, ids)
+        ``q`` near them: projected onto ``F = 0`` (two Newton steps), then ``iterations`` times moved
+        along the curve by the gap's tangential part, ``q += (dq/du) ((X - P) . T)`` (``u`` the arc
+        length: Newton on ``(P(u) - X) . T = 0``, whose error squares each time: from 1e-4 along the
+        curve, 1e-8 k, then rounding) and projected again by one Newton step (the move leaves the
+        curve by its curvature times the step squared)."""
+        q = self.project(q, ids, iterations=2)
         for _ in range(iterations):
             P, T, D = self.jet(q, ids)
-            q = self.project(q + D * np.einsum("kd,kd->k", np.asarray(points, float) - P, T)[:, None], ids)
+            q = self.project(q + D * np.einsum("kd,kd->k", np.asarray(points, float) - P, T)[:, None], ids,
+                             iterations=1)
         return q
 
     def _newton(self, q, ids, iterations):

@@ -45,7 +45,7 @@ from freecad_cagd.core import precision
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.sections.height import HeightFunction, critical_data_of
 from freecad_cagd.core.curves.assemble import concatenate
-from freecad_cagd.core.curves.chain import samples_of
+from freecad_cagd.core.curves.chain import samples_of, true_cut_ends
 from freecad_cagd.core.curves.section_chains import attach_chains, lift, piece_chains
 from freecad_cagd.core.sections.carrier import PolylineCarrier
 from freecad_cagd.core.sections.join import join_pieces, join_tagged
@@ -308,6 +308,7 @@ def face_pieces(region, polylines, level, tol):
         for piece in pieces:
             piece.chain = None if chain is None else _cut(chain, s, piece.span)
         out.extend(pieces)
+    true_cut_ends([p.chain for p in out])
     return out
 
 
@@ -354,6 +355,7 @@ def _cut(chain, s, span):
     ub = float(np.interp(tb - period, index, s))
     parts = [c for c in ((chain.piece(ua, s[-1]) if s[-1] > ua + eps else None),
                          (chain.piece(s[0], ub) if ub > s[0] + eps else None)) if c is not None]
+    true_cut_ends(parts)  # before they are joined into one chain, which keeps no cut ends
     return concatenate(parts) if parts else None
 
 
