@@ -16,7 +16,7 @@ make up the boundary of the dilation ``{dist >= d}``. So the offset is trimmed b
 2. cutting all raw polylines at all their mutual intersections (``offsets.intersect``);
 3. keeping the pieces between cuts whose points are at distance ``>= d - tol`` from
    the source (``offsets.distance``), dropping the rest (a piece whose probes disagree is
-   cut where its distance passes ``d - tol``);
+   cut where its distance passes ``d - tol/2`` next to points below ``d - tol``);
 4. joining the kept pieces at the cut points they share (``offsets.assemble``): those
    points are the corners of the offset (where two trims meet). Closed input gives
    closed output.
@@ -143,9 +143,10 @@ def trim(paths, dist, distance, tol, cutters=(), circles=()):
 
 
 def _densified(sub, distance):
-    """``sub`` with points inserted on its segments so that none is longer than ``d / 8``, nor
-    than 1/64 of the piece (and no more than 4096 steps in all): a straight stretch of a raw
-    offset is one segment whatever its length, and the near set may dip into its middle."""
+    """``sub`` with points inserted on its segments so that none is longer than ``d / 8`` nor than
+    1/64 of the piece, unless that is below 1/4096 of it (about 4096 steps at most): a straight
+    stretch of a raw offset is one segment whatever its length, and the near set may dip into
+    its middle."""
     steps = np.hypot(*np.diff(sub.pts, axis=0).T)
     total = float(steps.sum())
     if total == 0:
@@ -166,9 +167,8 @@ def _far_parts(sub, dist, floor, clear):
     A piece between two cuts lies on one side of that boundary unless it meets it without
     crossing a raw path there (it touches another raw offset, or runs along one without a cut).
     Such a piece (``_densified`` first) is cut where its distance passes ``floor`` next to each
-    vertex below ``clear``:
-    on the segment between that vertex and its neighbour at or above ``floor`` (or the nearest
-    one, past vertices within the tolerance band), by bisection (40 halvings); each run of
+    vertex below ``clear``: on the segment between that vertex and its neighbour, by bisection
+    (40 halvings), or at the neighbour itself when it lies in the band below ``floor``; each run of
     vertices not below ``clear`` becomes a piece of its own, its ends there free (shared with no
     other piece). The band between ``clear`` and ``floor`` is the polylines' own error: a dip
     into it cuts nothing. On a closed path without cuts the runs through its seam are one piece
@@ -217,8 +217,10 @@ def _far_parts(sub, dist, floor, clear):
         i = j + 1
     if sub.loop and len(out) > 1 and far[0] and far[m]:  # a closed path's runs through its seam are one
         last, first = out.pop(), out.pop(0)
+        period = sub.pos[-1] - sub.pos[0]  # the path's segments: its positions run once round
         out.append(_Sub(sub.path_id, np.vstack([last.pts, first.pts[1:]]), np.concatenate([last.runs, first.runs]),
-                        last.n0, first.n1, last.seq, first.next_seq, pos=np.concatenate([last.pos, first.pos[1:] + m])))
+                        last.n0, first.n1, last.seq, first.next_seq,
+                        pos=np.concatenate([last.pos, first.pos[1:] + period])))
     return out
 
 
