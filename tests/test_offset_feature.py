@@ -381,3 +381,18 @@ def test_a_straight_stretch_the_near_set_dips_into_is_cut_there(doc):
     tol = 1e-7 * sketch.Shape.BoundBox.DiagonalLength
     (out,) = owned_sketches(make_offset(sketch, d, side="left", join="sharp", doc=doc))
     assert min(gaps_to(sketch.Shape, out, d)) >= -2 * tol
+
+
+def test_a_piece_whose_end_dips_into_the_near_set_is_cut_there(doc):
+    """Six faces of OCCT's ``Motor-c.brep`` (``tests/data/motor_c_faces6.brep``), whose section has
+    coincident duplicates (an arc of radius 2722 and a B-spline along it, two overlapping lines),
+    offset to the left by 1.086 with sharp joins: a raw offset folds back at a cusp, and a piece's
+    last tenth, beyond its probes (10 % to 90 % of it), ran 0.032 into the near set. Now a piece
+    with an end clearly inside the near set and a probe outside it is cut where its distance passes
+    ``d``, and an arc that folds back to its own start is not written (it was an arc of no angle,
+    which OCC refuses). No point is nearer than ``d`` to the section sketch by more than twice the
+    tolerance."""
+    _, _, sketch = section_sketch(doc, "motor_c_faces6.brep", (0.2, 1, 0.1), 4.11244291)
+    d, tol = 1.08576, 2.17e-5
+    (out,) = owned_sketches(make_offset(sketch, d, side="left", join="sharp", doc=doc, tol=tol))
+    assert min(gaps_to(sketch.Shape, out, d)) >= -2 * tol

@@ -202,10 +202,13 @@ def _project(piece, side, distance, X, t):
     return t
 
 
-def _arc(centre, radius, pts):
+def _arc(centre, radius, pts, tol):
+    """The arc about ``centre`` of ``radius`` from the angle of the first of ``pts`` to that of the
+    last (counter-clockwise from the smaller), or None when it is no longer than a sliver (a
+    stretch that folds back ends where it began: its polyline is longer than its arc)."""
     ang = np.unwrap(np.arctan2(pts[:, 1] - centre[1], pts[:, 0] - centre[0]))
     a0, a1 = (ang[0], ang[-1]) if ang[-1] >= ang[0] else (ang[-1], ang[0])
-    return Arc(centre, radius, a0, a1)
+    return Arc(centre, radius, a0, a1) if (a1 - a0) * radius > _sliver(tol) else None
 
 
 def offset_curves(chains, distance, tol):
@@ -238,7 +241,7 @@ def offset_curves(chains, distance, tol):
                         shapes.append(None)  # the chain, built below with all the others
                         continue
                 if kind == "arc" and run in path.centres:
-                    shapes.append(_arc(path.centres[run], distance, np.asarray(pts, float)))
+                    shapes.append(_arc(path.centres[run], distance, np.asarray(pts, float), tol))
                 else:
                     shapes.append(_line(pts, tol))
             per_part.append(shapes)
@@ -265,7 +268,7 @@ def _exact_offset(piece, side, distance, pts, tol):
     if piece.straight:
         return _line(pts, tol)
     centre, radius, turn = piece.circle
-    return _arc(centre, abs(radius - side * distance * turn), pts)
+    return _arc(centre, abs(radius - side * distance * turn), pts, tol)
 
 
 def _line(pts, tol):

@@ -124,8 +124,10 @@ def trim(paths, dist, distance, tol, cutters=(), circles=()):
     decide it. (At a corner the nearest point may be the corner itself only on the convex
     side, where the join is the boundary: the round join's arc of that circle, or the sharp
     join's miter, whose kite ``dist`` counts as near.) A piece that touches the boundary
-    where it meets another raw offset without crossing it has probes on both sides; it is
-    cut where its distance passes ``d`` (``_far_parts``)."""
+    where it meets another raw offset without crossing it has probes on both sides, or an end
+    clearly inside the near set while a probe is outside it (the probes span 10 % to 90 % of it:
+    a raw offset folding back at a cusp can dip in beyond the last); it is cut where its
+    distance passes ``d`` (``_far_parts``)."""
     every = list(paths) + list(cutters)
     cuts = crossing_cuts(every, distance, circles, live=len(paths))
     subs = [sub for sub in _split(every, cuts) if sub.path_id < len(paths) and len(sub.pts) >= 2]
@@ -135,7 +137,7 @@ def trim(paths, dist, distance, tol, cutters=(), circles=()):
     for sub in subs:
         budget.check("trimming the offset")
         probes = dist(_probe_points(sub.pts))
-        if (probes >= floor).any() and (probes < clear).any():
+        if (probes >= floor).any() and ((probes < clear).any() or (dist(sub.pts[[0, -1]]) < clear).any()):
             kept += _far_parts(_densified(sub, distance), dist, floor, clear)
         elif np.median(probes) >= floor:
             kept.append(sub)
