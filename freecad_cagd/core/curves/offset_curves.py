@@ -251,9 +251,10 @@ def offset_curves(chains, distance, tol):
         if chain is None:  # its nodes were one point
             out[c][p][s] = _line(pts, tol)
             continue
-        if np.hypot(*np.diff(chain.cp, axis=1).reshape(-1, 2).T).sum() <= _sliver(tol):
-            out[c][p][s] = None  # its control polygon (no shorter than it) is below the sliver: the
-            continue  # stretch between two cuts within rounding of each other, projected onto the offset
+        if np.hypot(*np.diff(chain.cp, axis=1).reshape(-1, 2).T).sum() <= 2 * _sliver(tol):
+            out[c][p][s] = None  # its control polygon (no shorter than it, and up to a few % longer
+            continue  # for so short a chain) is within twice the sliver: the stretch between two cuts
+            # within rounding of each other, projected onto the offset (OCC rejects edges below 1e-7)
         chain.closed = bool(closed)
         shape = recognise(chain, 0.5 * tol)
         out[c][p][s] = shape if shape is not None else chain
