@@ -372,26 +372,21 @@ class FaceLoops:
         self._index = LoopIndex(self.loops)
 
     def _candidates(self, k, w):
-        """The parameters ``w`` (array) of direction ``k`` moved into the face's range, and the
-        further whole periods that stay within its box: a list of arrays."""
+        """The parameters ``w`` (a float or an array) of direction ``k`` moved into the face's
+        range, and the further whole periods that stay within its box: a list."""
         period = self.periods[k]
         if not period:
             return [w]
         lo = self.lows[k] - 1e-9 * period
         base = lo + (w - lo) % period
-        top = self.box[2 * k + 1]
-        turns = max(1, int(math.ceil((top - lo) / period - 1e-12)))
+        turns = max(1, int(math.ceil((self.box[2 * k + 1] - lo) / period - 1e-12)))
         return [base + j * period for j in range(turns)]
 
     def contains_one(self, u, v):
         """Whether the single point ``(u, v)`` lies in the face (scalar arithmetic)."""
         u0, u1, v0, v1 = self.box
-        for cu in self._candidates(0, np.array([float(u)])):
-            for cv in self._candidates(1, np.array([float(v)])):
-                uu, vv = float(cu[0]), float(cv[0])
-                if u0 <= uu <= u1 and v0 <= vv <= v1 and self._index.contains_one(uu, vv):
-                    return True
-        return False
+        return any(u0 <= cu <= u1 and v0 <= cv <= v1 and self._index.contains_one(cu, cv)
+                   for cu in self._candidates(0, float(u)) for cv in self._candidates(1, float(v)))
 
     def contains(self, u, v):
         u, v = np.broadcast_arrays(np.atleast_1d(np.asarray(u, float)), np.atleast_1d(np.asarray(v, float)))

@@ -19,46 +19,28 @@ import numpy as np
 from freecad_cagd.core.offsets.pieces import Piece
 
 from . import bezier_spans
+from .chain import by_carrier
 
 SAMPLES_PER_SPAN = 4  # equal steps per span the offset sampler starts from
 
 
 class _ExactFrames:
-    """(points, oriented unit tangents, curvatures, speeds) at chain parameters ``u``: the span
-    ``i`` holding ``u`` and its local ``w = (u - b_i) / h_i``; the parameter image ``q`` (the cubic
-    ``qcp[i]`` at ``w``) goes to its carrier's ``curvature_frames``; the chain's derivative
-    ``chain'(u)`` (the degree-2 Bezier of ``3 (cp[k+1] - cp[k]) / h_i``, made once) orients the
-    tangent and gives the speed. Chains share one carrier object across their spans as a rule
-    (``curves.assemble.concatenate`` repeats it per branch), so each distinct carrier is called
-    once per request."""
+    """(points, oriented unit tangents, curvatures, speeds) at chain parameters ``u``: each
+    parameter image (``chain.locate``, ``by_carrier``) goes to its carrier's ``curvature_frames``;
+    the chain's derivative ``chain'(u)`` (the degree-2 Bezier of ``3 (cp[k+1] - cp[k]) / h_i``,
+    made once, not per request) orients the tangent and gives the speed."""
 
     def __init__(self, chain):
-        self.breaks = chain.breaks
-        self.width = np.diff(chain.breaks)
-        self.qcp = chain.qcp
-        self.dcp = bezier_spans.derivative(chain.cp) / self.width[:, None, None]
-        self.curve_ids = chain.curve_ids
-        distinct = {}
-        for c in chain.carriers:
-            distinct.setdefault(id(c), (len(distinct), c))
-        self.carriers = [c for _, c in distinct.values()]
-        self.owner = np.array([distinct[id(c)][0] for c in chain.carriers], int)[chain.span_carrier]
+        self.chain = chain
+        self.dcp = bezier_spans.derivative(chain.cp) / np.diff(chain.breaks)[:, None, None]
 
     def __call__(self, u):
-        i = np.minimum(np.maximum(np.searchsorted(self.breaks, u, side="right") - 1, 0), len(self.width) - 1)
-        w = (u - self.breaks[i]) / self.width[i]
-        q = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(3, w), self.qcp[i])
-        g = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(2, w), self.dcp[i])
-        ids = self.curve_ids[i]
-        if len(self.carriers) == 1:
-            P, T, k = self.carriers[0].curvature_frames(q, ids)
-        else:
-            P, T, k = np.empty((len(u), 2)), np.empty((len(u), 2)), np.empty(len(u))
-            owner = self.owner[i]
-            for c, carrier in enumerate(self.carriers):
-                rows = np.nonzero(owner == c)[0]
-                if rows.size:
-                    P[rows], T[rows], k[rows] = carrier.curvature_frames(q[rows], ids[rows])
+        idx, w = self.chain.locate(u)
+        P, T, k = np.empty((len(u), 2)), np.empty((len(u), 2)), np.empty(len(u))
+        for carrier, parts, ids, q in by_carrier([self.chain], [idx], [w]):
+            rows = np.concatenate([r for _, r in parts])
+            P[rows], T[rows], k[rows] = carrier.curvature_frames(q, ids)
+        g = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(2, w), self.dcp[idx])
         sign = np.where(np.einsum("kd,kd->k", g, T) < 0, -1.0, 1.0)
         return P, T * sign[:, None], k * sign, np.hypot(g[:, 0], g[:, 1])
 

@@ -224,11 +224,11 @@ class SectionCarrier:
         length: Newton on ``(P(u) - X) . T = 0``, whose error squares each time: from 1e-4 along the
         curve, 1e-8 k, then rounding) and projected again by one Newton step (the move leaves the
         curve by its curvature times the step squared)."""
+        X = np.asarray(points, float)
         q = self.project(q, ids, iterations=2)
         for _ in range(iterations):
             P, T, D = self.jet(q, ids)
-            q = self.project(q + D * np.einsum("kd,kd->k", np.asarray(points, float) - P, T)[:, None], ids,
-                             iterations=1)
+            q = self.project(q + D * np.einsum("kd,kd->k", X - P, T)[:, None], ids, iterations=1)
         return q
 
     def _newton(self, q, ids, iterations):

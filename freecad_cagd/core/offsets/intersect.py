@@ -162,22 +162,21 @@ def _overlap_ends(kk, ia, ib, A0, r, B0, s, den, m_of, closed):
     def off(P, O, d, dd):  # distances of the points P from the lines O + t d
         return np.abs((P - O)[:, 0] * d[:, 1] - (P - O)[:, 1] * d[:, 0]) / np.sqrt(np.maximum(dd, 1e-300))
     line = parallel & (off(B0, A0, r, rr) <= COLLINEAR * scale) & (off(B0 + s, A0, r, rr) <= COLLINEAR * scale)
+    ka, kb = int(kk[0]), int(kk[1])
+
+    def vertex(k, v):  # vertex v of path k as a position: a closed path's last is its first
+        return v if v < m_of[k] else (0 if closed[k] else None)
     out = []
     for n in np.nonzero(line)[0]:
-        for (k_on, i_on, O, d, dd), (k_v, i_v, V0, e) in (((kk[0], ia[n], A0[n], r[n], rr[n]), (kk[1], ib[n], B0[n], s[n])),
-                                                          ((kk[1], ib[n], B0[n], s[n], ss[n]), (kk[0], ia[n], A0[n], r[n]))):
-            for end, V in ((0, V0), (1, V0 + e)):
-                vertex = int(i_v) + end
-                if vertex == m_of[k_v]:
-                    if not closed[k_v]:
-                        continue
-                    vertex = 0
-                a = float((V - O) @ d / dd)
-                if 0.0 < a < 1.0:
-                    if k_on == kk[0]:
-                        out.append((int(k_on), int(i_on), a, int(k_v), vertex, 0.0))
-                    else:
-                        out.append((int(k_v), vertex, 0.0, int(k_on), int(i_on), a))
+        i, j = int(ia[n]), int(ib[n])
+        for end in (0, 1):  # B's end vertices inside A's segment
+            a, vb = float((B0[n] + end * s[n] - A0[n]) @ r[n] / rr[n]), vertex(kb, j + end)
+            if vb is not None and 0.0 < a < 1.0:
+                out.append((ka, i, a, kb, vb, 0.0))
+        for end in (0, 1):  # A's inside B's
+            b, va = float((A0[n] + end * r[n] - B0[n]) @ s[n] / ss[n]), vertex(ka, i + end)
+            if va is not None and 0.0 < b < 1.0:
+                out.append((ka, va, 0.0, kb, j, b))
     return out
 
 

@@ -136,8 +136,9 @@ def trim(paths, dist, distance, tol, cutters=(), circles=()):
     kept = []
     for sub in subs:
         budget.check("trimming the offset")
-        probes = dist(_probe_points(sub.pts))
-        if (probes >= floor).any() and ((probes < clear).any() or (dist(sub.pts[[0, -1]]) < clear).any()):
+        values = dist(np.vstack([_probe_points(sub.pts), sub.pts[[0, -1]]]))  # 7 probes (or 1), the ends
+        probes = values[:-2]
+        if (probes >= floor).any() and (values < clear).any():
             kept += _far_parts(_densified(sub, distance), dist, floor, clear)
         elif np.median(probes) >= floor:
             kept.append(sub)
@@ -170,7 +171,7 @@ def _far_parts(sub, dist, floor, clear):
     crossing a raw path there (it touches another raw offset, or runs along one without a cut).
     Such a piece (``_densified`` first) is cut where its distance passes ``floor`` next to each
     vertex below ``clear``: on the segment between that vertex and its neighbour, by bisection
-    (40 halvings), or at the neighbour itself when it lies in the band below ``floor``; each run of
+    (40 halvings, all segments together), or at the neighbour itself when it lies in the band below ``floor``; each run of
     vertices not below ``clear`` becomes a piece of its own, its ends there free (shared with no
     other piece). The band between ``clear`` and ``floor`` is the polylines' own error: a dip
     into it cuts nothing. On a closed path without cuts the runs through its seam are one piece
@@ -178,45 +179,35 @@ def _far_parts(sub, dist, floor, clear):
     values = dist(sub.pts)
     far = values >= clear
     m = len(far) - 1  # segments
-    cut = {}
-    for i in np.flatnonzero(far[1:] != far[:-1]):
-        a, b = sub.pts[i], sub.pts[i + 1]
-        near_end, far_end = (0.0, 1.0) if not far[i] else (1.0, 0.0)
-        if values[i + (0 if far[i] else 1)] < floor:  # its far vertex is in the band: cut at it
-            cut[int(i)] = far_end
-            continue
-        for _ in range(40):
-            mid = 0.5 * (near_end + far_end)
-            if dist((a + mid * (b - a))[None])[0] >= floor:
-                far_end = mid
-            else:
-                near_end = mid
-        cut[int(i)] = far_end
-    out = []
+    edges = np.flatnonzero(far[1:] != far[:-1])  # segment i joins a vertex below clear to one not
+    f = np.where(far[edges], 0.0, 1.0)  # the fraction of each at its far vertex
+    band = values[edges + (~far[edges]).astype(int)] < floor  # that far vertex lies in the band: cut at it
+    near_end, far_end = 1.0 - f, f.copy()
+    a, b = sub.pts[edges], sub.pts[edges + 1]
+    for _ in range(40 if len(edges) else 0):  # all the segments' bisections together
+        mid = 0.5 * (near_end + far_end)
+        up = dist(a + mid[:, None] * (b - a)) >= floor
+        far_end, near_end = np.where(up, mid, far_end), np.where(up, near_end, mid)
+    cut = dict(zip(edges.tolist(), np.where(band, f, far_end)))
 
     def crossing(k):  # the point and path position where segment k passes floor
-        f = cut[k]
-        return (sub.pts[k] + f * (sub.pts[k + 1] - sub.pts[k]), sub.pos[k] + f * (sub.pos[k + 1] - sub.pos[k]))
-    i = 0
-    while i <= m:
-        if not far[i]:
-            i += 1
-            continue
-        j = i  # the far run of vertices i..j; a near vertex before it (i > 0) and after it (j < m)
-        while j < m and far[j + 1]:
-            j += 1
+        return (sub.pts[k] + cut[k] * (sub.pts[k + 1] - sub.pts[k]),
+                sub.pos[k] + cut[k] * (sub.pos[k + 1] - sub.pos[k]))
+    starts = np.flatnonzero(far & ~np.concatenate([[False], far[:-1]]))
+    stops = np.flatnonzero(far & ~np.concatenate([far[1:], [False]]))
+    out = []
+    for i, j in zip(starts.tolist(), stops.tolist()):  # the far runs of vertices i..j
         pts, pos, runs = list(sub.pts[i:j + 1]), list(sub.pos[i:j + 1]), list(sub.runs[i:j])
-        if i > 0:
+        if i > 0:  # a vertex below clear before it
             x, t = crossing(i - 1)
             pts, pos, runs = [x] + pts, [t] + pos, [sub.runs[i - 1]] + runs
-        if j < m:
+        if j < m:  # and after it
             x, t = crossing(j)
             pts, pos, runs = pts + [x], pos + [t], runs + [sub.runs[j]]
         if len(pts) >= 2:
             out.append(_Sub(sub.path_id, np.array(pts), np.array(runs, dtype=int), sub.n0 if i == 0 else None,
                             sub.n1 if j == m else None, sub.seq, sub.next_seq if j == m else None,
                             pos=np.array(pos)))
-        i = j + 1
     if sub.loop and len(out) > 1 and far[0] and far[m]:  # a closed path's runs through its seam are one
         last, first = out.pop(), out.pop(0)
         period = sub.pos[-1] - sub.pos[0]  # the path's segments: its positions run once round
