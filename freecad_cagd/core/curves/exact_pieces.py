@@ -11,6 +11,11 @@ normal), a parametrisation-free stand-in whose point, normal and curvature ``(P'
 |P'|^3 = k`` are the true curve's, so offsets ``P + s d N`` are points of the true offset
 and the cusp distance ``1 / max k`` is found on the true curvature.
 
+The piece's ``frames`` read the exact frames' Chebyshev interpolant (``frame_interpolant``:
+the same parametrisation, within about 1e-12 of the chain's size), which costs a fraction
+of them; ``frames(ts, exact=True)`` evaluates them (``Piece.exact``), for the points that
+are reported or written.
+
 Only chains whose every span lies on a carrier with ``curvature_frames`` qualify
 (sections of Bezier patches); for the others ``piece_from_chain`` returns None.
 """
@@ -20,6 +25,7 @@ from freecad_cagd.core.offsets.pieces import Piece
 
 from . import bezier_spans
 from .chain import by_carrier
+from .frame_interpolant import FrameInterpolant
 
 SAMPLES_PER_SPAN = 4  # equal steps per span the offset sampler starts from
 
@@ -35,14 +41,26 @@ class _ExactFrames:
         self.dcp = bezier_spans.derivative(chain.cp) / np.diff(chain.breaks)[:, None, None]
 
     def __call__(self, u):
-        idx, w = self.chain.locate(u)
-        P, T, k = np.empty((len(u), 2)), np.empty((len(u), 2)), np.empty(len(u))
+        return self.at(*self.chain.locate(u))
+
+    def at(self, idx, w):
+        """The frames at local parameters ``w`` of the spans ``idx`` (each span's own, its
+        ends included: the chain is G1 only, so its speed may jump at a break)."""
+        P, T, k = np.empty((len(w), 2)), np.empty((len(w), 2)), np.empty(len(w))
         for carrier, parts, ids, q in by_carrier([self.chain], [idx], [w]):
             rows = np.concatenate([r for _, r in parts])
             P[rows], T[rows], k[rows] = carrier.curvature_frames(q, ids)
         g = np.einsum("kj,kjd->kd", bezier_spans.bernstein_rows(2, w), self.dcp[idx])
         sign = np.where(np.einsum("kd,kd->k", g, T) < 0, -1.0, 1.0)
         return P, T * sign[:, None], k * sign, np.hypot(g[:, 0], g[:, 1])
+
+
+def _derivatives(P, T, k, s):
+    """The piece's ``(k, 3, 2)`` array ``P, P' = s T, P'' = k s^2 N`` (the module docstring)."""
+    out = np.empty((len(P), 3, 2))
+    out[:, 0], out[:, 1] = P, s[:, None] * T
+    out[:, 2] = (k * s * s)[:, None] * np.column_stack([-T[:, 1], T[:, 0]])
+    return out
 
 
 def piece_from_chain(chain):
@@ -53,15 +71,12 @@ def piece_from_chain(chain):
 
     frames = _ExactFrames(chain)
 
-    def batch(ts):
-        u = np.asarray(ts, dtype=float).reshape(-1)
-        P, T, k, s = frames(u)
-        N = np.column_stack([-T[:, 1], T[:, 0]])
-        out = np.empty((len(u), 3, 2))
-        out[:, 0], out[:, 1], out[:, 2] = P, s[:, None] * T, (k * s * s)[:, None] * N
-        return out
+    def exact(ts):
+        return _derivatives(*frames(np.asarray(ts, dtype=float).reshape(-1)))
 
-    piece = Piece(lambda t: batch([t])[0], (chain.breaks[0], chain.breaks[-1]), chain.breaks[1:-1], None, batch)
+    fast = FrameInterpolant(lambda idx, w: _derivatives(*frames.at(idx, w)), chain.breaks)
+    piece = Piece(lambda t: fast([t])[0], (chain.breaks[0], chain.breaks[-1]), chain.breaks[1:-1], None, fast)
+    piece.exact = exact
     piece.min_samples = SAMPLES_PER_SPAN
     piece.know_ends(chain.cp[0, 0, :2], chain.cp[-1, -1, :2])  # its end nodes: true points
     return piece

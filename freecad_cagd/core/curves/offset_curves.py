@@ -48,8 +48,10 @@ class OffsetCarrier:
     """Offsets ``O(t) = P(t) + s d N(t)`` of source pieces: curve ``i`` is ``curves[i]`` =
     (piece, side) at distance ``distance``; parameters ``q = (t, 0)``.
 
-    The offset sampler's exact frames of each piece (``pieces.sample_frames``, cached on the
-    piece) are true points of ``O`` already: a node at a sampled parameter takes its frame
+    Every point is evaluated on the exact frames (``Piece.frames(exact=True)``). Where the
+    offset sampler's frames of a piece are exact evaluations themselves (``pieces.sample_frames``,
+    cached on the piece; not where the piece interpolates them, ``Piece.exact``), they are
+    true points of ``O`` already: a node at a sampled parameter takes its frame
     from there, and a span's check point takes the sample nearest to its guess when that sample
     lies within ``NEAR_SAMPLE`` of the spacing of the guesses (``check_points``) rather than a
     new evaluation."""
@@ -76,7 +78,7 @@ class OffsetCarrier:
                     out[hit] = arr[at[hit]]
             if not hit.all():
                 miss = ~hit
-                P[miss], D1, D2 = piece.frames(t[miss])
+                P[miss], D1, D2 = piece.frames(t[miss], exact=True)
                 N[miss], speed[miss], kappa[miss] = frame_quantities(D1, D2)
             O[rows] = P + side * self.distance * N
             tangent = np.column_stack([N[:, 1], -N[:, 0]])  # P' / |P'| for the left normal N
@@ -139,7 +141,10 @@ class OffsetCarrier:
 
 
 def _sampled(piece):
-    """The densest sampling ``(t, P, N, speed, kappa)`` cached on ``piece`` (None if none)."""
+    """The densest sampling ``(t, P, N, speed, kappa)`` cached on ``piece`` (None if none, or if
+    the samples are interpolated frames, ``Piece.exact``: they are not evaluations then)."""
+    if piece.exact is not None:
+        return None
     best = None
     for _reach, data, _bounds in piece.cache.values():
         if best is None or len(data[0]) > len(best[0]):

@@ -43,8 +43,9 @@ MAX_STALE = 40
 NEWTON_BLOCK = 32  # cells whose Newton iterations run together
 BREAK_GAP = 1e-9  # share of a bracket's part kept from a break, where the curvature may jump
 NEWTON_STOP = 1e-12  # relative parameter step at which a Newton iteration stops: its points are then
-# at the rounding of the exact frames (a few 1e-16 of the coordinates, which reach 1e4 of the
-# parameters), far below the 1e-9 the critical distances are asked for
+# at the rounding of the frames (a few 1e-16 of the coordinates, which reach 1e4 of the parameters;
+# an interpolant of exact frames is within about 1e-12 of its size), far below the 1e-9 the critical
+# distances are asked for; the solutions' points are then evaluated on the exact frames
 
 
 def cusp_distance(chains, side, tol):
@@ -66,14 +67,13 @@ def cusp_distance(chains, side, tol):
             if k[i] <= max(best, found[0]) or k[i] * length ** 2 / 8.0 <= 0.5 * tol:
                 continue  # (a sampled bend below half the tolerance: straight, see above)
             lo, hi = s.t[max(i - 1, 0)], s.t[min(i + 1, len(s.t) - 1)]
-            seen = {}  # the points of every parameter evaluated, the best one's among them
-            t, kmax = max((maximise(lambda u: _side_curvatures(piece, side, u, seen), a, b)
+            t, kmax = max((maximise(lambda u: _side_curvatures(piece, side, u), a, b)
                            for a, b in _smooth_brackets(piece, lo, hi)), key=lambda tk: tk[1])
             if kmax < k[i]:
-                t, kmax = s.t[i], k[i]
-                seen[t] = s.P[i]
-            if kmax > found[0]:
-                found = (kmax, seen[t] if t in seen else piece.point(t))
+                t = s.t[i]
+            P, kmax = _side_curvatures(piece, side, [t], exact=True)
+            if kmax[0] > found[0]:
+                found = (kmax[0], P[0])
         if found[0] > best and found[0] * length ** 2 / 8.0 > tol:
             best, where = found
     if best <= 0.0:
@@ -81,12 +81,12 @@ def cusp_distance(chains, side, tol):
     return 1.0 / best, where
 
 
-def _side_curvatures(piece, side, ts, seen):
-    """``side`` times the signed curvatures of ``piece`` at ``ts`` (one batched evaluation), the
-    points recorded in ``seen`` by parameter."""
-    P, D1, D2 = piece.frames(ts)
-    seen.update(zip(np.asarray(ts, float).tolist(), P))
-    return side * frame_quantities(D1, D2)[2]
+def _side_curvatures(piece, side, ts, exact=False):
+    """``side`` times the signed curvatures of ``piece`` at ``ts`` (one batched evaluation; with
+    ``exact``, on the exact frames, ``Piece.frames``, and with the points: ``(P, curvatures)``)."""
+    P, D1, D2 = piece.frames(ts, exact)
+    k = side * frame_quantities(D1, D2)[2]
+    return (P, k) if exact else k
 
 
 def _smooth_brackets(piece, lo, hi):
@@ -144,20 +144,21 @@ def _grid(chains, tol):
     return pieces, ids, ts, chain_ids, arc, loop, P, T
 
 
-def _frames_at(pieces, pid, t):
-    """``P, P', P''`` (each (k, 2)) of the pieces ``pid`` at the parameters ``t`` (one batch per piece)."""
+def _frames_at(pieces, pid, t, exact=False):
+    """``P, P', P''`` (each (k, 2)) of the pieces ``pid`` at the parameters ``t`` (one batch per
+    piece; ``exact``: see ``Piece.frames``)."""
     out = np.empty((len(t), 3, 2))
     for k in np.unique(pid):
         m = pid == k
-        out[m] = np.stack(pieces[k].frames(t[m]), axis=1)
+        out[m] = np.stack(pieces[k].frames(t[m], exact), axis=1)
     return out[:, 0], out[:, 1], out[:, 2]
 
 
-def _pair_frames(pieces, pid_a, a, pid_b, b):
+def _pair_frames(pieces, pid_a, a, pid_b, b, exact=False):
     """``_frames_at`` of both ends of pairs in one batch: ``((P, Q), (P', Q'), (P'', Q''))``."""
     n = len(a)
     return tuple((x[:n], x[n:]) for x in _frames_at(pieces, np.concatenate([pid_a, pid_b]),
-                                                     np.concatenate([a, b])))
+                                                     np.concatenate([a, b]), exact))
 
 
 def _dot(u, v):
@@ -167,7 +168,7 @@ def _dot(u, v):
 def _newton_double_normals(pieces, pid_a, a, pid_b, b):
     """Newton on ``F = ((Q - P) . P', (Q - P) . Q') = 0`` (``P = P(a)``, ``Q = Q(b)``) for many
     starting pairs at once (each stops on its own: converged, singular or left its domain).
-    Returns ``ok`` and, at the solutions, ``a, b, P, P', Q, Q'``."""
+    Returns ``ok`` and, at the solutions, ``a, b`` and ``P, P', Q, Q'`` of the exact frames."""
     a, b = np.array(a, dtype=float), np.array(b, dtype=float)
     dom_a = np.array([pieces[k].domain for k in pid_a]).reshape(-1, 2)
     dom_b = np.array([pieces[k].domain for k in pid_b]).reshape(-1, 2)
@@ -197,7 +198,7 @@ def _newton_double_normals(pieces, pid_a, a, pid_b, b):
         active[idx[failed | done]] = False
     P, P1, Q, Q1 = (np.full((len(a), 2), np.nan) for _ in range(4))
     idx = np.nonzero(ok)[0]  # still inside the domains
-    (P[idx], Q[idx]), (P1[idx], Q1[idx]), _ = _pair_frames(pieces, pid_a[idx], a[idx], pid_b[idx], b[idx])
+    (P[idx], Q[idx]), (P1[idx], Q1[idx]), _ = _pair_frames(pieces, pid_a[idx], a[idx], pid_b[idx], b[idx], True)
     D = Q[idx] - P[idx]
     scale = np.hypot(*D.T) * np.maximum(np.hypot(*P1[idx].T), np.hypot(*Q1[idx].T))
     ok[idx] = (np.abs(_dot(D, P1[idx])) <= 1e-8 * scale) & (np.abs(_dot(D, Q1[idx])) <= 1e-8 * scale)
@@ -346,7 +347,7 @@ def _end_pairs(chains, grid, side, size, best, spacing):
         new = np.clip(t[k] - step, lo[k], hi[k])
         active[k[np.abs(new - t[k]) <= NEWTON_STOP * (1 + np.abs(new))]] = False
         t[k] = new
-    Q, D1, _ = _frames_at(pieces, ids[j], t)
+    Q, D1, _ = _frames_at(pieces, ids[j], t, exact=True)
     width = np.hypot(*(Q - E).T)
     along = np.where(chain_ids[j] == chain_ids[e_of], np.abs(arc[j] - arc[e_of]), np.inf)
     N = np.column_stack([-D1[:, 1], D1[:, 0]])

@@ -58,15 +58,18 @@ class Piece:
         self.min_samples = 16  # equal steps between breaks the sampler starts from
         self.straight = False  # a straight segment: its two end samples are exact
         self.circle = None  # an arc of a circle: (centre, radius, +1 counter-clockwise / -1 clockwise)
+        self.exact = None  # where ``batch`` interpolates: the exact evaluation (same protocol)
 
     def derivs(self, t):
         return np.asarray(self._derivs(float(t)), dtype=float)[:3, :2]
 
-    def frames(self, ts):
-        """Arrays ``P, D1, D2`` (each (k, 2)) at the parameters ``ts``."""
+    def frames(self, ts, exact=False):
+        """Arrays ``P, D1, D2`` (each (k, 2)) at the parameters ``ts`` (``exact``: from
+        ``self.exact`` where the batch interpolates, e.g. ``exact_pieces``)."""
         ts = np.atleast_1d(np.asarray(ts, dtype=float))
-        if self.batch is not None:
-            data = np.asarray(self.batch(ts), dtype=float).reshape(-1, 3, 2)
+        batch = self.exact if exact and self.exact is not None else self.batch
+        if batch is not None:
+            data = np.asarray(batch(ts), dtype=float).reshape(-1, 3, 2)
         else:
             data = np.array([self.derivs(t) for t in ts]).reshape(-1, 3, 2)
         return data[:, 0], data[:, 1], data[:, 2]
@@ -82,11 +85,12 @@ class Piece:
     def reversed(self):
         a, b = self.domain
         sign = np.array([[1.0], [-1.0], [1.0]])
-        batch = None if self.batch is None else (
-            lambda ts: sign * np.asarray(self.batch(a + b - np.asarray(ts)), dtype=float).reshape(-1, 3, 2))
+        def backwards(fn):
+            return None if fn is None else (
+                lambda ts: sign * np.asarray(fn(a + b - np.asarray(ts)), dtype=float).reshape(-1, 3, 2))
         rev = Piece(lambda t: sign * self.derivs(a + b - t), (a, b),
-                    [a + b - t for t in self.breaks], self.label, batch)
-        rev.min_samples, rev.straight = self.min_samples, self.straight
+                    [a + b - t for t in self.breaks], self.label, backwards(self.batch))
+        rev.min_samples, rev.straight, rev.exact = self.min_samples, self.straight, backwards(self.exact)
         if self.circle is not None:
             rev.circle = (self.circle[0], self.circle[1], -self.circle[2])
         if len(self._ends) == 2:

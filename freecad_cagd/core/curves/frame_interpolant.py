@@ -1,0 +1,127 @@
+"""Chebyshev interpolants of a chain's exact frames, span by span.
+
+The exact frames of a section chain (``exact_pieces``: a patch jet and two Newton steps per
+point) cost about 2 us a point and 0.3 ms a call, and the offset sampler asks for thousands
+of points in dozens of calls. On one span ``[b_i, b_i+1]`` of the chain the map ``u -> (P,
+P', P'')`` of the exact piece is analytic (one patch; the span's parameter image is a cubic;
+the projection is a rational function of it), so its interpolant at the ``n + 1``
+Chebyshev-Lobatto points ``x_j = cos(pi j / n)`` of the span converges geometrically in
+``n``; it is the same function of ``u`` (the same parametrisation), so parameters found on it
+(cuts, feet, maxima) are parameters of the exact piece.
+
+* **Coefficients.** ``f(x) = sum_k c_k T_k(x)`` from the values by the discrete cosine
+  transform ``c_k = (2 / n) sum_j'' f_j cos(pi j k / n)`` (the end terms of the sum and the
+  coefficients ``c_0``, ``c_n`` halved).
+* **Acceptance.** A span is kept when the last two coefficients of every component are
+  within ``REL`` of its scale on the chain (``P``: the chain's size, or ``ROUNDING`` of its
+  largest coordinate if more: the exact points' own rounding; ``P'``: the largest speed; ``P''``: the largest ``|P''|`` plus the largest speed
+  squared over the size, so that a straight span's near-zero ``P''`` counts against the
+  curvatures that matter). For geometric decay that tail is the size of the interpolation
+  error: an estimate from the coefficients, not a bound. A span that fails is halved, at
+  most ``MAX_HALVINGS`` times; what still fails is evaluated exactly, point by point.
+* **Evaluation.** ``T_k(x)`` by the recurrence ``T_k+1 = 2 x T_k - T_k-1``, then one contraction
+  with each row's span coefficients.
+
+``FrameInterpolant(exact_at, breaks)`` is built on first use (``exact_at(spans, w)`` gives the
+exact ``(k, 3, 2)`` frames at local parameters ``w`` of spans, each span's own, ends
+included); calling it with parameters ``u`` gives the same array as the exact piece.
+"""
+import functools
+
+import numpy as np
+
+NODES = 8  # polynomial degree per span: the points of the section chains tried converge by 8
+REL = 1e-12  # accepted tail, as a share of each component's scale
+ROUNDING = 1e-13  # ... or of the largest coordinate for points (their own rounding, dozens of eps)
+MAX_HALVINGS = 4  # a span is halved at most this often before its points are evaluated exactly
+
+
+@functools.lru_cache(maxsize=None)
+def _transform(n):
+    """``(x_j, M)``: the Chebyshev-Lobatto points and the matrix of ``c = M f`` (read-only)."""
+    j = np.arange(n + 1)
+    M = np.cos(np.pi * np.outer(j, j) / n) * (2.0 / n)
+    M[:, [0, n]] *= 0.5
+    M[[0, n], :] *= 0.5
+    x = np.cos(np.pi * j / n)
+    for a in (x, M):
+        a.setflags(write=False)
+    return x, M
+
+
+def chebyshev_rows(x, n):
+    """``T_0(x) .. T_n(x)`` at the points ``x``: (k, n + 1)."""
+    T = np.empty((len(x), n + 1))
+    T[:, 0] = 1.0
+    if n:
+        T[:, 1] = x
+    for k in range(2, n + 1):
+        T[:, k] = 2.0 * x * T[:, k - 1] - T[:, k - 2]
+    return T
+
+
+class FrameInterpolant:
+    """Interpolated exact frames of a chain (see the module docstring)."""
+
+    def __init__(self, exact_at, breaks, n=NODES):
+        self.exact_at, self.n = exact_at, n
+        self.chain_breaks = np.asarray(breaks, float)
+        self.breaks = None  # the accepted sub-spans' ends, built on first use
+
+    def _build(self):
+        x, M = _transform(self.n)
+        w_nodes = 0.5 * (1.0 - x)  # increasing local parameters of the nodes
+        cb = self.chain_breaks
+        todo = [(i, 0.0, 1.0) for i in range(len(cb) - 1)]  # (chain span, local sub-range)
+        kept, exact = [], []
+        limits = None
+        for _ in range(MAX_HALVINGS + 1):
+            spans = np.array([s for s, _, _ in todo])
+            lo, hi = (np.array([r[k] for r in todo]) for k in (1, 2))
+            w = lo[:, None] + (hi - lo)[:, None] * w_nodes[None, :]
+            F = self.exact_at(np.repeat(spans, self.n + 1), w.reshape(-1)).reshape(len(todo), self.n + 1, 6)
+            if limits is None:
+                limits = _tail_limits(F)
+            C = np.einsum("kj,sjc->skc", M, F[:, ::-1])  # values at increasing x
+            tail = np.abs(C[:, -2:]).max(axis=1)  # (spans, 6)
+            ok = (tail <= limits).all(axis=1)
+            kept += [(todo[m], C[m]) for m in np.nonzero(ok)[0]]
+            todo = [todo[m] for m in np.nonzero(~ok)[0]]
+            if not todo:
+                break
+            todo = [(s, a + h * (b - a), a + (h + 0.5) * (b - a)) for s, a, b in todo for h in (0.0, 0.5)]
+        exact += todo
+        rows = sorted([(s, a, b, C) for (s, a, b), C in kept] + [(s, a, b, None) for s, a, b in exact],
+                      key=lambda r: (r[0], r[1]))
+        h = np.diff(cb)
+        self.span = np.array([r[0] for r in rows])
+        self.lo = np.array([r[1] for r in rows])
+        self.hi = np.array([r[2] for r in rows])
+        self.breaks = np.append(cb[self.span] + h[self.span] * self.lo, cb[-1])
+        self.exact = np.array([r[3] is None for r in rows])
+        self.coef = np.stack([np.zeros((self.n + 1, 6)) if r[3] is None else r[3] for r in rows])
+
+    def __call__(self, u):
+        if self.breaks is None:
+            self._build()
+        u = np.asarray(u, float).reshape(-1)
+        k = np.clip(np.searchsorted(self.breaks, u, side="right") - 1, 0, len(self.span) - 1)
+        cb = self.chain_breaks
+        span = self.span[k]
+        w = (u - cb[span]) / (cb[span + 1] - cb[span])  # the chain span's local parameter
+        x = 2.0 * (w - self.lo[k]) / (self.hi[k] - self.lo[k]) - 1.0
+        out = np.einsum("mk,mkc->mc", chebyshev_rows(x, self.n), self.coef[k]).reshape(-1, 3, 2)
+        slow = self.exact[k]
+        if slow.any():
+            out[slow] = self.exact_at(span[slow], w[slow])
+        return out
+
+
+def _tail_limits(F):
+    """Per component of ``(P, P', P'')`` (6,): the accepted tails of the module docstring."""
+    P, D1, D2 = F[..., 0:2], F[..., 2:4], F[..., 4:6]
+    size = max(float(np.ptp(P.reshape(-1, 2), axis=0).max()), 1e-300)
+    speed = float(np.hypot(D1[..., 0], D1[..., 1]).max())
+    bend = float(np.hypot(D2[..., 0], D2[..., 1]).max()) + speed ** 2 / size
+    rounding = ROUNDING * float(np.abs(P).max())
+    return np.repeat([max(REL * size, rounding), REL * speed, REL * bend], 2)
