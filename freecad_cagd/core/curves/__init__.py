@@ -19,6 +19,8 @@ Module map:
 * ``section_chains``: section pieces and components as chains (the tracer side).
 * ``closed_form``: chains of the closed-form sections of elementary surfaces.
 * ``exact_pieces``: offset sources sampled on a chain's true curve (exact frames).
+* ``frame_interpolant``: Chebyshev interpolants of those exact frames, span by span, with
+  exact evaluation where a span does not converge.
 * ``offset_curves``: the trimmed offset as lines, arcs and chains on the true offset, and
   the forms a sketch writes them in.
 * ``joined``: consecutive forms as one B-spline (exact: degree elevation, C0 junctions);
