@@ -3,13 +3,17 @@
 An ellipse's offset ``O(t) = E(t) + d N(t)`` is known in closed form. The carrier checks a
 span that holds enough of the sampler's points at those points (each strictly inside the
 span, and exactly the offset there), and the chain it builds stays within its tolerance
-of the closed-form offset at 2000 points, each measured by Newton on ``|X - O(t)|``.
+of the closed-form offset at 2000 points, each measured by Newton on ``|X - O(t)|``; so does
+the chain of a piece whose fast frames are off its exact ones (it is checked on the exact
+frames and built again on them).
 """
 import numpy as np
 
+from freecad_cagd.core import offset_chains
 from freecad_cagd.core.curves.build import build_chains
-from freecad_cagd.core.curves.offset_curves import OffsetCarrier
-from freecad_cagd.core.offsets.pieces import Piece, sample_frames
+from freecad_cagd.core.curves.chain import SpanChain
+from freecad_cagd.core.curves.offset_curves import OffsetCarrier, offset_curves
+from freecad_cagd.core.offsets.pieces import Piece, chain_pieces, sample_frames
 
 A, B, D, TOL = 5.0, 2.0, 0.7, 1e-6
 
@@ -77,3 +81,27 @@ def test_the_chain_on_sampled_checks_stays_within_its_tolerance_of_the_true_offs
     assert distance_to_offset(chain.evaluate(u)).max() <= 0.5 * TOL
     assert chain.spans < len(nodes)  # the check let it coarsen
 
+
+
+def test_a_chain_off_the_exact_frames_is_built_again_on_them():
+    """A piece whose fast frames (``batch``) are off its exact ones (``Piece.exact``, as an
+    interpolant that failed would be) by 3 tolerances along the normal: the offset chain built
+    on them fails its check on the exact frames and is built again on those, so it is within
+    its tolerance of the closed-form offset (on the fast frames alone it would be 3 TOL off)."""
+    exact = ellipse([]).batch
+
+    def off(ts):
+        out = exact(ts)
+        D1 = out[:, 1]
+        out[:, 0] += 3 * TOL * np.column_stack([-D1[:, 1], D1[:, 0]]) / np.hypot(*D1.T)[:, None]
+        return out
+    piece = Piece(lambda t: off([t])[0], (0.0, 2.0), batch=off)
+    piece.exact = exact
+    result = offset_chains(chain_pieces([piece], 1e-9), D, "right", "sharp", TOL)
+    chains = [s for parts in offset_curves(result.chains, D, TOL) for shapes in parts for s in shapes
+              if isinstance(s, SpanChain)]
+    assert chains
+    for chain in chains:
+        u = np.linspace(chain.breaks[0], chain.breaks[-1], 2000)
+        assert distance_to_offset(chain.evaluate(u)).max() <= 0.5 * TOL
+        assert chain.check["max_error"] <= 0.5 * TOL

@@ -59,6 +59,10 @@ class SpanChain:
                                                  np.tile(w, self.spans))
         return self._truth
 
+    @truth.setter
+    def truth(self, points):
+        self._truth = np.asarray(points, float)
+
     @property
     def degree(self):
         return self.cp.shape[1] - 1

@@ -31,6 +31,7 @@ import numpy as np
 from freecad_cagd.core.offsets.pieces import frame_quantities
 from freecad_cagd.core.precision import CONFUSION
 
+from . import bezier_spans
 from .build import CHAIN_SHARE, CHECKS, build_chains
 from .compact import compact_forms
 from .primitives import Arc, Line, recognise
@@ -48,42 +49,43 @@ class OffsetCarrier:
     """Offsets ``O(t) = P(t) + s d N(t)`` of source pieces: curve ``i`` is ``curves[i]`` =
     (piece, side) at distance ``distance``; parameters ``q = (t, 0)``.
 
-    Every point is evaluated on the exact frames (``Piece.frames(exact=True)``). Where the
-    offset sampler's frames of a piece are exact evaluations themselves (``pieces.sample_frames``,
-    cached on the piece; not where the piece interpolates them, ``Piece.exact``), they are
-    true points of ``O`` already: a node at a sampled parameter takes its frame
-    from there, and a span's check point takes the sample nearest to its guess when that sample
-    lies within ``NEAR_SAMPLE`` of the spacing of the guesses (``check_points``) rather than a
-    new evaluation."""
+    Its frames are the pieces' ``frames`` (``exact``: ``Piece.frames(exact=True)``, the exact
+    frames where a piece interpolates them, ``exact_pieces``). The offset sampler's frames of
+    each piece (``pieces.sample_frames``, cached on the piece) are the same frames (not for an
+    exact carrier of an interpolating piece), so points of ``O`` already: a node at a sampled
+    parameter takes its frame from there, and a span's check point takes the sample nearest to
+    its guess when that sample lies within ``NEAR_SAMPLE`` of the spacing of the guesses
+    (``check_points``) rather than a new evaluation."""
     monotone = True
 
-    def __init__(self, curves, distance):
-        self.curves, self.distance = list(curves), float(distance)
-        self.known = [_sampled(piece) for piece, _side in self.curves]
+    def __init__(self, curves, distance, exact=False):
+        self.curves, self.distance, self.exact = list(curves), float(distance), exact
+        self.known = [None if exact and piece.exact is not None else _sampled(piece) for piece, _side in self.curves]
+        self.piece_of = _first_index([id(piece) for piece, _side in self.curves])
 
     def _frames(self, q, ids):
         """(O, O') at parameters ``q`` of curves ``ids`` (rows): sampled frames where ``t`` is a
-        sample's parameter, new evaluations elsewhere."""
-        O, dO = np.empty((len(ids), 2)), np.empty((len(ids), 2))
+        sample's parameter, new evaluations elsewhere (one per piece)."""
+        P, N = np.empty((len(ids), 2)), np.empty((len(ids), 2))
+        speed, kappa = np.empty(len(ids)), np.empty(len(ids))
+        t = q[:, 0]
+        miss = np.ones(len(ids), bool)
         for i in np.unique(ids):
             rows = np.nonzero(ids == i)[0]
-            piece, side = self.curves[int(i)]
-            t = q[rows, 0]
-            P, N = np.empty((len(t), 2)), np.empty((len(t), 2))
-            speed, kappa = np.empty(len(t)), np.empty(len(t))
-            at, hit = self._sample_index(int(i), t)
-            known = self.known[int(i)]
+            at, hit = self._sample_index(int(i), t[rows])
             if hit.any():
-                for out, arr in zip((P, N, speed, kappa), known[1:]):
-                    out[hit] = arr[at[hit]]
-            if not hit.all():
-                miss = ~hit
-                P[miss], D1, D2 = piece.frames(t[miss], exact=True)
-                N[miss], speed[miss], kappa[miss] = frame_quantities(D1, D2)
-            O[rows] = P + side * self.distance * N
-            tangent = np.column_stack([N[:, 1], -N[:, 0]])  # P' / |P'| for the left normal N
-            dO[rows] = (speed * (1.0 - side * self.distance * kappa))[:, None] * tangent
-        return O, dO
+                for out, arr in zip((P, N, speed, kappa), self.known[int(i)][1:]):
+                    out[rows[hit]] = arr[at[hit]]
+                miss[rows[hit]] = False
+        by_piece = self.piece_of[ids]
+        for k in np.unique(by_piece[miss]):
+            rows = np.nonzero(miss & (by_piece == k))[0]
+            P[rows], D1, D2 = self.curves[int(k)][0].frames(t[rows], self.exact)
+            N[rows], speed[rows], kappa[rows] = frame_quantities(D1, D2)
+        side = np.array([self.curves[int(i)][1] for i in range(len(self.curves))], float)[ids]
+        O = P + (side * self.distance)[:, None] * N
+        tangent = np.column_stack([N[:, 1], -N[:, 0]])  # P' / |P'| for the left normal N
+        return O, (speed * (1.0 - side * self.distance * kappa))[:, None] * tangent
 
     def _sample_index(self, i, t):
         """(index of the sample at each parameter ``t``, whether it is exactly there)."""
@@ -140,11 +142,14 @@ class OffsetCarrier:
         return q, self.points(q.reshape(-1, 2), np.repeat(ids, checks)).reshape(q.shape[0], checks, -1)
 
 
+def _first_index(keys):
+    """For each key, the index of its first occurrence (an array)."""
+    first = {}
+    return np.array([first.setdefault(k, i) for i, k in enumerate(keys)], int)
+
+
 def _sampled(piece):
-    """The densest sampling ``(t, P, N, speed, kappa)`` cached on ``piece`` (None if none, or if
-    the samples are interpolated frames, ``Piece.exact``: they are not evaluations then)."""
-    if piece.exact is not None:
-        return None
+    """The densest sampling ``(t, P, N, speed, kappa)`` cached on ``piece`` (None if none)."""
     best = None
     for _reach, data, _bounds in piece.cache.values():
         if best is None or len(data[0]) > len(best[0]):
@@ -251,7 +256,8 @@ def offset_curves(chains, distance, tol):
                     shapes.append(_line(pts, tol))
             per_part.append(shapes)
         out.append(per_part)
-    built = build_chains(OffsetCarrier(curves, distance), nodes, 0.5 * tol) if nodes else []
+    built = _exactly_checked(build_chains(OffsetCarrier(curves, distance), nodes, 0.5 * tol), curves, distance,
+                             nodes, 0.5 * tol) if nodes else []
     for (c, p, s, pts, closed), chain in zip(pending, built):
         if chain is None:  # its nodes were one point
             out[c][p][s] = _line(pts, tol)
@@ -264,6 +270,49 @@ def offset_curves(chains, distance, tol):
         shape = recognise(chain, 0.5 * tol)
         out[c][p][s] = shape if shape is not None else chain
     return [[_merged([x for x in shapes if x is not None], tol) for shapes in per_part] for per_part in out]
+
+
+def _exactly_checked(chains, curves, distance, nodes, tol):
+    """The chains built on the pieces' frames, checked again on the exact frames where a piece
+    interpolates them (``Piece.exact``; otherwise they are the exact frames already): per span,
+    its two ends and ``CHECKS`` points at equal parameter steps between them are evaluated
+    exactly (one call per piece for all chains); their distances to the span (Newton foot
+    points from their chord positions) are its error. A chain within ``tol`` takes the exact
+    carrier, those true points and the larger of both errors in its check; one that is not is
+    built again on the exact frames from its ``nodes``."""
+    if all(piece.exact is None for piece, _side in curves):
+        return chains
+    carrier = OffsetCarrier(curves, distance, exact=True)
+    live = [k for k, c in enumerate(chains) if c is not None]
+    w = np.arange(1, CHECKS + 1) / (CHECKS + 1.0)
+    params = []
+    for k in live:
+        t = chains[k].qcp[:, [0, 3], 0]  # each span's end parameters
+        params.append(np.hstack([t[:, :1], t[:, :1] + w * (t[:, 1:] - t[:, :1]), t[:, 1:]]))  # (m, CHECKS + 2)
+    if not live:
+        return chains
+    q = np.concatenate([p.reshape(-1) for p in params])
+    ids = np.repeat([chains[k].curve_ids[0] for k in live], [p.size for p in params])
+    truth = carrier.points(np.column_stack([q, np.zeros(len(q))]), ids)
+    out, start = list(chains), 0
+    for k, p in zip(live, params):
+        chain = chains[k]
+        pts = truth[start:start + p.size].reshape(p.shape + (2,))
+        start += p.size
+        chord = chain.cp[:, -1] - chain.cp[:, 0]
+        inner = pts[:, 1:-1]
+        w0 = np.einsum("mkd,md->mk", inner - chain.cp[:, None, 0], chord) / np.maximum(
+            np.einsum("md,md->m", chord, chord), 1e-300)[:, None]
+        err = np.maximum(bezier_spans.foot_points(chain.cp, inner, w0)[1].max(axis=1),
+                         np.maximum(np.hypot(*(pts[:, 0] - chain.cp[:, 0]).T),
+                                    np.hypot(*(pts[:, -1] - chain.cp[:, -1]).T)))
+        if not err.max() <= tol:
+            out[k] = build_chains(OffsetCarrier([curves[k]], distance, exact=True), [nodes[k]], tol)[0]
+            continue
+        chain.carriers = [carrier]
+        chain.truth = np.vstack([pts[:, 0], pts[-1:, -1], inner.reshape(-1, 2)])
+        chain.check["max_error"] = max(chain.check["max_error"], float(err.max()))
+    return out
 
 
 def _exact_offset(piece, side, distance, pts, tol):
