@@ -14,9 +14,9 @@ Chebyshev-Lobatto points ``x_j = cos(pi j / n)`` of the span converges geometric
   coefficients ``c_0``, ``c_n`` halved).
 * **Acceptance.** A span is kept when the last two coefficients of every component are
   within ``REL`` of its scale on the chain (``P``: the chain's size, or ``ROUNDING`` of its
-  largest coordinate if more: the exact points' own rounding; ``P'``: the largest speed; ``P''``: the largest ``|P''|`` plus the largest speed
-  squared over the size, so that a straight span's near-zero ``P''`` counts against the
-  curvatures that matter). For geometric decay that tail is the size of the interpolation
+  largest coordinate if more: the exact points' own rounding; ``P'``: the largest speed;
+  ``P''``: the largest ``|P''|`` plus the largest speed squared over the size, so that a
+  straight span's near-zero ``P''`` counts against the curvatures that matter). For geometric decay that tail is the size of the interpolation
   error: an estimate from the coefficients, not a bound. A span that fails is halved, at
   most ``MAX_HALVINGS`` times; what still fails is evaluated exactly, point by point.
 * **Evaluation.** ``T_k(x)`` by the recurrence ``T_k+1 = 2 x T_k - T_k-1``, then one contraction

@@ -282,15 +282,15 @@ def _exactly_checked(chains, curves, distance, nodes, tol):
     built again on the exact frames from its ``nodes``."""
     if all(piece.exact is None for piece, _side in curves):
         return chains
-    carrier = OffsetCarrier(curves, distance, exact=True)
     live = [k for k, c in enumerate(chains) if c is not None]
+    if not live:
+        return chains
+    carrier = OffsetCarrier(curves, distance, exact=True)
     w = np.arange(1, CHECKS + 1) / (CHECKS + 1.0)
     params = []
     for k in live:
         t = chains[k].qcp[:, [0, 3], 0]  # each span's end parameters
         params.append(np.hstack([t[:, :1], t[:, :1] + w * (t[:, 1:] - t[:, :1]), t[:, 1:]]))  # (m, CHECKS + 2)
-    if not live:
-        return chains
     q = np.concatenate([p.reshape(-1) for p in params])
     ids = np.repeat([chains[k].curve_ids[0] for k in live], [p.size for p in params])
     truth = carrier.points(np.column_stack([q, np.zeros(len(q))]), ids)
