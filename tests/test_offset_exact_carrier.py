@@ -9,6 +9,8 @@
 * An ellipse with semi-axes a > b (a sketch ``Part.Ellipse``, exact) has its cusp
   distance b^2 / a on its inside.
 * A sketch that was edited after the section wrote it is read as it is.
+* A section of OCCT's hammer whose faces meet only within the model's tolerance is one closed
+  wire, and its offset one closed curve at distance d from it (OCC's distances).
 """
 import pytest
 
@@ -180,3 +182,32 @@ def test_a_miter_cut_where_the_near_set_dips_keeps_its_two_legs(doc):
     tol, d = 6.4873e-6, 6.48730739
     (out,) = owned_sketches(make_offset(sketch, d, side="left", join="sharp", doc=doc, tol=tol))
     assert min(gaps_to(sketch.Shape, out, d)) >= -2 * tol
+
+
+def test_section_with_gaps_between_faces_is_one_closed_wire_and_offsets_to_one(doc):
+    """OCCT's hammer cut at x = -8303.51: one closed curve over four faces, whose B-spline faces
+    meet the planar ones only within the model's edge tolerances (0.06): the true curves of
+    neighbouring faces end 0.0073 and 0.018 apart, above the section's tolerance 0.0041 and
+    within its join tolerance. The sketch closed only gaps within the tolerance, so it was two
+    open wires; its offset, read on the true curves, was four open curves with end caps (and,
+    chained across the gaps, six: its join arcs came nearer than d to the other side's true
+    curve). Now the sketch is one closed wire that OCC accepts, within those gaps of OCC's own
+    section, the report says where the model's tolerance was used; the offset is one closed
+    curve at distance d from the sketch (OCC's distances), and its report says which curves
+    were read from their sketch curves."""
+    shape, n, sketch = section_sketch(doc, "hammer.brep", (1, 0, 0), -8303.51)
+    (section,) = [o for o in doc.Objects if "Levels" in o.PropertiesList and "Report" in o.PropertiesList]
+    wires = sketch.Shape.Wires
+    assert len(wires) == 1 and wires[0].isClosed() and len(sketch.Geometry) == 4
+    occ = Part.Compound(shape.slice(n, -8303.51))
+    assert max(gaps_to(occ, sketch, 0.0, 12)) <= 0.02  # the model's gaps, no more
+    report = " ".join(section.Report)
+    assert "model tolerance used at 2 edge crossing(s)" in report
+    size = sketch.Shape.BoundBox.DiagonalLength
+    d = 0.005 * size
+    offset = make_offset(sketch, d, side="right", join="round", doc=doc)
+    (out,) = owned_sketches(offset)
+    assert offset.Report[0].endswith("1 curves (1 closed), 0 corners")
+    assert len(out.Shape.Wires) == 1 and out.Shape.Wires[0].isClosed()
+    assert max(abs(g) for g in gaps_to(sketch.Shape, out, d, 24)) <= 1e-6 * size
+    assert sum("read from its sketch curve" in line for line in offset.Report) == 2

@@ -54,11 +54,24 @@ def curve_geometry(shape):
 def component_geometries(component, tol):
     """Part geometries of one section component's branches (in order), or None when the
     component has no chains (an edge lying in the plane: its points are fitted instead);
-    consecutive ones meet exactly (``meet_ends``)."""
+    consecutive ones meet exactly (``meet_ends``) across every junction of the component: the
+    section joined its pieces there, within the join tolerance (``precision.join_tolerance``)
+    or, where the model's tolerance was used, across a larger gap its messages report. (With
+    ``tol`` as the limit, the gaps between ``tol`` and the join tolerance stayed open: on the
+    hammer model, x = -8303.51, a closed section was two open wires, 0.007 and 0.018 apart
+    at tolerance 0.004.)"""
     if component.kind == "point" or not component.branches:
         return None
-    return meet_ends([curve_geometry(s) for s in written_forms(component.branches, tol)],
-                     component.kind == "closed", tol)
+    closed = component.kind == "closed"
+    return meet_ends([curve_geometry(s) for s in written_forms(component.branches, tol)], closed,
+                     max(join_tolerance(tol), _largest_junction_gap(component.branches, closed)))
+
+
+def _largest_junction_gap(branches, closed):
+    """The largest distance from a branch's end to the next one's start (and from the last's
+    end to the first's start on a closed component)."""
+    pairs = list(zip(branches[:-1], branches[1:])) + ([(branches[-1], branches[0])] if closed else [])
+    return max((math.dist(a.end, b.start) for a, b in pairs), default=0.0)
 
 
 def meet_ends(geometries, closed, limit):

@@ -21,7 +21,8 @@ The mathematics is in ``core.sections``; this module is its document side:
 * pieces are joined across faces by the crossings' keys (``core.sections.join.
   join_tagged``): both ends meet at the one point ``plane ∩ edge``, whatever the gap
   the model's tolerance allows. The messages say where the model's tolerance was used
-  (a gap larger than ``10 tol``) and which free edges leave curves open.
+  (a gap larger than ``tol``: the sketch moves the curves' ends to meet there) and which
+  free edges leave curves open.
 
 Progress: ``progress(done, total)`` is called per face prepared and per plane
 (``total`` = faces + planes); returning ``False`` cancels (``SectionCancelled``).
@@ -186,17 +187,19 @@ def _analytic_pieces(face_rec, fi, ctx, d):
 
 
 def _messages(ctx, pieces, open_ends, tol):
-    """Where the model's tolerance closed a gap, and which free edges leave curves open."""
+    """Where the model's tolerance closed a gap above ``tol`` (the sketch moves the curves' ends
+    there to meet, ``chain_sketch.meet_ends``), and which free edges leave curves open."""
     idx, msgs = ctx.index, []
     used = {}
     for p in pieces:
         for key, gap in p.gaps.items():
-            if gap > 10 * tol:
+            if gap > tol:
                 used[key] = max(gap, used.get(key, 0.0))
     if used:
         worst = max(used, key=used.get)
-        msgs.append("model tolerance used at %d edge crossing(s) (largest gap %.3g at %s, its tolerance %.3g)"
-                    % (len(used), used[worst], ctx.key_name(worst), ctx.key_tolerance(worst)))
+        msgs.append("model tolerance used at %d edge crossing(s): curve ends up to %.3g from the crossing, above "
+                    "the tolerance %.3g, are moved to meet there (largest at %s, its tolerance %.3g)"
+                    % (len(used), used[worst], tol, ctx.key_name(worst), ctx.key_tolerance(worst)))
     free, other = [], 0
     for key in open_ends:
         edge_ids = ctx.key_edges(key)

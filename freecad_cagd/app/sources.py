@@ -20,6 +20,7 @@
   (``core.curves.exact_pieces``: exact points, normals and curvatures of the section)
   and its lines and arcs as such; ``sketch_source`` does so for a section's own sketch.
 """
+import math
 import os
 
 import numpy as np
@@ -326,9 +327,27 @@ def section_pieces(section, tol):
 
 def _branch_pieces(comp, geometries, tol):
     """The pieces of a component's branches: read on the true curve where the branch is
-    written as its chain's B-spline (``core.curves.exact_pieces``), else of its line or arc."""
+    written as its chain's B-spline (``core.curves.exact_pieces``), else of its line or arc.
+    A branch whose written geometry ends more than ``tol / 4`` from its true curve's ends (the
+    sketch's geometries meet across the component's junctions, ``chain_sketch.meet_ends``; the
+    true curves of two faces meet only within the model's tolerance) is read from its written
+    geometry, with a note in the offset's messages (``Piece.note``): read on the true curve, its
+    offset met the neighbour's only across the gap, and the join there was trimmed away (the
+    hammer model's section at x = -8303.51, gaps of 0.018 at an offset tolerance of 2e-4:
+    six open offsets instead of one closed one)."""
     pieces = []
     for branch, geo in zip(comp.branches, geometries):
         exact = piece_from_chain(branch) if isinstance(geo, Part.BSplineCurve) else None
-        pieces.extend([exact] if exact is not None else pieces_of_edges([geo.toShape()], FreeCAD.Placement(), tol))
+        if exact is not None:
+            moved = max(math.dist(exact.start(), (geo.StartPoint.x, geo.StartPoint.y)),
+                        math.dist(exact.end(), (geo.EndPoint.x, geo.EndPoint.y)))
+            if moved <= 0.25 * tol:
+                pieces.append(exact)
+                continue
+        read = pieces_of_edges([geo.toShape()], FreeCAD.Placement(), tol)
+        if exact is not None:
+            for piece in read:
+                piece.note = ("a section curve is read from its sketch curve, not its true curve: its ends were "
+                              "moved by up to %.3g to meet its neighbours across the model's gaps" % moved)
+        pieces.extend(read)
     return pieces

@@ -59,6 +59,7 @@ class Piece:
         self.straight = False  # a straight segment: its two end samples are exact
         self.circle = None  # an arc of a circle: (centre, radius, +1 counter-clockwise / -1 clockwise)
         self.exact = None  # where ``batch`` interpolates: the exact evaluation (same protocol)
+        self.note = None  # a sentence on how the piece was read, reported with the offset's messages
 
     def derivs(self, t):
         return np.asarray(self._derivs(float(t)), dtype=float)[:3, :2]
@@ -91,6 +92,7 @@ class Piece:
         rev = Piece(lambda t: sign * self.derivs(a + b - t), (a, b),
                     [a + b - t for t in self.breaks], self.label, backwards(self.batch))
         rev.min_samples, rev.straight, rev.exact = self.min_samples, self.straight, backwards(self.exact)
+        rev.note = self.note
         if self.circle is not None:
             rev.circle = (self.circle[0], self.circle[1], -self.circle[2])
         if len(self._ends) == 2:

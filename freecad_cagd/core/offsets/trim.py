@@ -256,7 +256,8 @@ def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progres
     when needed) and drops the inside of closed chains narrower than ``2 d`` (it vanishes).
     A raw offset that collapses within the tolerance (a circle offset inwards by its
     radius) is the single point it collapses to, if that point is at distance ``d``.
-    The work budget (``core.budget``) is checked in every long loop.
+    The work budget (``core.budget``) is checked in every long loop. The pieces' notes
+    (``Piece.note``: how a source was read) are among the messages.
 
     ``progress(done, total)``, if given, is called after each chain's raw offset and
     after the trimming (``total`` = chains + 1); it may raise to cancel."""
@@ -271,6 +272,7 @@ def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progres
         raise InputError("nothing to offset: the source has no curves")
     extent = SourceExtent(chains, tol)
     tol, messages = offset_tolerance(extent, d, tol)
+    messages += sorted({p.note for chain in chains for p in chain.pieces if p.note})
     paths, owner = [], []
     report = progress or (lambda done, total: None)
     for c, chain in enumerate(chains):
