@@ -210,4 +210,29 @@ def test_section_with_gaps_between_faces_is_one_closed_wire_and_offsets_to_one(d
     assert offset.Report[0].endswith("1 curves (1 closed), 0 corners")
     assert len(out.Shape.Wires) == 1 and out.Shape.Wires[0].isClosed()
     assert max(abs(g) for g in gaps_to(sketch.Shape, out, d, 24)) <= 1e-6 * size
-    assert sum("read from its sketch curve" in line for line in offset.Report) == 2
+    assert sum("read from their sketch curves" in line for line in offset.Report) == 1
+
+
+def test_a_sliver_between_corners_of_a_sketch_curve_is_dropped(doc):
+    """The same model cut by an oblique plane: one of its section curves (a cubic of two spans,
+    C0 between them) ends in a span 1e-7 long, at coordinates of 1e4. Copied into a plain sketch
+    and offset from there, that span was a piece whose frames were rounding (its normal turned by
+    4e-4 rad from one sample to the next): its raw offset zigzagged and crossed itself 43 505
+    times, and the offset took minutes. Now that span is dropped (its neighbours meet within its
+    length), and the offset is one closed curve, no nearer than d to the sketch (OCC's
+    distances)."""
+    n = FreeCAD.Vector(0.2, 1, 0.1).normalize()
+    shape, n, section = section_sketch(doc, "hammer.brep", n, 16192.854188193181)
+    plain = doc.addObject("Sketcher::SketchObject", "Plain")
+    for g in section.Geometry:
+        plain.addGeometry(g.copy())
+    doc.recompute()
+    tail = [g for g in plain.Geometry if isinstance(g, Part.BSplineCurve) and min(
+        (a - b).Length for a, b in zip(g.getPoles()[1:], g.getPoles()[:-1])) < 1e-6]
+    assert tail  # the sliver is in the sketch curve
+    size = plain.Shape.BoundBox.DiagonalLength
+    d = 0.005 * size
+    offset = make_offset(plain, d, side="left", join="sharp", doc=doc)
+    (out,) = owned_sketches(offset)
+    assert offset.Report[0].split(": ")[1].startswith("1 curves (1 closed)")
+    assert min(gaps_to(plain.Shape, out, d, 24)) >= -1e-6 * size

@@ -31,7 +31,7 @@ import Part
 from freecad_cagd.core import BSplineCurve
 from freecad_cagd.core.curves.exact_pieces import piece_from_chain
 from freecad_cagd.core.errors import InputError
-from freecad_cagd.core.precision import model_tolerance
+from freecad_cagd.core.precision import CONFUSION, model_tolerance
 from freecad_cagd.core.validate import tolerance
 from freecad_cagd.core.offsets.pieces import piece_from_arc, piece_from_bspline, split_at_corners
 
@@ -39,6 +39,7 @@ from . import chain_sketch, samples, sketch_writer
 from .convert import curve_from_part
 from .error_text import no_faces, unreadable
 
+SLIVER = 1e-3  # a curve's part between C0 knots no longer than this many tolerances is dropped
 CAD_SUFFIXES = (".step", ".stp", ".iges", ".igs", ".brep", ".brp", ".fcstd", ".vda", ".vdafs")
 
 
@@ -200,10 +201,18 @@ def _in_plane(placement, points, tol):
 
 
 def _pieces_of_curve(curve3d, placement, tol, label):
+    """The pieces of a curve between its C0 knots (``split_at_corners``), without the parts whose
+    control polygon is no longer than ``SLIVER`` tolerances (nor ``CONFUSION``): such a part is
+    a point at the tolerance, its neighbours meet within its length, and its frames are rounding
+    (a 1e-7 tail of a section curve at coordinates of 1e4 turned its normal by 4e-4 rad from one
+    sample to the next: its offset by 10 zigzagged, and crossed itself 43 505 times)."""
     poles2d = _in_plane(placement, curve3d.poles, tol)
     c2 = BSplineCurve(curve3d.degree, curve3d.knots, poles2d,
                       curve3d.weights if curve3d.is_rational else None)
-    return [piece_from_bspline(c, label) for c in split_at_corners(c2)]
+    sliver = max(SLIVER * tol, CONFUSION)
+    parts = split_at_corners(c2)
+    kept = [c for c in parts if np.hypot(*np.diff(np.asarray(c.poles)[:, :2], axis=0).T).sum() > sliver]
+    return [piece_from_bspline(c, label) for c in kept]
 
 
 def _arc_piece(edge, placement, tol, label):
@@ -347,7 +356,7 @@ def _branch_pieces(comp, geometries, tol):
         read = pieces_of_edges([geo.toShape()], FreeCAD.Placement(), tol)
         if exact is not None:
             for piece in read:
-                piece.note = ("a section curve is read from its sketch curve, not its true curve: its ends were "
-                              "moved by up to %.3g to meet its neighbours across the model's gaps" % moved)
+                piece.note = ("section curves whose ends the sketch moved by more than a quarter of the tolerance, to "
+                              "meet across the model's gaps, are read from their sketch curves, not their true curves")
         pieces.extend(read)
     return pieces
