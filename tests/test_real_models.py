@@ -266,3 +266,27 @@ def test_a_face_running_twice_round_its_cylinder_keeps_both_turns():
     (sec,) = compute_sections(face, n, [-2.1469801605])
     assert len(occ) == 4 and [c.kind for c in sec.components] == ["open"] * 4
     assert sorted(c.length for c in sec.components) == pytest.approx(sorted(w.Length for w in occ), abs=1e-7)
+
+
+def test_a_loop_of_no_size_at_a_singular_point_does_not_fail_the_plane(doc):
+    """Ten faces of OCCT's ``Pump_Nut`` (``tests/data/pump_nut_faces.brep``: planes, cones, two
+    tori) cut by x = 65.3625, where the plane touches a torus face at a point on its boundary: two
+    pieces of no length between two edge crossings were joined into a closed curve of equal
+    points, which no curve fits, and the whole plane failed ("a curve needs at least two distinct
+    points"). Now that curve is dropped at the singular point that stands for it, with a message;
+    the sketch's curves have OCC's length (``Shape.slice``) and lie on OCC's slice."""
+    import os
+    from freecad_cagd.app import make_section, owned_sketches
+    shape = Part.Shape()
+    shape.read(os.path.join(os.path.dirname(__file__), "data", "pump_nut_faces.brep"))
+    obj = doc.addObject("Part::Feature", "Nut")
+    obj.Shape = shape
+    doc.recompute()
+    section = make_section(obj, (1, 0, 0), [65.36249894523627], doc=doc)
+    assert "is dropped at the singular point" in section.Report[0]
+    (sketch,) = owned_sketches(section)
+    occ = Part.Compound(shape.slice(FreeCAD.Vector(1, 0, 0), 65.36249894523627))
+    tol = 1e-7 * shape.BoundBox.DiagonalLength  # the default tolerance
+    curves = sketch.Shape.Edges
+    assert sum(e.Length for e in curves) == pytest.approx(occ.Length, abs=1e-4 * occ.Length)
+    assert max(Part.Vertex(p).distToShape(occ)[0] for e in curves for p in e.discretize(20)) <= 2 * tol

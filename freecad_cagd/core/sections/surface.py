@@ -48,7 +48,7 @@ from freecad_cagd.core.curves.assemble import concatenate
 from freecad_cagd.core.curves.chain import samples_of, true_cut_ends
 from freecad_cagd.core.curves.section_chains import attach_chains, lift, piece_chains
 from freecad_cagd.core.sections.carrier import PolylineCarrier
-from freecad_cagd.core.sections.join import join_pieces, join_tagged
+from freecad_cagd.core.sections.join import Component, join_pieces, join_tagged
 from freecad_cagd.core.sections.exact_path import exact_section
 from freecad_cagd.core.sections.patch import PatchGeometry
 from freecad_cagd.core.sections.regular import regular_sections
@@ -359,14 +359,39 @@ def _cut(chain, s, span):
     return concatenate(parts) if parts else None
 
 
+def _points_below_tolerance(comps, singular, tol):
+    """(components, messages): a curve whose points all lie within ``tol`` of one another (the
+    plane touching a face where it ends: pieces of no length between two edge crossings, joined
+    into a loop) becomes the isolated point at their mean, with a message, as a patch's loop
+    below the tolerance does; at a singular point it is that point already, and is dropped with a
+    message. It has no curve to write (OCCT's ``Pump_Nut`` at x = 65.3625: a closed curve of 34
+    equal points at a singular point of a torus face made the whole plane fail)."""
+    out, msgs = [], []
+    for c in comps:
+        pts = np.asarray(c.points, float)[:, :3]
+        if c.kind == "point" or not len(pts) or np.ptp(pts, axis=0).max() >= tol or _diameter(pts) >= tol:
+            out.append(c)
+            continue
+        p = pts.mean(axis=0)
+        what = "a%s curve of extent %.3g, below the tolerance %.3g," % (
+            " closed" if c.kind == "closed" else "n open", _diameter(pts), tol)
+        if any(np.linalg.norm(np.asarray(q, float) - p) <= precision.join_tolerance(tol) for q in singular):
+            msgs.append("%s is dropped at the singular point (%.9g, %.9g, %.9g)" % ((what,) + tuple(p)))
+            continue
+        out.append(Component("point", p[None, :]))
+        msgs.append("%s is drawn as the point (%.9g, %.9g, %.9g)" % ((what,) + tuple(p)))
+    return out, msgs
+
+
 def finish_section(raw, pieces, tol, messages=()):
     """Join trimmed ``pieces`` (``trim.Piece``) and the raw section's points into a
     :class:`PlaneSection` (keys first, distance ``10 tol`` for ends without one)."""
     comps, sing, open_ends = join_tagged([(p.points, p.keys, p.closed) for p in pieces], raw.isolated,
                                          raw.singular, join_tol=precision.join_tolerance(tol),
                                          aliases=[a for p in pieces for a in p.aliases])
+    comps, small = _points_below_tolerance(comps, sing, tol)
     attach_chains(comps, [p.chain for p in pieces], raw.level, raw.normal, tol)
-    msgs = list(dict.fromkeys(list(raw.messages) + list(messages)))
+    msgs = list(dict.fromkeys(list(raw.messages) + list(messages) + small))
     if not comps and not msgs:
         msgs.append("plane misses the shape")
     return PlaneSection(raw.level, raw.normal, comps, sing, msgs, dict(raw.stats), open_ends)
