@@ -121,6 +121,16 @@ def foot_points(cp, c, w0, iterations=4):
     return w, np.minimum(dist, ends)
 
 
+def chord_foot_distances(cp, c, iterations=4):
+    """Distances (m, k) of the targets ``c`` (m, k, dim) to their spans ``cp`` (m, n+1, dim):
+    :func:`foot_points` from each target's position along its span's chord,
+    ``w0 = (c - cp_0) . chord / |chord|^2``."""
+    chord = cp[:, -1] - cp[:, 0]
+    w0 = np.einsum("mkd,md->mk", c - cp[:, None, 0], chord) / np.maximum(np.einsum("md,md->m", chord, chord),
+                                                                         1e-300)[:, None]
+    return foot_points(cp, c, w0, iterations)[1]
+
+
 def chord_counts(cp, chord_tol):
     """Per span, the number of equal parameter steps whose chords stay within ``chord_tol``
     of the span: the chord of a step ``h`` deviates at most ``max|B''| h^2 / 8`` and

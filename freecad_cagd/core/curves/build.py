@@ -189,11 +189,7 @@ def _check(nodes, a, b, extra=None, extra_span=None):
     dist = np.where(np.isfinite(dist) & (moved <= 0.5 * reach + 1e-300), dist, np.inf)
     err = dist.max(axis=1)
     if extra is not None and len(extra):
-        cpe = cp[extra_span]
-        chord = cpe[:, -1] - cpe[:, 0]
-        w0 = np.einsum("kd,kd->k", extra - cpe[:, 0], chord) / np.maximum(np.einsum("kd,kd->k", chord, chord),
-                                                                          1e-300)
-        _, de = bezier_spans.foot_points(cpe, extra[:, None], w0[:, None])
+        de = bezier_spans.chord_foot_distances(cp[extra_span], extra[:, None])
         np.maximum.at(err, extra_span, de[:, 0])
     return err, truth, qt
 

@@ -62,6 +62,7 @@ class OffsetCarrier:
         self.curves, self.distance, self.exact = list(curves), float(distance), exact
         self.known = [None if exact and piece.exact is not None else _sampled(piece) for piece, _side in self.curves]
         self.piece_of = _first_index([id(piece) for piece, _side in self.curves])
+        self.sides = np.array([side for _piece, side in self.curves], float)
 
     def _frames(self, q, ids):
         """(O, O') at parameters ``q`` of curves ``ids`` (rows): sampled frames where ``t`` is a
@@ -82,7 +83,7 @@ class OffsetCarrier:
             rows = np.nonzero(miss & (by_piece == k))[0]
             P[rows], D1, D2 = self.curves[int(k)][0].frames(t[rows], self.exact)
             N[rows], speed[rows], kappa[rows] = frame_quantities(D1, D2)
-        side = np.array([self.curves[int(i)][1] for i in range(len(self.curves))], float)[ids]
+        side = self.sides[ids]
         O = P + (side * self.distance)[:, None] * N
         tangent = np.column_stack([N[:, 1], -N[:, 0]])  # P' / |P'| for the left normal N
         return O, (speed * (1.0 - side * self.distance * kappa))[:, None] * tangent
@@ -299,11 +300,8 @@ def _exactly_checked(chains, curves, distance, nodes, tol):
         chain = chains[k]
         pts = truth[start:start + p.size].reshape(p.shape + (2,))
         start += p.size
-        chord = chain.cp[:, -1] - chain.cp[:, 0]
         inner = pts[:, 1:-1]
-        w0 = np.einsum("mkd,md->mk", inner - chain.cp[:, None, 0], chord) / np.maximum(
-            np.einsum("md,md->m", chord, chord), 1e-300)[:, None]
-        err = np.maximum(bezier_spans.foot_points(chain.cp, inner, w0)[1].max(axis=1),
+        err = np.maximum(bezier_spans.chord_foot_distances(chain.cp, inner).max(axis=1),
                          np.maximum(np.hypot(*(pts[:, 0] - chain.cp[:, 0]).T),
                                     np.hypot(*(pts[:, -1] - chain.cp[:, -1]).T)))
         if not err.max() <= tol:
