@@ -118,9 +118,11 @@ def test_offset_and_offset_surface_section_give_the_same_curves(legacy):
     # The old code reported a cusp distance of about 2e7 mm on one side, read from its smooth
     # refit; the source (the die at x = -100) is three straight spans meeting at kinks of
     # about 3e-6 rad (3-point curvature of its true points: about 1e-11 along the spans),
-    # so neither side has a radius of curvature the tolerance can see.
+    # so neither side has a radius of curvature the tolerance can see. On the right the kinks bend
+    # it by about 2e-4 mm over its 134 mm (above the tolerance, 1.5e-5): the largest empty disc
+    # tangent at its end there touches its other end, at a radius of about 5e7 mm.
     assert expected["offset"]["first_critical"][1] > 1e6
-    assert list(offset.FirstCritical) == [-1.0, -1.0]
+    assert offset.FirstCritical[0] == -1.0 and offset.FirstCritical[1] > 1e7
     ball = doc.getObject(expected["ball"]["name"])
     assert type(ball.Proxy).__name__ == "OffsetSurfaceSectionFeature"
     assert "Offset" not in ball.PropertiesList and "SketchName" not in ball.PropertiesList

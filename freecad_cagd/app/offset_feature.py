@@ -64,8 +64,9 @@ def offset_pieces(pieces, distance, side, join, tol, progress=None):
     step, stop = progress_driver("CAGD offset", len(chains) + 2, OffsetCancelled, progress,
                                  "offset cancelled by the user: nothing was changed")
     try:
-        result = offset_chains(chains, distance, side, join, tol, progress=lambda done, _total: step(done))
         critical = critical_distances(chains, side, tol)
+        result = offset_chains(chains, distance, side, join, tol, progress=lambda done, _total: step(done),
+                               critical=critical)
         step(len(chains) + 2)
     finally:
         stop()

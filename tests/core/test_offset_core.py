@@ -116,7 +116,10 @@ def test_parabola_critical_distance_on_the_concave_side_is_one_half():
     left, right = critical_distances(parabola_chains(), "both", TOL)
     assert left["side"] == "left" and abs(left["cusp"] - 0.5) < 1e-9
     assert np.allclose(left["cusp_at"], [0.0, 0.0], atol=1e-6)
-    assert left["collision"] is None and left["first"] == left["cusp"]
+    # the end (2, 4) has the inner normal (-4, 1) / sqrt(17): the largest empty disc tangent there
+    # is centred on the axis (it touches the other end), of radius sqrt(17) / 2
+    assert abs(left["collision"] - math.sqrt(17) / 2) < 1e-9 and left["first"] == left["cusp"]
+    assert np.allclose(sorted(map(tuple, left["collision_between"])), [(-2.0, 4.0), (2.0, 4.0)], atol=1e-6)
     assert right["cusp"] is None and right["first"] is None
     # below 1/2 the concave offset is not trimmed at all: no corner
     assert not offset_chains(parabola_chains(), 0.45, "left", "sharp", TOL).corners()

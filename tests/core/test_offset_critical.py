@@ -68,7 +68,19 @@ def test_an_open_end_pointing_at_its_own_chain_collides_at_half_the_gap():
     assert abs(left["collision"] - 0.5) <= 1e-9 and not left["concave_corners"]
     assert np.allclose(sorted(map(tuple, left["collision_between"])), [(-7.0, 0.0), (-7.0, 1.0)], atol=1e-6)
     assert abs(left["cusp"] - 1.0) <= 1e-9 and left["first"] == left["collision"]
-    assert right["collision"] is None and right["cusp"] is None
+    assert right["cusp"] is None
+    # on the right (outside) the last segment's end E = (-7, 1) has the right normal (-1, 0): the
+    # circle tangent there through (-7 - a, 0) on the first segment has radius (a^2 + 1) / (2 a),
+    # least (1) at a = 1; beyond d = 1 the raw offset's end lies within 1 < d of that segment
+    assert abs(right["collision"] - 1.0) <= 1e-9 and right["first"] == right["collision"]
+    assert np.allclose(sorted(map(tuple, right["collision_between"])), [(-8.0, 0.0), (-7.0, 1.0)], atol=1e-6)
+
+    def raw_right(d):
+        return 10 + math.pi * (2 + d) + 6 + 0.5 * math.pi * (1 + d) + 2
+    assert abs(length(offset_chains(chains, 0.95, "right", "sharp", TOL)) - raw_right(0.95)) <= 1e-3
+    # at d = 1.05 the last segment's offset x = -8.05 is nearer than d to the first segment below
+    # y = d: its stretch from y = 1 to 1.05 is cut
+    assert abs(length(offset_chains(chains, 1.05, "right", "sharp", TOL)) - (raw_right(1.05) - 0.05)) <= 1e-3
 
     def raw_length(d):  # the left offsets of the five pieces, joined end to end (all G1)
         return 10 + math.pi * (2 - d) + 6 + 0.5 * math.pi * (1 - d) + 2
@@ -103,3 +115,20 @@ def test_a_curvature_that_jumps_at_a_break_gives_its_limit_from_the_left():
     (left,) = critical_distances(chain_pieces([piece], 1e-9), "left", TOL)
     assert abs(left["cusp"] - 1 / (2 * c)) <= 1e-9 * (1 / (2 * c))
     assert np.linalg.norm(np.asarray(left["cusp_at"]) - 0.0) <= 1e-6
+
+
+def test_an_open_end_collides_where_its_tangent_disc_meets_another_chain():
+    """Two segments with no double normal, (0, 0) -> (1, 0) and (1.5, 1) -> (3, 1): the disc
+    tangent at the end (1, 0) on the left through the end (1.5, 1) has radius
+    ((0.5^2 + 1^2) / (2 * 1)) = 0.625; beyond it the first segment's raw offset y = d ends nearer
+    than d to (1.5, 1)."""
+    chains = chain_pieces([piece_from_segment(np.array([0.0, 0.0]), np.array([1.0, 0.0])),
+                           piece_from_segment(np.array([1.5, 1.0]), np.array([3.0, 1.0]))], 1e-9)
+    assert len(chains) == 2
+    for crit in critical_distances(chains, "both", TOL):  # on the right the same disc, from (1.5, 1)
+        assert abs(crit["collision"] - 0.625) <= 1e-9 and crit["cusp"] is None
+        assert np.allclose(sorted(map(tuple, crit["collision_between"])), [(1.0, 0.0), (1.5, 1.0)], atol=1e-9)
+    assert abs(length(offset_chains(chains, 0.6, "left", "sharp", TOL)) - 2.5) <= 1e-6
+    # at d = 0.65 the point (x, 0.65) is within d of (1.5, 1) for x > 1.5 - sqrt(d^2 - (1 - d)^2)
+    cut = 1.0 - (1.5 - math.sqrt(0.65 ** 2 - 0.35 ** 2))
+    assert abs(length(offset_chains(chains, 0.65, "left", "sharp", TOL)) - (2.5 - cut)) <= 1e-4

@@ -65,8 +65,11 @@ def test_spans_with_enough_samples_are_checked_at_them():
     wide = q[0, :, 0]
     assert set(wide) <= set(t) and np.all((wide > t[0]) & (wide < t[40]))  # samples, inside the span
     assert np.allclose(truth[0], true_offset(wide), atol=1e-12, rtol=0)
-    fresh = int(np.sum(~np.isin(guess[1, :, 0], t)))  # the narrow span's guesses at no sample
-    assert len(calls) == before + 1 and calls[-1] == fresh >= 4  # only they are evaluated anew
+    # the narrow span's guesses with no sample strictly inside it within a quarter of their spacing
+    inside = t[(t > qa[1, 0]) & (t < qb[1, 0])]
+    spacing = (qb[1, 0] - qa[1, 0]) / 6
+    fresh = sum(not np.any(np.abs(inside - g) <= 0.25 * spacing) for g in guess[1, :, 0])
+    assert len(calls) == before + 1 and calls[-1] == fresh >= 3  # only they are evaluated anew
     assert np.allclose(truth[1], true_offset(q[1, :, 0]), atol=1e-12, rtol=0)
 
 

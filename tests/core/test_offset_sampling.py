@@ -84,10 +84,19 @@ def test_a_larger_distance_probes_again_only_where_the_kept_bound_fails():
     t0 = sample_frames(piece, tol, 0.0)[0]
     calls.clear()
     t, P, N, _speed, _kappa = sample_frames(piece, tol, d)
-    added = len(t) - len(t0)
-    # probed again: the intervals whose kept bound fails at d (split, or passing the direct chord
-    # test), then the halves; before, every one of the first pass's intervals was probed again
-    assert sum(calls) <= 4 * added < 0.75 * (len(t0) - 1), (sum(calls), added, len(t0))
+    # probed again: at most each interval of the first pass once (where its kept bound fails at d),
+    # then each new sample with its interval's midpoint
+    assert sum(calls) <= (len(t0) - 1) + 2 * len(t), (sum(calls), len(t0), len(t))
+    # the fewest chords within tol / 4 of a curve of curvature k: its integral of sqrt(k / (2 tol)),
+    # here for the source (c = 0) and its offsets O_c (curvature k / (1 - c k), speed |P'| (1 - c k))
+    u = np.linspace(0.0, 2.0, 200001)
+    x1, y1, x2, y2 = -a * np.sin(u), b * np.cos(u), -a * np.cos(u), -b * np.sin(u)
+    speed = np.hypot(x1, y1)
+    k = (x1 * y2 - y1 * x2) / speed ** 3
+    fewest = {c: np.trapz(np.sqrt(np.abs(k / (1 - c * k)) / (2 * tol)) * speed * np.abs(1 - c * k), u)
+              for c in (-d, 0.0, d)}
+    assert len(t0) - 1 <= 1.1 * fewest[0.0]
+    assert len(t) - 1 <= 1.15 * max(fewest.values())
     dense = np.linspace(0.0, 2.0, 20001)
     C = np.column_stack([a * np.cos(dense), b * np.sin(dense)])
     T = np.column_stack([-a * np.sin(dense), b * np.cos(dense)])

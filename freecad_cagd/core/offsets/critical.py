@@ -20,12 +20,20 @@ For a side ``s`` (+1 left, -1 right) of a curve with signed curvature ``k``:
   which rules out the neighbouring samples of a polyline's kinks. An *end* ``E`` of an open
   chain has every direction for its normal (its offset is the circle about it): the pairs
   ``(E, P(b))`` with ``(P(b) - E) . P'(b) = 0`` and ``s (E - P(b)) . N(b) > 0`` count too (an end
-  pointing at the middle of another stretch, which no double normal sees).
+  pointing at the middle of another stretch, which no double normal sees). And the raw
+  offset's own end ``E + s d N(E)`` comes nearer than ``d`` to the curve once ``d`` exceeds the
+  radius of the largest empty disc tangent at ``E`` on that side (``_end_contacts``): there the
+  contact distance is least at the end of its range, not where it is stationary.
 * **concave corners**: a corner of the input that turns towards side ``s`` gets
   trimmed at every ``d > 0``.
 
-``first`` is the smallest of the cusp and collision distances: below it (and with
-no concave corner) the trimmed offset equals the raw one.
+``first`` is the smallest of the cusp and collision distances: below it (with no concave
+corner, and for chains that neither cross each other nor themselves) the trimmed offset equals
+the raw one. For ``d`` below every ``r(t)``, the radius of the largest empty disc tangent at
+``P(t)`` on that side, the raw offset keeps its distance ``d``; the least ``r`` is either where it
+is stationary in ``t`` (contacts opposite each other: a double normal; the contact an end, whose
+normal runs through the foot: an end pair; or a radius of curvature) or at an open end of ``t``'s
+range (an end contact).
 """
 import math
 
@@ -40,6 +48,7 @@ MIN_GRID_POINTS = 200
 GRID_SAMPLES = 4  # grid points per adaptive sample of the source, up to GRID_POINTS
 MAX_NEWTON = 500
 MAX_STALE = 40
+END_CANDIDATES = 4  # local minima of an end's contact radius refined (``_end_contacts``)
 NEWTON_BLOCK = 32  # cells whose Newton iterations run together
 BREAK_GAP = 1e-9  # share of a bracket's part kept from a break, where the curvature may jump
 NEWTON_STOP = 1e-12  # relative parameter step at which a Newton iteration stops: its points are then
@@ -228,8 +237,12 @@ def _double_normal_cells(chains, tol):
 
 
 def collision_distance(chains, side, tol, cells=None):
-    """(half the narrowest facing double-normal width on ``side``, (P, Q)) or (None, None).
-    ``cells``: ``_double_normal_cells(chains, tol)`` if already computed (for the other side)."""
+    """(half the narrowest facing double-normal width on ``side`` or an end's contact radius
+    (see the module docstring), (P, Q), slack), (None, None, slack) if none. ``slack`` is how far
+    the distance may lie above the true one by the search's own approximation: twice the grid
+    spacing when a candidate was a grid pair not refined by Newton (across pieces, or a family
+    of double normals), else 0. ``cells``: ``_double_normal_cells(chains, tol)`` if already
+    computed (for the other side)."""
     grid, dense, g1, (I, J) = cells or _double_normal_cells(chains, tol)
     pieces, ids, ts, chain_ids, arc, loop, P, T = grid
     size = float(np.ptp(P, axis=0).max()) or 1.0
@@ -240,7 +253,9 @@ def collision_distance(chains, side, tol, cells=None):
     face_j = side * (Dij[:, 0] * T[J, 1] - Dij[:, 1] * T[J, 0]) > 0
     I, J = I[face_i | face_j], J[face_i | face_j]
     approx = np.hypot(*(P[J] - P[I]).T)
-    spacing = float(np.hypot(*np.diff(P, axis=0).T).max()) if len(P) > 1 else 0.0
+    steps = np.hypot(*np.diff(P, axis=0).T)[chain_ids[:-1] == chain_ids[1:]]  # within chains only
+    spacing = float(steps.max()) if len(steps) else 0.0
+    sampled = False  # whether a candidate was a grid pair (its width within 2 spacing)
     # narrowest first; stop when no cell can beat the best, after MAX_STALE cells without
     # improvement or MAX_NEWTON cells (a circle has a whole family of double normals)
     stale = 0  # valid candidates since the last real improvement (a family of double normals)
@@ -269,6 +284,7 @@ def collision_distance(chains, side, tol, cells=None):
                        key=lambda ab: abs(g1[ab]) + abs(g1[ab[::-1]]))  # |g2[a, b]| = |g1[b, a]|
             if max(abs(g1[a, b]), abs(g1[b, a])) > 2 * spacing:
                 continue
+            sampled = True
             Pa, Pb, Ta, Tb = P[a], P[b], T[a], T[b]
         else:
             Pa, Ta, Pb, Tb = sol[2:]
@@ -292,9 +308,87 @@ def collision_distance(chains, side, tol, cells=None):
     for E, Q in _end_pairs(chains, grid, side, size, best, spacing):
         if np.linalg.norm(Q - E) / 2 < best and _empty_ball(dense, E, Q, max(10 * tol, 1e-9 * size)):
             best, pair = float(np.linalg.norm(Q - E)) / 2, (E, Q)
+    for radius, E, Y in _end_contacts(chains, grid, side, tol):
+        if radius < best:
+            best, pair = radius, (E, Y)
+    slack = 2.0 * spacing if sampled else 0.0
     if pair is None:
-        return None, None
-    return best, pair
+        return None, None, slack
+    return best, pair, slack
+
+
+def _end_contacts(chains, grid, side, tol):
+    """``(r, E, Y)`` for each end ``E`` of an open chain: ``r`` the radius of the largest disc
+    tangent to the chain at ``E`` on ``side`` that holds no curve point, ``Y`` the point it
+    touches. The circle tangent at ``E`` (unit normal ``N`` on that side) through a point ``Y``
+    with ``h = (Y - E) . N > 0`` has radius ``f(Y) = |Y - E|^2 / (2 h)``; ``r = min f`` over the
+    curves, leaving out the points with ``h <= tol``: within the tolerance of ``E``'s tangent line,
+    which moving them by ``tol`` would reach (``r`` infinite), they fix no radius (a nearly straight
+    chain's own points, kinked by 1e-6 rad, give radii of 1e11). The offset's end ``E + d N`` comes nearer than ``d`` to the curve once ``d > r``: a
+    least distance that no double normal gives (at an end the contact distance need not be
+    stationary). ``f`` at the grid points; from each of its ``END_CANDIDATES`` least local minima
+    per end, Newton on ``g = 2 (D . Y') h - |D|^2 (Y' . N)`` (``D = Y - E``; ``f' = g / (2 h^2)``),
+    ``g' = 2 (|Y'|^2 + D . Y'') h - |D|^2 (Y'' . N)``, all together, each kept within the two grid
+    steps about its start (a minimum on another chain's end is its bracket's end); the least of
+    that and the grid value. Near ``E`` along its own chain ``f`` tends to the radius of curvature
+    there, which the cusp distance bounds already: the grid points within one step of ``E`` are
+    left out (``g`` vanishes at ``E`` itself, where Newton from them would go)."""
+    pieces, ids, ts, chain_ids, arc, loop, P, T = grid
+    rows = []  # (end index, grid row, bracket rows)
+    ends = []
+    for c, chain in enumerate(chains):
+        if chain.closed:
+            continue
+        own = np.nonzero(chain_ids == c)[0][[0, -1]]  # the grid rows at its ends
+        for piece, at_end, e in ((chain.pieces[0], False, own[0]), (chain.pieces[-1], True, own[1])):
+            E, D1, _ = piece.frames([piece.domain[1] if at_end else piece.domain[0]])  # (an interpolant
+            N = side * np.array([-D1[0, 1], D1[0, 0]]) / np.hypot(*D1[0])  # is exact at its span's ends)
+            f = _contact_radii(P, E[0], N, tol)
+            f[max(e - 1, 0):e + 2] = np.inf  # E itself (f = 0 / 0) and its neighbours, whose brackets hold it
+            lows = np.nonzero(np.isfinite(f) & (f <= np.r_[np.inf, f[:-1]]) & (f <= np.r_[f[1:], np.inf]))[0]
+            rows += [(len(ends), j, f[j]) for j in lows[np.argsort(f[lows])][:END_CANDIDATES]]
+            ends.append((E[0], N))
+    if not rows:
+        return []
+    e_of, j, f_grid = (np.array(col) for col in zip(*rows))
+    e_of, j = e_of.astype(int), j.astype(int)
+    E = np.array([ends[k][0] for k in e_of])
+    N = np.array([ends[k][1] for k in e_of])
+    lo, hi = np.maximum(j - 1, 0), np.minimum(j + 1, len(ts) - 1)
+    lo, hi = np.where(ids[lo] == ids[j], lo, j), np.where(ids[hi] == ids[j], hi, j)
+    a, b = ts[lo], ts[hi]
+    u = ts[j].astype(float)
+    for _ in range(8):
+        Y, Y1, Y2 = _frames_at(pieces, ids[j], u)
+        D = Y - E
+        h, DD, DY1 = _dot(D, N), _dot(D, D), _dot(D, Y1)
+        g = 2 * DY1 * h - DD * _dot(Y1, N)
+        dg = 2 * (_dot(Y1, Y1) + _dot(D, Y2)) * h - DD * _dot(Y2, N)
+        step = np.where(dg != 0, g / np.where(dg != 0, dg, 1.0), 0.0)
+        new = np.clip(u - step, a, b)
+        done = np.abs(new - u) <= NEWTON_STOP * (1 + np.abs(new))
+        u = new
+        if done.all():
+            break
+    Y = _frames_at(pieces, ids[j], u)[0]
+    r = _radii_rows(Y, E, N, tol)
+    u = np.where(r <= f_grid, u, ts[j])  # Newton that left the grid value for worse keeps the grid point
+    best = [mine[np.argmin(np.minimum(r, f_grid)[mine])] for mine in
+            (np.nonzero(e_of == k)[0] for k in range(len(ends))) if len(mine)]
+    Y = _frames_at(pieces, ids[j[best]], u[best], exact=True)[0]  # the reported points, exactly
+    return [(float(radius), E[m], y) for radius, m, y in zip(_radii_rows(Y, E[best], N[best], tol), best, Y)]
+
+
+def _radii_rows(Y, E, N, tol):
+    """``_contact_radii`` row by row: each ``Y`` with its own ``E`` and ``N``."""
+    D = Y - E
+    h = _dot(D, N)
+    return np.where(h > tol, _dot(D, D) / (2.0 * np.where(h > tol, h, 1.0)), np.inf)
+
+
+def _contact_radii(Y, E, N, tol):
+    """``|Y - E|^2 / (2 h)``, ``h = (Y - E) . N``, per row of ``Y``; ``inf`` where ``h <= tol``."""
+    return _radii_rows(Y, E[None, :], N[None, :], tol)
 
 
 def _empty_ball(dense, A, B, margin):
@@ -379,12 +473,13 @@ def concave_corners(chains, side, tol, turns=None):
 
 def critical_distances(chains, side="both", tol=1e-7):
     """Per side, a dict: ``side``, ``cusp`` (+ ``cusp_at``), ``collision`` (+ ``collision_between``),
-    ``concave_corners`` (points) and ``first`` = min(cusp, collision) (None = never)."""
+    ``concave_corners`` (points), ``first`` = min(cusp, collision) (None = never) and
+    ``first_slack`` (``collision_distance``'s slack)."""
     out = []
     cells, turns = _double_normal_cells(chains, tol), corner_turns(chains)
     for s in SIDES[side]:
         cusp, at = cusp_distance(chains, s, tol)
-        coll, pair = collision_distance(chains, s, tol, cells)
+        coll, pair, slack = collision_distance(chains, s, tol, cells)
         corners = concave_corners(chains, s, tol, turns)
         finite = [v for v in (cusp, coll) if v is not None]
         out.append({
@@ -394,6 +489,7 @@ def critical_distances(chains, side="both", tol=1e-7):
             "collision_between": None if pair is None else [[float(v) for v in p] for p in pair],
             "concave_corners": [[float(v) for v in c] for c in corners],
             "first": min(finite) if finite else None,
+            "first_slack": slack,
         })
     return out
 

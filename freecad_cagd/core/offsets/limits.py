@@ -70,6 +70,13 @@ class SourceExtent:
         lo, hi = self.boxes[k]
         return math.inf if self.crosses_itself(k) else 0.5 * float(np.min(hi - lo))
 
+    def crossing(self):
+        """Whether any chains' samples cross each other or themselves (found once): where they
+        do, the offsets meet at every ``d > 0`` (a figure eight's lobes at its double point)."""
+        if "all" not in self._crossing:
+            self._crossing["all"] = bool(segment_intersections([_polyline(P, closed) for P, closed in self._points]))
+        return self._crossing["all"]
+
     def crosses_itself(self, k):
         """Whether chain ``k``'s samples (within tol of it) cross each other (found once)."""
         if k not in self._crossing:
@@ -78,14 +85,18 @@ class SourceExtent:
 
     @staticmethod
     def _find_crossing(P, closed):
-        keep = np.concatenate([[True], np.any(np.diff(P, axis=0) != 0, axis=1)])
-        P = P[keep]
-        if closed and len(P) > 1 and np.array_equal(P[0], P[-1]):
-            P = P[:-1]
-        if len(P) < 3:
-            return False
-        polyline = _Polyline(np.vstack([P, P[:1]]) if closed else P, closed)
-        return bool(segment_intersections([polyline]))
+        polyline = _polyline(P, closed)
+        return len(polyline.V) >= 3 and bool(segment_intersections([polyline]))
+
+
+def _polyline(P, closed):
+    """The samples ``P`` of a chain as a ``_Polyline``: repeated points dropped, a closed one
+    ending on its first point."""
+    keep = np.concatenate([[True], np.any(np.diff(P, axis=0) != 0, axis=1)])
+    P = P[keep]
+    if closed and len(P) > 1 and np.array_equal(P[0], P[-1]):
+        P = P[:-1]
+    return _Polyline(np.vstack([P, P[:1]]) if closed and len(P) >= 3 else P, closed and len(P) >= 3)
 
 
 class _Polyline:

@@ -35,6 +35,7 @@ from freecad_cagd.core.poly.exact import rational_to_sympy, read_polynomial, rea
 MAX_LEVELS = 40
 MAX_CIRCLE_STEPS = 1_000_000  # equal steps of one arc (refused above, as the work budget refuses)
 KINK_TURN = 1e-3  # radians: a normal turn this small within one sample interval may be a kink
+MAX_SPLIT = 64  # a run of bad sample intervals is sampled anew with at most this many times as many
 
 
 class Piece:
@@ -224,11 +225,12 @@ def frame_quantities(D1, D2):
 
 
 class Samples:
-    """Samples of a piece and its offset: ``t, P, N, speed, kappa, O`` (arrays, ordered by ``t``)."""
+    """Samples of a piece and its offset: ``t, P, N, speed, kappa, O`` (arrays, ordered by ``t``)
+    and ``cusps``, the parameters of the offset's cusps among them."""
 
-    def __init__(self, piece, t, P, N, speed, kappa, side, distance):
+    def __init__(self, piece, t, P, N, speed, kappa, side, distance, cusps=()):
         self.piece, self.t, self.P, self.N, self.speed, self.kappa = piece, t, P, N, speed, kappa
-        self.side, self.distance = side, distance
+        self.side, self.distance, self.cusps = side, distance, list(cusps)
         self.O = P + (side * distance) * N
 
 
@@ -305,10 +307,9 @@ def sample_frames(piece, tol, distance):
         piece.cache[tol] = (distance, data, None)
         return data
     if cached is None:
-        nodes = [a] + list(piece.breaks) + [b]
+        nodes = np.array([a] + list(piece.breaks) + [b])
         n = piece.min_samples
-        t = np.unique(np.concatenate([np.linspace(nodes[i], nodes[i + 1], n + 1)
-                                      for i in range(len(nodes) - 1)]))
+        t = np.unique(nodes[:-1, None] + np.diff(nodes)[:, None] * (np.arange(n + 1) / n)[None, :])
         data = (t,) + _frames(piece, t)
         e_mid = np.full((2, len(t) - 1), np.inf)
         first = True
@@ -317,6 +318,7 @@ def sample_frames(piece, tol, distance):
     with np.errstate(invalid="ignore"):  # inf * 0 at d = 0: not yet probed
         fresh = ~(e_mid[0] + distance * e_mid[1] <= 0.25 * tol)
     min_step = 1e-13 * (b - a + abs(a) + abs(b))
+    known = None  # the fresh intervals' midpoints and their frames, evaluated with them
     for level in range(MAX_LEVELS):
         budget.check("sampling an offset")
         t, P, N, speed, kappa = data
@@ -325,8 +327,11 @@ def sample_frames(piece, tol, distance):
             break
         t0, t1 = t[idx], t[idx + 1]
         fractions = (0.5, 0.25, 0.75) if (first and level == 0) else (0.5,)
-        probes = np.concatenate([(1 - f) * t0 + f * t1 for f in fractions])
-        Pm, Nm, speed_m, kappa_m = _frames(piece, probes)
+        if known is not None and len(fractions) == 1:
+            probes, (Pm, Nm, speed_m, kappa_m) = known
+        else:
+            probes = np.concatenate([(1 - f) * t0 + f * t1 for f in fractions])
+            Pm, Nm, speed_m, kappa_m = _frames(piece, probes)
         n = len(idx)
         err = np.zeros(n)
         for k, f in enumerate(fractions):
@@ -344,17 +349,57 @@ def sample_frames(piece, tol, distance):
             bad[bad] = ~kink
         if not bad.any():
             break
-        pos = idx[bad] + 1
-        mids = np.nonzero(bad)[0]  # the midpoints are the first n probes
-        data = tuple(np.insert(arr, pos, new[mids], axis=0)
-                     for arr, new in zip(data, (probes, Pm, Nm, speed_m, kappa_m)))
-        flag = np.zeros(len(fresh), dtype=bool)
-        flag[idx[bad]] = True
-        fresh = np.repeat(flag, np.where(flag, 2, 1))
-        e_mid = np.repeat(e_mid, np.where(flag, 2, 1), axis=1)
-        e_mid[:, fresh] = np.inf  # both halves are new intervals
+        data, fresh, e_mid, known = _resampled(piece, data, e_mid, idx[bad], np.sqrt(err[bad] / (0.25 * tol)))
     piece.cache[tol] = (distance, data, e_mid)
     return data
+
+
+def _resampled(piece, data, e_mid, bad, ratio):
+    """The samples ``data`` with each run of consecutive bad intervals ``bad`` (sorted) sampled
+    anew: a bound that falls as ``h^2`` is within ``tol / 4`` on ``1 / ratio`` of the interval
+    (``ratio = sqrt(bound / (tol / 4))``), so a run needs ``W = sum ratio`` intervals; its inner
+    samples are replaced by ``max(ceil(W), L + 1)`` intervals (``L`` bad ones in the run) placed
+    by equal shares of the ratio, spread linearly across each old interval (halving would give
+    ``2 L``: twice too many where the ratios are just above 1, as at a distance a little above the
+    one sampled before). Returns ``(data, fresh, e_mid, known)``: the new intervals are fresh
+    (``e_mid`` infinite), and ``known`` holds their midpoints' frames, evaluated with the new
+    samples in one call."""
+    t = data[0]
+    gap = np.r_[True, np.diff(bad) != 1]
+    run = np.cumsum(gap) - 1  # the run of each bad interval
+    runs = run[-1] + 1
+    W = np.bincount(run, weights=ratio, minlength=runs)
+    L = np.bincount(run, minlength=runs)
+    n = np.minimum(np.maximum(np.ceil(W), L + 1).astype(int), MAX_SPLIT * L)
+    # cumulative ratio along the runs, each run shifted by its index (no target falls in the gaps)
+    after = np.cumsum(ratio) + run
+    before = after - ratio
+    first = np.nonzero(gap)[0]
+    xp = np.concatenate([before, after[np.r_[first[1:] - 1, len(bad) - 1]]])
+    fp = np.concatenate([t[bad], t[bad[np.r_[first[1:] - 1, len(bad) - 1]] + 1]])
+    order = np.argsort(xp, kind="stable")
+    xp, fp = xp[order], fp[order]
+    which = np.repeat(np.arange(runs), n - 1)
+    k = np.arange(len(which)) - np.repeat(np.cumsum(n - 1) - (n - 1), n - 1) + 1  # 1 .. n - 1
+    t_new = np.interp(before[first][which] + W[which] * k / n[which], xp, fp)
+    drop = np.zeros(len(t), bool)
+    drop[bad[~gap]] = True  # the inner samples of each run
+    starts = np.zeros(len(t), bool)
+    starts[bad[gap]] = True  # each run's first sample starts a fresh interval
+    old = np.nonzero(~drop)[0]
+    t_all = np.concatenate([t[old], t_new])
+    at = np.argsort(t_all, kind="stable")
+    is_new = at >= len(old)
+    fresh_start = np.where(is_new, True, starts[old[np.minimum(at, len(old) - 1)]])[:-1]
+    t_sorted = t_all[at]
+    t_mid = 0.5 * (t_sorted[:-1] + t_sorted[1:])[fresh_start]
+    frames = _frames(piece, np.concatenate([t_new, t_mid]))
+    m = len(t_new)
+    data = tuple(np.concatenate([arr[old], new[:m]])[at] for arr, new in zip(data, (t_new,) + frames))
+    keep = np.nonzero(~fresh_start)[0]  # an interval not fresh starts on an old sample, not a run's
+    e_new = np.full((2, len(t_sorted) - 1), np.inf)
+    e_new[:, keep] = e_mid[:, old[at[keep]]]
+    return data, fresh_start, e_new, (t_mid, tuple(f[m:] for f in frames))
 
 
 def _circle_samples(piece, tol, distance):
@@ -510,6 +555,7 @@ def sample_offset(piece, side, distance, tol):
     cusps of the offset (``cusp_parameters``) and, between two cusps, four more samples
     inserted, so that even a swallowtail narrower than the sampling has crossing segments."""
     t, P, N, speed, kappa = sample_frames(piece, tol, distance)
+    cusps = []
     if distance > 0 and not piece.straight:  # a segment has k = 0: no cusps
         cusps = cusp_parameters(piece, t, kappa, side, distance,
                                 stationary_band(t, speed, distance, tol))
@@ -523,7 +569,7 @@ def sample_offset(piece, side, distance, tol):
                 order = np.argsort(np.concatenate([t, extra]), kind="stable")
                 t, P, N, speed, kappa = (np.concatenate([a, b])[order] for a, b in
                                          ((t, extra), (P, Pe), (N, Ne), (speed, se), (kappa, ke)))
-    return Samples(piece, t, P, N, speed, kappa, side, distance)
+    return Samples(piece, t, P, N, speed, kappa, side, distance, cusps)
 
 
 def _sympy_coordinate(value, t):

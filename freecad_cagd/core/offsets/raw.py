@@ -40,6 +40,7 @@ class RawPath:
         self.wedges = []  # (corner, a, miter, b) of each miter join: its kite
         self.centres = {}  # run index -> centre of each arc run (its radius is the distance)
         self.run_start = {}  # run index -> the piece parameter of its first point (piece runs)
+        self.cusps = 0  # cusps of its piece runs (``Samples.cusps``)
         self._V, self._run, self._t = [], [], []  # per run: vertices, run id, vertex parameters
 
     def _last(self):
@@ -164,6 +165,7 @@ def _append_side(path, samples_list, chain, side, distance, join, tol, backwards
     order = samples_list
     count = len(order)
     for k, s in enumerate(order):
+        path.cusps += len(s.cusps)
         if backwards:
             # walking backwards the offset on side ``side`` is the *left* offset of the reversed piece
             path.add_run("piece", s.O[::-1], s.piece, s.t[::-1], side)

@@ -248,8 +248,14 @@ def check_distance(distance):
     return d
 
 
-def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progress=None):
+def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progress=None, critical=None):
     """The trimmed d-offset of the source chains on ``side`` ("left", "right", "both").
+
+    ``critical``: the chains' ``critical.critical_distances`` on ``side``, if known. Where ``d``
+    is below the first of them by more than its slack and the keep tolerance on every side, the
+    raw offsets have neither joins (no corner) nor cusps, and the chains neither cross each other
+    nor themselves, the raw offsets are the trimmed ones (``critical``'s module docstring): they
+    are not cut, and a message says so.
 
     Before any offset is built, ``offsets.limits`` checks the tolerance against double
     resolution and the sample count at this distance (raising the tolerance, reported,
@@ -307,6 +313,15 @@ def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progres
                                       "to a point nearer than d"))
     live = [k for k in range(len(paths)) if k not in collapsed]
     paths, owner = [paths[k] for k in live], [owner[k] for k in live]
+    if critical is not None and _untrimmed(paths, critical, d, keep_tol) and not extent.crossing():
+        messages.append("d = %.9g is below the first critical distance (%s) and the offset has no corner or "
+                        "cusp: the raw offset is the trimmed one, not cut"
+                        % (d, ", ".join("%s %.9g" % (c["side"], c["first"]) if c["first"] is not None else
+                                        "%s none" % c["side"] for c in critical)))
+        result = assemble(paths, _split(paths, [[] for _ in paths]))
+        report(len(chains) + 1, len(chains) + 1)
+        return OffsetResult(result, messages + _vanished_messages(chains, paths, owner, result, d), d, side, join,
+                            points, tol)
     capped = side == "both" and join == "round"  # open chains are then closed tubes
     circles = [] if capped else [EndCircle(P, d, tol) for chain in chains if not chain.closed
                                  for P in (chain.pieces[0].start(), chain.pieces[-1].end())]
@@ -319,6 +334,15 @@ def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progres
     report(len(chains) + 1, len(chains) + 1)
     messages += _vanished_messages(chains, paths, owner, result, d)
     return OffsetResult(result, messages, d, side, join, points, tol)
+
+
+def _untrimmed(paths, critical, distance, keep_tol):
+    """Whether ``distance`` lies below every side's first critical distance by more than its slack
+    and ``keep_tol``, no side has a concave corner, and the raw ``paths`` are offsets of pieces
+    only (no join: no corner) without cusps."""
+    return all(c["first"] is None or distance < c["first"] - max(c["first_slack"], keep_tol) for c in critical) \
+        and not any(c["concave_corners"] for c in critical) \
+        and all(kind == "piece" for p in paths for kind, _piece, _side in p.runs) and not any(p.cusps for p in paths)
 
 
 def _collapsed(paths, tol):
