@@ -28,7 +28,7 @@ import FreeCAD
 from freecad_cagd.core.curves.offset_curves import offset_check, written_offsets
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.offsets.critical import critical_distances
-from freecad_cagd.core.offsets.pieces import chain_pieces
+from freecad_cagd.core.offsets.pieces import chain_pieces, sample_frames
 from freecad_cagd.core.offsets.raw import JOINS, SIDES
 from freecad_cagd.core.offsets.trim import check_distance, offset_chains
 from freecad_cagd.core.precision import join_tolerance
@@ -64,6 +64,9 @@ def offset_pieces(pieces, distance, side, join, tol, progress=None):
     step, stop = progress_driver("CAGD offset", len(chains) + 2, OffsetCancelled, progress,
                                  "offset cancelled by the user: nothing was changed")
     try:
+        for chain in chains:  # sampled at d first: the source samples the critical distances ask for
+            for piece in chain.pieces:  # (d = 0) are then these, in one pass instead of two
+                sample_frames(piece, tol, distance)
         critical = critical_distances(chains, side, tol)
         result = offset_chains(chains, distance, side, join, tol, progress=lambda done, _total: step(done),
                                critical=critical)
