@@ -7,7 +7,8 @@
   and lies at x = 0 within 1e-6, through ``make_offset`` and through the CLI's path
   (``sources.section_pieces`` of a computed section).
 * An ellipse with semi-axes a > b (a sketch ``Part.Ellipse``, exact) has its cusp
-  distance b^2 / a on its inside.
+  distance b^2 / a on its inside; below it its offsets are not cut, and have the lengths
+  L -+ 2 pi d of a convex closed curve's offsets.
 * A sketch that was edited after the section wrote it is read as it is.
 * A section of OCCT's hammer whose faces meet only within the model's tolerance is one closed
   wire, and its offset one closed curve at distance d from it (OCC's distances).
@@ -76,6 +77,36 @@ def test_ellipse_cusp_is_b_squared_over_a(doc, a, b):
     assert abs(abs(found[1][0]) - a) <= 1e-6 and abs(found[1][1]) <= 1e-6
     offset = make_offset(sketch, 0.1, side="both", doc=doc)
     assert max(offset.FirstCritical) == pytest.approx(b * b / a, abs=1e-9)
+
+
+def test_ellipse_offsets_below_the_first_critical_distance_are_not_cut_and_exact(doc):
+    """An ellipse (2, 1) offset by 0.3 on both sides: below its cusp distance b^2 / a = 0.5 on
+    the inside (and with none outside), the raw offsets are the trimmed ones and the report
+    says they were not cut. A convex closed curve turns by 2 pi, so its offsets at d have the
+    lengths L -+ 2 pi d (L: the ellipse's, by quadrature), and every point is at d from OCC's
+    ellipse. At 0.6 the inside is trimmed (two cusps), not taken as it is."""
+    import math
+    import numpy as np
+    a, b, d = 2.0, 1.0, 0.3
+    ellipse = Part.Ellipse(FreeCAD.Vector(0, 0, 0), a, b)
+    sketch = doc.addObject("Sketcher::SketchObject", "Ellipse")
+    sketch.addGeometry(ellipse)
+    doc.recompute()
+    offset = make_offset(sketch, d, side="both", doc=doc)
+    assert any("the raw offset is the trimmed one, not cut" in line for line in offset.Report)
+    t = np.linspace(0.0, 2 * math.pi, 400001)
+    L = float(np.trapz(np.hypot(a * np.sin(t), b * np.cos(t)), t))
+    (out,) = owned_sketches(offset)
+    wires = sorted(out.Shape.Wires, key=lambda w: w.Length)
+    assert len(wires) == 2 and all(w.isClosed() for w in wires)
+    for wire, want in zip(wires, (L - 2 * math.pi * d, L + 2 * math.pi * d)):
+        assert abs(wire.Length - want) <= 1e-6 * want
+    edge = ellipse.toShape()
+    for e in out.Shape.Edges:
+        for p in e.discretize(60):
+            assert abs(Part.Vertex(p).distToShape(edge)[0] - d) <= 1e-6
+    inside = make_offset(sketch, 0.6, side="left", doc=doc)
+    assert not any("not cut" in line for line in inside.Report)
 
 
 def test_offset_of_a_real_model_section_is_at_distance_d():
