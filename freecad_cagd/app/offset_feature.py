@@ -29,6 +29,7 @@ from freecad_cagd.core.curves.offset_curves import offset_check, written_offsets
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.offsets.critical import critical_distances
 from freecad_cagd.core.offsets.pieces import chain_pieces, sample_frames
+from freecad_cagd.core.offsets.limits import MAX_EXTRA_SAMPLES
 from freecad_cagd.core.offsets.raw import JOINS, SIDES
 from freecad_cagd.core.offsets.trim import check_distance, offset_chains
 from freecad_cagd.core.precision import join_tolerance
@@ -64,9 +65,7 @@ def offset_pieces(pieces, distance, side, join, tol, progress=None):
     step, stop = progress_driver("CAGD offset", len(chains) + 2, OffsetCancelled, progress,
                                  "offset cancelled by the user: nothing was changed")
     try:
-        for chain in chains:  # sampled at d first: the source samples the critical distances ask for
-            for piece in chain.pieces:  # (d = 0) are then these, in one pass instead of two
-                sample_frames(piece, tol, distance)
+        _presample(chains, distance, tol)
         critical = critical_distances(chains, side, tol)
         result = offset_chains(chains, distance, side, join, tol, progress=lambda done, _total: step(done),
                                critical=critical)
@@ -76,6 +75,17 @@ def offset_pieces(pieces, distance, side, join, tol, progress=None):
     return result, critical
 
 
+def _presample(chains, distance, tol):
+    """Sample every piece at ``distance`` first (``sample_frames``): the source samples the critical
+    distances and the limits ask for (d = 0) are then these, one pass instead of two. It stops
+    at the first piece that would need more than ``limits.MAX_EXTRA_SAMPLES``: there the
+    limits raise the tolerance first (an offset far beyond the model's size)."""
+    for chain in chains:
+        for piece in chain.pieces:
+            if sample_frames(piece, tol, distance, limit=MAX_EXTRA_SAMPLES) is None:
+                return
+
+
 def critical_lines(critical):
     """One readable line per side."""
     def fmt(v):
@@ -83,6 +93,8 @@ def critical_lines(critical):
     out = []
     for c in critical:
         line = "%s: cusps from d = %s, collisions from d = %s" % (c["side"], fmt(c["cusp"]), fmt(c["collision"]))
+        if c.get("collision_sampled"):
+            line += " (from grid samples, within %.3g)" % c["first_slack"]
         if c["concave_corners"]:
             line += ", %d concave corners (trimmed at any d)" % len(c["concave_corners"])
         out.append(line)

@@ -13,7 +13,8 @@ that at ``--points-tol`` (0: the trimmed polyline, within tol / 4 of the true of
 ``length``, ``corners`` and ``check`` (how the curves were checked against the true offset:
 ``offset_curves.offset_check``) — plus ``distance``,
 ``side``, ``join``, ``critical_distances`` (per side: ``cusp``, ``collision``,
-``first``, with their points in 3D) and ``section`` (the section itself).
+``first``, with their points in 3D; ``collision_sampled`` when the collision is a pair of grid
+samples, then within ``first_slack`` of the true one) and ``section`` (the section itself).
 
 ``--surface`` gives instead the section by the same plane of the offset *surface*
 at distance R of the faces (the path of the centre of a ball tool of radius R,

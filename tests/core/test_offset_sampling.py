@@ -176,3 +176,11 @@ def test_a_few_sample_outline_gets_a_coarse_grid_that_still_finds_its_bottleneck
     spacing = 24.0 / critical.MIN_GRID_POINTS
     assert abs(inside["collision"] - 1.0) <= spacing and inside["cusp"] is None
     assert critical.critical_distances(chains, "right", TOL)[0]["collision"] is None
+
+
+def test_a_sampling_over_its_limit_stops_before_evaluating_and_caches_nothing():
+    calls = []
+    piece = ellipse_piece(5.0, 3.0, calls)
+    assert sample_frames(piece, 1e-6, 2.0, limit=100) is None
+    assert not piece.cache and sum(calls) < 2000  # stopped at the first resampling, well before 2691
+    assert len(sample_frames(piece, 1e-6, 2.0)[0]) > 100

@@ -238,10 +238,11 @@ def _double_normal_cells(chains, tol):
 
 def collision_distance(chains, side, tol, cells=None):
     """(half the narrowest facing double-normal width on ``side`` or an end's contact radius
-    (see the module docstring), (P, Q), slack), (None, None, slack) if none. ``slack`` is how far
-    the distance may lie above the true one by the search's own approximation: twice the grid
-    spacing when a candidate was a grid pair not refined by Newton (across pieces, or a family
-    of double normals), else 0. ``cells``: ``_double_normal_cells(chains, tol)`` if already
+    (see the module docstring), (P, Q), slack, from_grid), (None, None, slack, False) if none.
+    ``slack`` is how far the distance may lie above the true one by the search's own
+    approximation: twice the grid spacing when a candidate was a grid pair not refined by Newton
+    (across pieces, or a family of double normals), else 0; ``from_grid``: the distance is such a
+    pair's (sampled, within ``slack``). ``cells``: ``_double_normal_cells(chains, tol)`` if already
     computed (for the other side)."""
     grid, dense, g1, (I, J) = cells or _double_normal_cells(chains, tol)
     pieces, ids, ts, chain_ids, arc, loop, P, T = grid
@@ -256,6 +257,7 @@ def collision_distance(chains, side, tol, cells=None):
     steps = np.hypot(*np.diff(P, axis=0).T)[chain_ids[:-1] == chain_ids[1:]]  # within chains only
     spacing = float(steps.max()) if len(steps) else 0.0
     sampled = False  # whether a candidate was a grid pair (its width within 2 spacing)
+    from_grid = False  # whether the best is one
     # narrowest first; stop when no cell can beat the best, after MAX_STALE cells without
     # improvement or MAX_NEWTON cells (a circle has a whole family of double normals)
     stale = 0  # valid candidates since the last real improvement (a family of double normals)
@@ -304,17 +306,17 @@ def collision_distance(chains, side, tol, cells=None):
             if not _empty_ball(dense, Pa, Pb, margin):
                 continue
             stale = 0 if width / 2 < best - tol else stale + 1
-            best, pair = width / 2, (Pa, Pb)
+            best, pair, from_grid = width / 2, (Pa, Pb), sol is None
     for E, Q in _end_pairs(chains, grid, side, size, best, spacing):
         if np.linalg.norm(Q - E) / 2 < best and _empty_ball(dense, E, Q, max(10 * tol, 1e-9 * size)):
-            best, pair = float(np.linalg.norm(Q - E)) / 2, (E, Q)
+            best, pair, from_grid = float(np.linalg.norm(Q - E)) / 2, (E, Q), False
     for radius, E, Y in _end_contacts(chains, grid, side, tol):
         if radius < best:
-            best, pair = radius, (E, Y)
+            best, pair, from_grid = radius, (E, Y), False
     slack = 2.0 * spacing if sampled else 0.0
     if pair is None:
-        return None, None, slack
-    return best, pair, slack
+        return None, None, slack, False
+    return best, pair, slack, from_grid
 
 
 def _end_contacts(chains, grid, side, tol):
@@ -474,12 +476,13 @@ def concave_corners(chains, side, tol, turns=None):
 def critical_distances(chains, side="both", tol=1e-7):
     """Per side, a dict: ``side``, ``cusp`` (+ ``cusp_at``), ``collision`` (+ ``collision_between``),
     ``concave_corners`` (points), ``first`` = min(cusp, collision) (None = never) and
-    ``first_slack`` (``collision_distance``'s slack)."""
+    ``first_slack`` (``collision_distance``'s slack; ``collision_sampled``: the collision distance is a
+    grid pair's, within that slack)."""
     out = []
     cells, turns = _double_normal_cells(chains, tol), corner_turns(chains)
     for s in SIDES[side]:
         cusp, at = cusp_distance(chains, s, tol)
-        coll, pair, slack = collision_distance(chains, s, tol, cells)
+        coll, pair, slack, from_grid = collision_distance(chains, s, tol, cells)
         corners = concave_corners(chains, s, tol, turns)
         finite = [v for v in (cusp, coll) if v is not None]
         out.append({
@@ -490,6 +493,7 @@ def critical_distances(chains, side="both", tol=1e-7):
             "concave_corners": [[float(v) for v in c] for c in corners],
             "first": min(finite) if finite else None,
             "first_slack": slack,
+            "collision_sampled": from_grid,
         })
     return out
 

@@ -278,9 +278,10 @@ def _kink_within(P, N, kappa, i, Pm, Nm, kappa_m, distance, tol):
     return ok & (_chord_error(P[i], Pm, P[i + 1]) <= 0.25 * tol)
 
 
-def sample_frames(piece, tol, distance):
+def sample_frames(piece, tol, distance, limit=None):
     """``(t, P, N, speed, kappa)`` sampled so that the chords of ``P + c N`` are within
-    ``tol / 4`` of the curve for every ``|c| <= distance`` (the source and both offsets).
+    ``tol / 4`` of the curve for every ``|c| <= distance`` (the source and both offsets);
+    with ``limit``, None (and nothing cached) as soon as more than that many samples are due.
 
     The deviation of ``P + cN`` from its chord at an interval's midpoint is at most
     ``e_P + |c| e_N`` with ``e_P`` the distance of ``P_m`` to the chord of ``P`` and
@@ -303,8 +304,9 @@ def sample_frames(piece, tol, distance):
         piece.cache[tol] = (math.inf, data, None)
         return data
     if piece.circle is not None:
-        data = _circle_samples(piece, tol, distance)
-        piece.cache[tol] = (distance, data, None)
+        data = _circle_samples(piece, tol, distance, limit)
+        if data is not None:
+            piece.cache[tol] = (distance, data, None)
         return data
     if cached is None:
         nodes = np.array([a] + list(piece.breaks) + [b])
@@ -349,12 +351,15 @@ def sample_frames(piece, tol, distance):
             bad[bad] = ~kink
         if not bad.any():
             break
-        data, fresh, e_mid, known = _resampled(piece, data, e_mid, idx[bad], np.sqrt(err[bad] / (0.25 * tol)))
+        resampled = _resampled(piece, data, e_mid, idx[bad], np.sqrt(err[bad] / (0.25 * tol)), limit)
+        if resampled is None:
+            return None
+        data, fresh, e_mid, known = resampled
     piece.cache[tol] = (distance, data, e_mid)
     return data
 
 
-def _resampled(piece, data, e_mid, bad, ratio):
+def _resampled(piece, data, e_mid, bad, ratio, limit=None):
     """The samples ``data`` with each run of consecutive bad intervals ``bad`` (sorted) sampled
     anew: a bound that falls as ``h^2`` is within ``tol / 4`` on ``1 / ratio`` of the interval
     (``ratio = sqrt(bound / (tol / 4))``), so a run needs ``W = sum ratio`` intervals; its inner
@@ -363,7 +368,7 @@ def _resampled(piece, data, e_mid, bad, ratio):
     ``2 L``: twice too many where the ratios are just above 1, as at a distance a little above the
     one sampled before). Returns ``(data, fresh, e_mid, known)``: the new intervals are fresh
     (``e_mid`` infinite), and ``known`` holds their midpoints' frames, evaluated with the new
-    samples in one call."""
+    samples in one call; None, before any evaluation, where that is more than ``limit`` samples."""
     t = data[0]
     gap = np.r_[True, np.diff(bad) != 1]
     run = np.cumsum(gap) - 1  # the run of each bad interval
@@ -381,9 +386,11 @@ def _resampled(piece, data, e_mid, bad, ratio):
     xp, fp = xp[order], fp[order]
     which = np.repeat(np.arange(runs), n - 1)
     k = np.arange(len(which)) - np.repeat(np.cumsum(n - 1) - (n - 1), n - 1) + 1  # 1 .. n - 1
-    t_new = np.interp(before[first][which] + W[which] * k / n[which], xp, fp)
     drop = np.zeros(len(t), bool)
     drop[bad[~gap]] = True  # the inner samples of each run
+    if limit is not None and len(t) - int(drop.sum()) + len(which) > limit:
+        return None
+    t_new = np.interp(before[first][which] + W[which] * k / n[which], xp, fp)
     starts = np.zeros(len(t), bool)
     starts[bad[gap]] = True  # each run's first sample starts a fresh interval
     old = np.nonzero(~drop)[0]
@@ -402,7 +409,7 @@ def _resampled(piece, data, e_mid, bad, ratio):
     return data, fresh_start, e_new, (t_mid, tuple(f[m:] for f in frames))
 
 
-def _circle_samples(piece, tol, distance):
+def _circle_samples(piece, tol, distance, limit=None):
     """The samples of an arc of radius ``r`` (``Piece.circle``, angle parameter) in closed form:
     ``P + c N`` is an arc of radius ``|r -+ c| <= r + distance``, whose chord over an angle
     ``h`` sags by ``rho (1 - cos(h / 2))``, so equal steps of at most ``2 acos(1 - tol / (4
@@ -411,6 +418,8 @@ def _circle_samples(piece, tol, distance):
     rho = piece.circle[1] + distance
     step = 2.0 * math.acos(max(1.0 - 0.25 * tol / rho, -1.0))
     steps = max(int(math.ceil((b - a) / step)), 2)
+    if limit is not None and steps + 1 > limit:
+        return None
     budget.require_at_most(steps, MAX_CIRCLE_STEPS, "samples of an arc of radius %g at tolerance %g"
                            % (piece.circle[1], tol))
     t = np.linspace(a, b, steps + 1)

@@ -292,9 +292,7 @@ def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progres
             paths.append(p)
             owner.append(c)
         report(c + 1, len(chains) + 1)
-    dist = SourceDistance(chains, tol, d)
-    wedges = [w for p in paths for w in p.wedges]
-    dist = SharpDistance(dist, wedges, d) if wedges else dist
+    dist = _LazyDistance(chains, tol, d, [w for p in paths for w in p.wedges])
     keep_tol = keep_tolerance(tol, d)
     points = []
     collapsed = _collapsed(paths, tol)
@@ -334,6 +332,20 @@ def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progres
     report(len(chains) + 1, len(chains) + 1)
     messages += _vanished_messages(chains, paths, owner, result, d)
     return OffsetResult(result, messages, d, side, join, points, tol)
+
+
+class _LazyDistance:
+    """The distance to the source (``SourceDistance``, with the miter kites of ``wedges``:
+    ``SharpDistance``), built on its first call: an offset that is not cut asks for none."""
+
+    def __init__(self, chains, tol, distance, wedges):
+        self.args, self.wedges, self.fn = (chains, tol, distance), wedges, None
+
+    def __call__(self, pts):
+        if self.fn is None:
+            fn = SourceDistance(*self.args)
+            self.fn = SharpDistance(fn, self.wedges, self.args[2]) if self.wedges else fn
+        return self.fn(pts)
 
 
 def _untrimmed(paths, critical, distance, keep_tol):
