@@ -93,7 +93,7 @@ def critical_lines(critical):
     out = []
     for c in critical:
         line = "%s: cusps from d = %s, collisions from d = %s" % (c["side"], fmt(c["cusp"]), fmt(c["collision"]))
-        if c.get("collision_sampled"):
+        if c["collision_sampled"]:
             line += " (from grid samples, within %.3g)" % c["first_slack"]
         if c["concave_corners"]:
             line += ", %d concave corners (trimmed at any d)" % len(c["concave_corners"])

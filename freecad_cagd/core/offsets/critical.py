@@ -336,15 +336,16 @@ def _end_contacts(chains, grid, side, tol):
     there, which the cusp distance bounds already: the grid points within one step of ``E`` are
     left out (``g`` vanishes at ``E`` itself, where Newton from them would go)."""
     pieces, ids, ts, chain_ids, arc, loop, P, T = grid
-    rows = []  # (end index, grid row, bracket rows)
+    rows = []  # (end index, grid row, f there) of each candidate
     ends = []
     for c, chain in enumerate(chains):
         if chain.closed:
             continue
         own = np.nonzero(chain_ids == c)[0][[0, -1]]  # the grid rows at its ends
         for piece, at_end, e in ((chain.pieces[0], False, own[0]), (chain.pieces[-1], True, own[1])):
-            E, D1, _ = piece.frames([piece.domain[1] if at_end else piece.domain[0]])  # (an interpolant
-            N = side * np.array([-D1[0, 1], D1[0, 0]]) / np.hypot(*D1[0])  # is exact at its span's ends)
+            # (an interpolant is exact at its spans' ends: these are the exact frames)
+            E, D1, _ = piece.frames([piece.domain[1] if at_end else piece.domain[0]])
+            N = side * np.array([-D1[0, 1], D1[0, 0]]) / np.hypot(*D1[0])
             f = _contact_radii(P, E[0], N, tol)
             f[max(e - 1, 0):e + 2] = np.inf  # E itself (f = 0 / 0) and its neighbours, whose brackets hold it
             lows = np.nonzero(np.isfinite(f) & (f <= np.r_[np.inf, f[:-1]]) & (f <= np.r_[f[1:], np.inf]))[0]

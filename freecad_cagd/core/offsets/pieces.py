@@ -285,9 +285,10 @@ def sample_frames(piece, tol, distance, limit=None):
 
     The deviation of ``P + cN`` from its chord at an interval's midpoint is at most
     ``e_P + |c| e_N`` with ``e_P`` the distance of ``P_m`` to the chord of ``P`` and
-    ``e_N = |N_m - (N_0 + N_1)/2|``; intervals where ``e_P + d e_N > tol/4`` are halved
-    (the first pass also probes the quarter points, which catch symmetric S-shapes), except
-    where the chords themselves pass at a kink of the normal (``_kink_within``).
+    ``e_N = |N_m - (N_0 + N_1)/2|``; each run of intervals where ``e_P + d e_N > tol/4`` is
+    sampled anew by that bound (``_resampled``; the first pass also probes the quarter points,
+    which catch symmetric S-shapes), except where the chords themselves pass at a kink of the
+    normal (``_kink_within``).
     Starts from ``piece.min_samples`` equal steps between breaks; cached on the piece
     per tolerance with each interval's midpoint ``e_P, e_N``, so that a larger distance
     probes again only the intervals whose bound it exceeds (and those accepted as kinks).

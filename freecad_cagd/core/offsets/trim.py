@@ -311,15 +311,23 @@ def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progres
                                       "to a point nearer than d"))
     live = [k for k in range(len(paths)) if k not in collapsed]
     paths, owner = [paths[k] for k in live], [owner[k] for k in live]
-    if critical is not None and _untrimmed(paths, critical, d, keep_tol) and not extent.crossing():
+    if critical is not None and _untrimmed(paths, critical, d, keep_tol, extent):
         messages.append("d = %.9g is below the first critical distance (%s) and the offset has no corner or "
                         "cusp: the raw offset is the trimmed one, not cut"
                         % (d, ", ".join("%s %.9g" % (c["side"], c["first"]) if c["first"] is not None else
                                         "%s none" % c["side"] for c in critical)))
         result = assemble(paths, _split(paths, [[] for _ in paths]))
-        report(len(chains) + 1, len(chains) + 1)
-        return OffsetResult(result, messages + _vanished_messages(chains, paths, owner, result, d), d, side, join,
-                            points, tol)
+    else:
+        result = trim(paths, dist, d, tol, *_cutters_and_circles(chains, d, side, join, tol, extent))
+    report(len(chains) + 1, len(chains) + 1)
+    messages += _vanished_messages(chains, paths, owner, result, d)
+    return OffsetResult(result, messages, d, side, join, points, tol)
+
+
+def _cutters_and_circles(chains, d, side, join, tol, extent):
+    """What only cuts the raw paths in the trimming: the other side's raw offsets (not the inside
+    of a closed chain narrower than ``2 d``) and the circles about the open ends (none for the
+    closed tubes of both sides with round joins)."""
     capped = side == "both" and join == "round"  # open chains are then closed tubes
     circles = [] if capped else [EndCircle(P, d, tol) for chain in chains if not chain.closed
                                  for P in (chain.pieces[0].start(), chain.pieces[-1].end())]
@@ -328,10 +336,7 @@ def offset_chains(chains, distance, side="both", join="sharp", tol=1e-7, progres
     for c, chain in enumerate(chains if other else ()):  # the other side's raw offsets cut too
         if not (chain.closed and other == (1,) and d > extent.half_width(c) + tol):  # (no inside left)
             cutters += raw_offset_paths(chain, other, d, join, tol)
-    result = trim(paths, dist, d, tol, cutters, circles)
-    report(len(chains) + 1, len(chains) + 1)
-    messages += _vanished_messages(chains, paths, owner, result, d)
-    return OffsetResult(result, messages, d, side, join, points, tol)
+    return cutters, circles
 
 
 class _LazyDistance:
@@ -348,13 +353,15 @@ class _LazyDistance:
         return self.fn(pts)
 
 
-def _untrimmed(paths, critical, distance, keep_tol):
+def _untrimmed(paths, critical, distance, keep_tol, extent):
     """Whether ``distance`` lies below every side's first critical distance by more than its slack
-    and ``keep_tol``, no side has a concave corner, and the raw ``paths`` are offsets of pieces
-    only (no join: no corner) without cusps."""
+    and ``keep_tol``, no side has a concave corner, the raw ``paths`` are offsets of pieces only
+    (no join: no corner) without cusps, and the source chains cross neither each other nor
+    themselves (``extent.crossing``, asked last: it costs a crossing search)."""
     return all(c["first"] is None or distance < c["first"] - max(c["first_slack"], keep_tol) for c in critical) \
         and not any(c["concave_corners"] for c in critical) \
-        and all(kind == "piece" for p in paths for kind, _piece, _side in p.runs) and not any(p.cusps for p in paths)
+        and all(kind == "piece" for p in paths for kind, _piece, _side in p.runs) \
+        and not any(p.cusps for p in paths) and not extent.crossing()
 
 
 def _collapsed(paths, tol):
