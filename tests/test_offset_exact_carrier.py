@@ -267,3 +267,31 @@ def test_a_sliver_between_corners_of_a_sketch_curve_is_dropped(doc):
     (out,) = owned_sketches(offset)
     assert offset.Report[0].split(": ")[1].startswith("1 curves (1 closed)")
     assert min(gaps_to(plain.Shape, out, d, 24)) >= -1e-6 * size
+
+
+def test_offset_of_a_section_across_many_patches_is_as_compact_as_the_section(doc):
+    """The benchmark's 13 x 13-pole face (a random bicubic height field of 10 x 10 patches)
+    cut by the middle oblique plane, offset to the left by 2 % of its size: the offset's
+    curves are B-splines fitted to the true offset's points, with C2 knots where the
+    section passes from one patch to the next (its third derivative jumps there). They hold
+    no more poles in all than the section's own sketch (the form made from span chains held
+    963 against the section's 803), and every point of them is at d from the section's
+    curves (OCC's distances; each curve within the tolerance of its true curve)."""
+    import os
+    import sys
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "benchmarks"))
+    from bench_section_e2e import NORMAL, face_of, levels_across
+    from freecad_cagd.app.section_compute import default_tolerance
+    face = face_of("poles13x13")
+    src = doc.addObject("Part::Feature", "Face")
+    src.Shape = face
+    tol = default_tolerance([face])
+    (sketch,) = owned_sketches(make_section(src, NORMAL, levels_across(face, NORMAL, 1), doc=doc))
+    d = 0.02 * face.BoundBox.DiagonalLength
+    (out,) = owned_sketches(make_offset(sketch, d, side="left", doc=doc))
+    poles = [g.NbPoles for g in out.Geometry if isinstance(g, Part.BSplineCurve)]
+    assert poles and sum(poles) <= sum(g.NbPoles for g in sketch.Geometry if isinstance(g, Part.BSplineCurve))
+    source = sketch.Shape
+    for edge in out.Shape.Edges:
+        for p in edge.discretize(60):
+            assert abs(Part.Vertex(p).distToShape(source)[0] - d) <= 2 * tol

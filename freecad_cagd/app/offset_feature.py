@@ -103,9 +103,10 @@ def critical_lines(critical):
 
 def check_line(check):
     """The report's line saying how the offset curves were checked (``offset_curves.offset_check``)."""
-    return ("curves checked against the true offset C + dN at %d points per span (largest error %.2g, "
-            "within %.3g; lines and arcs within it at their true points; sampled, not certified)"
-            % (check["points_per_span"], check["max_error"], check["tol"]))
+    return ("curves checked against the true offset C + dN (%d B-splines at every point of the offset "
+            "sampler they were fitted to; span chains at %d points per span; largest error %.2g, within %.3g; "
+            "lines and arcs within it at their true points; sampled, not certified)"
+            % (check["fitted_to_points"], check["points_per_span"], check["max_error"], check["tol"]))
 
 
 def preview_critical_distances(source, side="both", tol=None):

@@ -108,3 +108,28 @@ def test_a_chain_off_the_exact_frames_is_built_again_on_them():
         u = np.linspace(chain.breaks[0], chain.breaks[-1], 2000)
         assert distance_to_offset(chain.evaluate(u)).max() <= 0.5 * TOL
         assert chain.check["max_error"] <= 0.5 * TOL
+
+
+def _bspline_points(spline, k):
+    """``k`` points of a {"degree", "knots", "mults", "poles"} B-spline (scipy's evaluation)."""
+    from scipy.interpolate import BSpline
+    knots = np.repeat(spline["knots"], spline["mults"])
+    curve = BSpline(knots, np.asarray(spline["poles"], float), spline["degree"])
+    return curve(np.linspace(knots[0], knots[-1], k))
+
+
+def test_an_uncut_offset_is_one_compact_bspline_within_tolerance_of_the_true_offset():
+    """The ellipse arc's right offset at d = 0.7 (below its cusp distance b^2 / a = 0.8: not
+    cut) is written as one quintic B-spline fitted to the offset sampler's true points: at
+    2000 points (scipy's evaluation) it is within the tolerance of the closed-form offset,
+    its sampled error is below the share asked, and it has far fewer poles than the sampler
+    has points."""
+    from freecad_cagd.core.curves.compact import CompactSpline
+    from freecad_cagd.core.curves.offset_curves import written_offsets
+    piece = ellipse([])
+    result = offset_chains(chain_pieces([piece], 1e-9), D, "right", "sharp", TOL)
+    (shapes,) = written_offsets(result.chains, D, TOL)
+    (form,) = shapes
+    assert isinstance(form, CompactSpline) and form.error <= 0.75 * TOL
+    assert distance_to_offset(_bspline_points(form.spline, 2000)).max() <= TOL
+    assert len(form.spline["poles"]) * 10 < len(sample_frames(piece, TOL, D)[0])

@@ -57,11 +57,13 @@ MAX_SPANS = 100  # longer chains are written as they are (bounded work)
 
 
 class CompactSpline:
-    """A B-spline form {"degree", "knots", "mults", "poles", "weights"} and its sampled error."""
+    """A B-spline form {"degree", "knots", "mults", "poles", "weights"}, its sampled error and
+    whether it was fitted to given points (``fit_points``) or to points projected from a
+    chain (``compact_forms``)."""
     kind = "bspline"
 
-    def __init__(self, spline, error):
-        self.spline, self.error = spline, float(error)
+    def __init__(self, spline, error, to_points=False):
+        self.spline, self.error, self.to_points = spline, float(error), to_points
 
     def to_bspline(self):
         return self.spline
@@ -100,7 +102,7 @@ def _samples(chains, counts, before=None):
 
 
 def _joints(chain, at):
-    """Parameters of the chain's breaks where one piece (carrier curve) meets the next."""
+    """Parameters ``at`` of the chain's breaks where one piece (carrier curve) meets the next."""
     piece = np.stack([chain.span_carrier, chain.curve_ids], axis=1)
     return at[1:-1][np.any(piece[1:] != piece[:-1], axis=1)]
 
@@ -118,11 +120,16 @@ def _hot_joints(brk, joints, u, err, tol):
     return joints[(at > tol) & (at > JOINT_FACTOR * away)]
 
 
+def _thin_fit_spans(brk, u):
+    """The fit spans (breaks ``brk``) holding fewer than ``SAMPLES_PER_FIT_SPAN`` of the samples ``u``."""
+    held = np.bincount(np.clip(np.searchsorted(brk, u, side="right") - 1, 0, len(brk) - 2), minlength=len(brk) - 1)
+    return np.nonzero(held < SAMPLES_PER_FIT_SPAN)[0]
+
+
 def _thin_chain_spans(brk, u, at):
     """The chain spans (breaks ``at`` in ``u``) that meet a fit span (breaks ``brk``) holding
     fewer than ``SAMPLES_PER_FIT_SPAN`` samples: they get twice as many samples."""
-    held = np.bincount(np.clip(np.searchsorted(brk, u, side="right") - 1, 0, len(brk) - 2), minlength=len(brk) - 1)
-    g = np.nonzero(held < SAMPLES_PER_FIT_SPAN)[0]
+    g = _thin_fit_spans(brk, u)
     if not len(g):
         return np.zeros(len(at) - 1, bool)
     meets = (at[None, :-1] < brk[g + 1, None]) & (at[None, 1:] > brk[g, None])  # (thin fit spans, chain spans)
@@ -147,24 +154,19 @@ def _split(brk, bad, parts):
     return np.concatenate(out) if out else np.zeros(0)
 
 
-def compact_forms(chains, tol):
-    """A :class:`CompactSpline` within ``tol`` of each chain's true curve, or None where the
-    chain's own B-spline is as small (see the module docstring)."""
-    out = [None] * len(chains)
-    own = np.array([c.pole_count() for c in chains], int)
-    state = {}
-    tried = [k for k, c in enumerate(chains)
-             if DEGREE + 1 < own[k] and c.spans <= MAX_SPANS and c.qcp is not None and np.isfinite(c.qcp).all()]
-    first_counts = [np.full(chains[k].spans, PER_CHAIN_SPAN) for k in tried]
-    for k, count, (x, u, at) in zip(tried, first_counts, _samples([chains[k] for k in tried], first_counts)):
-        first_spans = max(1, chains[k].spans // FIRST_RATIO)
-        brk = at[np.round(np.linspace(0, chains[k].spans, first_spans + 1)).astype(int)]
-        state[k] = {"x": x, "u": u, "at": at, "count": count, "joints": _joints(chains[k], at),
-                    "breaks": brk, "mults": np.ones(first_spans - 1, int)}
+def _search(state, tol, denser):
+    """The knot search of the module docstring on every curve of ``state`` together:
+    ``state[k]`` holds its samples ``x`` at chord parameters ``u``, its ``breaks`` and inner
+    ``mults``, candidate ``joints``, whether it is ``closed`` and the ``most`` poles it may
+    have (fewer than that). ``denser(thin)`` is given the curves ``[k]`` whose refined breaks left a fit span
+    with fewer than ``SAMPLES_PER_FIT_SPAN`` samples; it samples those it can anew (updating
+    their state) and returns them; the others are given up. Returns ``{k: CompactSpline}``
+    for the curves found within ``tol``."""
+    out = {}
     pending = list(state)
     for _ in range(ROUNDS):
         budget.check("fitting the sketch curves")
-        pending = [k for k in pending if DEGREE + 1 + int(state[k]["mults"].sum()) < GAIN * own[k]]
+        pending = [k for k in pending if DEGREE + 1 + int(state[k]["mults"].sum()) < state[k]["most"]]
         if not pending:
             break
         x = np.vstack([state[k]["x"] for k in pending])
@@ -175,14 +177,14 @@ def compact_forms(chains, tol):
         counts = np.bincount(local)
         first = np.concatenate([[0], np.cumsum(counts)[:-1]])
         ends = x[first + counts - 1].copy()
-        loops = np.array([chains[k].closed for k in pending])
-        ends[loops] = x[first][loops]  # a closed chain's form ends where it starts
+        loops = np.array([state[k]["closed"] for k in pending])
+        ends[loops] = x[first][loops]  # a closed curve's form ends where it starts
         poles = lsq_spline.solve(knots, N, fp, x, x[first], ends)
         gspan = knots.first_span[local] + knots.span_of(local, u)
         sample_err = np.linalg.norm(lsq_spline.values(poles, N, fp) - x, axis=1)
         err = np.zeros(int(knots.spans.sum()))
         np.maximum.at(err, gspan, sample_err)
-        keep_going, denser = [], []
+        keep_going, thin = [], []
         for j, k in enumerate(pending):
             st = state[k]
             e = err[knots.first_span[j]:knots.first_span[j] + knots.spans[j]]
@@ -199,21 +201,88 @@ def compact_forms(chains, tol):
             brk, mult = _with_knots(brk, st["mults"], fresh, JOINT_MULT, st["u"][-1])
             brk, mult = _with_knots(brk, mult, _split(st["breaks"], bad, parts), 1, st["u"][-1])
             st["breaks"], st["mults"] = brk, mult
-            thin = _thin_chain_spans(brk, st["u"], st["at"])
-            if thin.any():
-                count = np.where(thin, 2 * st["count"], st["count"])
-                if count.max() > MAX_PER_CHAIN_SPAN:
-                    continue  # too thinly sampled at the densest sampling: its own B-spline
-                denser.append((k, count))
             keep_going.append(k)
-        resampled = _samples([chains[k] for k, _ in denser], [count for _, count in denser],
-                             [(state[k]["count"], state[k]["x"]) for k, _ in denser])
-        for (k, count), (x_k, u_k, at) in zip(denser, resampled):
+            if len(_thin_fit_spans(brk, st["u"])):
+                thin.append(k)
+        kept = set(denser(thin)) if thin else set()
+        pending = [k for k in keep_going if k in kept or k not in thin]
+    return out
+
+
+def compact_forms(chains, tol):
+    """A :class:`CompactSpline` within ``tol`` of each chain's true curve, or None where the
+    chain's own B-spline is as small (see the module docstring)."""
+    own = np.array([c.pole_count() for c in chains], int)
+    state = {}
+    tried = [k for k, c in enumerate(chains)
+             if DEGREE + 1 < own[k] and c.spans <= MAX_SPANS and c.qcp is not None and np.isfinite(c.qcp).all()]
+    first_counts = [np.full(chains[k].spans, PER_CHAIN_SPAN) for k in tried]
+    for k, count, (x, u, at) in zip(tried, first_counts, _samples([chains[k] for k in tried], first_counts)):
+        first_spans = max(1, chains[k].spans // FIRST_RATIO)
+        brk = at[np.round(np.linspace(0, chains[k].spans, first_spans + 1)).astype(int)]
+        state[k] = {"x": x, "u": u, "at": at, "count": count, "joints": _joints(chains[k], at), "breaks": brk,
+                    "mults": np.ones(first_spans - 1, int), "closed": chains[k].closed, "most": GAIN * own[k]}
+
+    def denser(thin):
+        """Twice the samples in the chain spans that meet a thin fit span (``MAX_PER_CHAIN_SPAN``
+        at most: a chain that would need more is given up, its own B-spline written)."""
+        asked = []
+        for k in thin:
+            st = state[k]
+            count = np.where(_thin_chain_spans(st["breaks"], st["u"], st["at"]), 2 * st["count"], st["count"])
+            if count.max() <= MAX_PER_CHAIN_SPAN:
+                asked.append((k, count))
+        resampled = _samples([chains[k] for k, _ in asked], [count for _, count in asked],
+                             [(state[k]["count"], state[k]["x"]) for k, _ in asked])
+        for (k, count), (x_k, u_k, at) in zip(asked, resampled):
             st = state[k]
             st["breaks"], st["joints"] = (np.interp(st[n], st["at"], at) for n in ("breaks", "joints"))
             st.update(x=x_k, u=u_k, at=at, count=count)
-        pending = keep_going
-    return out
+        return [k for k, _ in asked]
+
+    found = _search(state, tol, denser)
+    return [found.get(k) for k in range(len(chains))]
+
+
+def fit_points(curves, tol):
+    """A :class:`CompactSpline` within ``tol`` of fixed samples, or None: ``curves`` is a list
+    of ``(x, breaks, joints, closed)``: the samples ``x`` (R, dim) of one curve in order
+    (dense: the polyline through them is within the caller's share of the curve), its first
+    inner breaks and its joints as indices into ``x``. Chord parameters; end poles at the
+    first and last samples (the first one for a ``closed`` curve); the search of the module
+    docstring, its joints given knots of multiplicity ``JOINT_MULT`` where they get hot. A
+    curve not found so is searched again with those knots at every joint from the start
+    (dense samples can leave the error above ``tol`` all along at first, where no joint
+    stands out: a section across 10 x 10 patches got none within 8 fits, and 278 poles so).
+    A curve whose fit spans would hold fewer than ``SAMPLES_PER_FIT_SPAN`` samples, or that
+    is not within ``tol`` after ``ROUNDS`` fits, gets None (its samples are too few for this
+    form)."""
+    found = {}
+    for joints_first in (False, True):
+        state = {}
+        for k, (x, at, joints, closed) in enumerate(curves):
+            if k not in found:
+                st = _points_state(x, at, joints, closed, joints_first)
+                if st is not None:
+                    state[k] = st
+        found.update(_search(state, tol, lambda thin: []))
+    for form in found.values():
+        form.to_points = True
+    return [found.get(k) for k in range(len(curves))]
+
+
+def _points_state(x, at, joints, closed, joints_first):
+    """The search state of :func:`fit_points` for one curve (None for too few samples)."""
+    x = np.asarray(x, float)
+    u = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
+    brk = u[np.unique(np.r_[0, np.asarray(at, int), len(x) - 1])]
+    if len(x) < SAMPLES_PER_FIT_SPAN or not u[-1] > 0 or (np.diff(brk) <= 0).any():
+        return None
+    joints = u[np.asarray(joints, int)]
+    mults = np.ones(len(brk) - 2, int)
+    if joints_first:
+        brk, mults = _with_knots(brk, mults, joints, JOINT_MULT, u[-1])
+    return {"x": x, "u": u, "breaks": brk, "mults": mults, "joints": joints, "closed": closed, "most": np.inf}
 
 
 def written_forms(chains, tol):

@@ -1,24 +1,29 @@
-"""The trimmed offset as curves on the true offset: lines, arcs and chains of spans.
+"""The trimmed offset as curves on the true offset: lines, arcs and B-splines.
 
 Each part of an ``offsets.assemble.OffsetChain`` is made of stretches of one raw run each
 (``OffsetChain.runs``: path, run, points, path positions):
 
 * a stretch of a run offsetting a source piece lies on the true offset
-  ``O(t) = P(t) + s d N(t)`` (``s`` the side): its points, within ``tol / 4`` of ``O``, are
-  given parameters (interpolated from the run's samples); every ``NODE_STRIDE``-th of
-  them (and the last) is a node: a sample of the run is a point of ``O`` at its own
-  parameter already, a cut between two samples is projected onto ``O`` (Gauss-Newton on
-  ``|O(t) - X|``); from those nodes a chain of cubic Hermite spans is built on :class:`OffsetCarrier`
-  (``build.build_chains``: exact points and tangents of ``O``, checked against ``O``
-  within ``tol / 2``; ``O' = P' (1 - s d k)``); a chain within ``tol / 2`` of a line or a
-  circle is that line or arc (``primitives.recognise``);
+  ``O(t) = P(t) + s d N(t)`` (``s`` the side): its points are the offset sampler's, within
+  ``tol / 4`` of ``O`` as a polyline, each a point of ``O`` at its own parameter; its ends
+  and its cuts between two samples are put on ``O`` (a cut projected by Gauss-Newton on
+  ``|O(t) - X|``). Where those points lie within ``tol / 2`` of a line or a circle it is
+  that line or arc (``primitives.recognise_points``); else it is the quintic B-spline
+  fitted to them (``compact.fit_points``, within ``CHAIN_SHARE tol`` at every point; C2
+  knots where the piece's third derivative may jump, ``Piece.joints``), its points checked
+  on the exact frames where the piece interpolates them (``Piece.exact``: every
+  ``EXACT_STRIDE``-th point); where no such form is found, a chain of cubic Hermite spans
+  built from every ``NODE_STRIDE``-th point on :class:`OffsetCarrier` (``build.build_chains``:
+  exact points and tangents of ``O``, checked against ``O`` within ``tol / 2``;
+  ``O' = P' (1 - s d k)``), or its line or arc (``primitives.recognise``);
 * a stretch of a straight or circular piece (``Piece.straight``, ``Piece.circle``) is its
   segment, or the arc of radius ``r -+ d`` about the same centre, exactly;
 * a join arc or end cap is the arc of radius ``d`` about its centre, exactly;
 * miter legs (and anything else: bridges, cutters) are straight segments, exactly.
 
 ``offset_curves(chains, distance, tol)``: per offset chain, per part, a list of
-``primitives.Line``, ``primitives.Arc`` or :class:`chain.SpanChain` in order.
+``primitives.Line``, ``primitives.Arc``, ``compact.CompactSpline`` or :class:`chain.SpanChain`
+in order.
 ``written_offsets(chains, distance, tol)``: per offset chain, its curves in order as a sketch
 writes them: a span chain as its compact B-spline (``compact.compact_forms``, within
 ``CHAIN_SHARE tol`` of the true offset, as the chain) where that has fewer poles.
@@ -33,8 +38,8 @@ from freecad_cagd.core.precision import CONFUSION
 
 from . import bezier_spans
 from .build import CHAIN_SHARE, CHECKS, build_chains
-from .compact import compact_forms
-from .primitives import Arc, Line, recognise
+from .compact import FIRST_RATIO, compact_forms, fit_points
+from .primitives import Arc, Line, recognise, recognise_points
 
 GAUSS_NEWTON = 4  # steps projecting a stretch's points onto the true offset
 SLIVER = 1e-3  # stretches shorter than this many tolerances (or CONFUSION) are rounding, not drawn
@@ -43,6 +48,9 @@ NODE_STRIDE = 64  # the chain starts from every 64th point and refines where the
 # offset's polyline is within tol / 4, so 64 of its steps turn by 64 sqrt(2 tol / R) (0.03 rad at
 # tol = 1e-7 R), where a cubic Hermite span is orders of magnitude within tol / 2 and its check,
 # at samples, costs no evaluation
+EXACT_STRIDE = 8  # every 8th point of a stretch fitted directly is evaluated on the exact frames too
+MAX_DEVIATION = 0.1  # ... and the stretch is left to the chain where they are this share of the fit's
+# tolerance apart (an interpolant within its estimate is 1e-12 of the size off)
 
 
 class OffsetCarrier:
@@ -224,7 +232,7 @@ def _arc(centre, radius, pts, tol):
 
 def offset_curves(chains, distance, tol):
     """See the module docstring."""
-    out, pending, curves, nodes = [], [], [], []
+    out, stretches = [], []
     for chain in chains:
         per_part = []
         for records in chain.runs:
@@ -240,16 +248,10 @@ def offset_curves(chains, distance, tol):
                 if kind == "piece" and piece is not None:
                     t = _guess_params(path, run, pos)
                     if t is not None:
-                        keep = np.unique(np.r_[np.arange(0, len(t), NODE_STRIDE), len(t) - 1])
-                        t = t[keep]
-                        cut = np.nonzero(np.asarray(pos, float)[keep] % 1.0 != 0.0)[0]  # between samples
-                        if cut.size:
-                            t[cut] = _project(piece, side, distance, np.asarray(pts, float)[keep][cut], t[cut])
-                        pending.append((len(out), len(per_part), len(shapes), pts, chain.closed and
-                                        len(chain.parts) == 1 and len(records) == 1))
-                        curves.append((piece, side))
-                        nodes.append(np.column_stack([t, np.zeros(len(t))]))
-                        shapes.append(None)  # the chain, built below with all the others
+                        stretches.append(_Stretch((len(out), len(per_part), len(shapes)), piece, side, t,
+                                                  np.asarray(pts, float), np.asarray(pos, float), chain.closed and
+                                                  len(chain.parts) == 1 and len(records) == 1))
+                        shapes.append(None)  # its curve, made below with all the others
                         continue
                 if kind == "arc" and run in path.centres:
                     shapes.append(_arc(path.centres[run], distance, np.asarray(pts, float), tol))
@@ -257,20 +259,151 @@ def offset_curves(chains, distance, tol):
                     shapes.append(_line(pts, tol))
             per_part.append(shapes)
         out.append(per_part)
+    for st, shape in zip(stretches, _stretch_curves(stretches, distance, tol)):
+        c, p, s = st.slot
+        out[c][p][s] = shape
+    return [[_merged([x for x in shapes if x is not None], tol) for shapes in per_part] for per_part in out]
+
+
+class _Stretch:
+    """A stretch of the offset of one source piece: its ``slot`` (chain, part, shape), the
+    ``piece`` and ``side``, the piece parameters ``t`` of its points ``pts`` (samples of the true
+    offset where their path position ``pos`` is a whole number; cuts between samples
+    elsewhere) and whether it is a whole ``closed`` offset curve."""
+
+    def __init__(self, slot, piece, side, t, pts, pos, closed):
+        self.slot, self.piece, self.side, self.t, self.pts, self.pos = slot, piece, side, t, pts, pos
+        self.closed = bool(closed)
+
+
+def _stretch_curves(stretches, distance, tol):
+    """The curve of each stretch: its true points (:func:`_on_offset`) fitted directly
+    (:func:`_fitted_stretches`) where that succeeds, else the chain of cubic Hermite spans
+    built from every ``NODE_STRIDE``-th of them (:func:`_chain_curves`); None for a stretch
+    within rounding of one point."""
+    for st in stretches:
+        st.t, st.pts = _on_offset(st, distance)
+    shapes = _fitted_stretches(stretches, distance, tol)
+    rest = [k for k, shape in enumerate(shapes) if shape is None]
+    for k, shape in zip(rest, _chain_curves([stretches[k] for k in rest], distance, tol)):
+        shapes[k] = shape
+    return [None if shape is _DROPPED else shape for shape in shapes]
+
+
+_DROPPED = object()  # a stretch within rounding of one point: nothing is drawn
+
+
+def _on_offset(st, distance):
+    """(parameters, points) of a stretch, all on the true offset: its cuts between samples
+    projected onto it (Gauss-Newton on ``|O(t) - X|``), its ends and cuts evaluated there (its
+    first point may be the vertex its run starts from, shared with the run before)."""
+    t, pts = np.array(st.t, float), np.array(st.pts, float)
+    cut = np.nonzero(st.pos % 1.0 != 0.0)[0]
+    if cut.size:
+        t[cut] = _project(st.piece, st.side, distance, pts[cut], t[cut])
+    fresh = np.unique(np.r_[0, cut, len(t) - 1])
+    pts[fresh] = _offset_points(st.piece, st.side, distance, t[fresh])
+    return t, pts
+
+
+def _offset_points(piece, side, distance, t, exact=False):
+    """``O(t) = P(t) + s d N(t)`` of ``piece`` (``exact``: on its exact frames)."""
+    P, D1, D2 = piece.frames(t, exact)
+    return P + side * distance * frame_quantities(D1, D2)[0]
+
+
+def _fitted_stretches(stretches, distance, tol):
+    """Per stretch, a line or an arc within ``tol / 2`` of its points
+    (``primitives.recognise_points``), else its compact B-spline fitted to them
+    (``compact.fit_points`` within ``CHAIN_SHARE tol``, less the deviation below), or None
+    where neither is found or the exact check fails; ``_DROPPED`` when its points lie within
+    twice the sliver of each other. Its points lie on the offset of the piece's frames, the
+    exact frames where those are exact; where a piece interpolates its exact frames
+    (``Piece.exact``) every ``EXACT_STRIDE``-th point (and the last) is evaluated on them (one
+    call per piece for all its stretches): the largest distance of those points from the
+    interpolated ones is the deviation, added to the fit's error; a stretch whose deviation is
+    above ``MAX_DEVIATION`` of its share is left to the chain, which is checked and built on
+    the exact frames."""
+    share = CHAIN_SHARE * tol
+    deviation = _exact_deviations(stretches, distance)
+    out, fits, fitted = [None] * len(stretches), [], []
+    for k, st in enumerate(stretches):
+        if np.hypot(*np.diff(st.pts, axis=0).T).sum() <= 2 * _sliver(tol):
+            out[k] = _DROPPED
+            continue
+        if deviation[k] > MAX_DEVIATION * share:
+            continue
+        shape = recognise_points(st.pts, st.closed, 0.5 * tol - deviation[k])
+        if shape is not None:
+            out[k] = shape
+            continue
+        fits.append((st.pts, _inside(st.piece.breaks, st.t)[FIRST_RATIO - 1::FIRST_RATIO], _inside(st.piece.joints, st.t),
+                     st.closed))
+        fitted.append(k)
+    for k, form in zip(fitted, fit_points(fits, share - deviation[fitted].max()) if fits else []):
+        if form is not None:
+            form.error += deviation[k]
+            out[k] = form
+    return out
+
+
+def _exact_deviations(stretches, distance):
+    """Per stretch, the largest distance of its points from the same points on the exact
+    frames, at every ``EXACT_STRIDE``-th point and the last (0 where its piece's frames are
+    exact)."""
+    dev = np.zeros(len(stretches))
+    by_piece = {}
+    for k, st in enumerate(stretches):
+        if st.piece.exact is not None:
+            by_piece.setdefault((id(st.piece), st.side), []).append(k)
+    for ks in by_piece.values():
+        rows = [np.unique(np.r_[np.arange(0, len(stretches[k].t), EXACT_STRIDE), len(stretches[k].t) - 1]) for k in ks]
+        first = stretches[ks[0]]
+        truth = _offset_points(first.piece, first.side, distance,
+                               np.concatenate([stretches[k].t[r] for k, r in zip(ks, rows)]), exact=True)
+        start = 0
+        for k, r in zip(ks, rows):
+            gap = np.hypot(*(truth[start:start + len(r)] - stretches[k].pts[r]).T)
+            dev[k] = gap.max() if np.isfinite(gap).all() else np.inf
+            start += len(r)
+    return dev
+
+
+def _inside(params, t):
+    """Indices into ``t`` (monotone) of the samples at ``params`` strictly inside it (the
+    sampler puts a sample at every break of its piece), in order."""
+    sign = 1.0 if t[-1] >= t[0] else -1.0
+    ts, inner = sign * t, sign * np.asarray(params, float)
+    inner = np.sort(inner[(inner > ts[0]) & (inner < ts[-1])])
+    return np.unique(np.clip(np.searchsorted(ts, inner), 1, len(t) - 2))
+
+
+def _chain_curves(stretches, distance, tol):
+    """Per stretch, the chain of cubic Hermite spans on :class:`OffsetCarrier` from every
+    ``NODE_STRIDE``-th of its points (and the last), checked on the exact frames
+    (:func:`_exactly_checked`), as a line or an arc where it is one within ``tol / 2``."""
+    if not stretches:
+        return []
+    curves = [(st.piece, st.side) for st in stretches]
+    nodes = []
+    for st in stretches:
+        keep = np.unique(np.r_[np.arange(0, len(st.t), NODE_STRIDE), len(st.t) - 1])
+        nodes.append(np.column_stack([st.t[keep], np.zeros(len(keep))]))
     built = _exactly_checked(build_chains(OffsetCarrier(curves, distance), nodes, 0.5 * tol), curves, distance,
-                             nodes, 0.5 * tol) if nodes else []
-    for (c, p, s, pts, closed), chain in zip(pending, built):
+                             nodes, 0.5 * tol)
+    out = []
+    for st, chain in zip(stretches, built):
         if chain is None:  # its nodes were one point
-            out[c][p][s] = _line(pts, tol)
+            out.append(_line(st.pts, tol))
             continue
         if np.hypot(*np.diff(chain.cp, axis=1).reshape(-1, 2).T).sum() <= 2 * _sliver(tol):
-            out[c][p][s] = None  # its control polygon (no shorter than it, and up to a few % longer
+            out.append(_DROPPED)  # its control polygon (no shorter than it, and up to a few % longer
             continue  # for so short a chain) is within twice the sliver: the stretch between two cuts
             # within rounding of each other, projected onto the offset (OCC rejects edges below 1e-7)
-        chain.closed = bool(closed)
+        chain.closed = st.closed
         shape = recognise(chain, 0.5 * tol)
-        out[c][p][s] = shape if shape is not None else chain
-    return [[_merged([x for x in shapes if x is not None], tol) for shapes in per_part] for per_part in out]
+        out.append(shape if shape is not None else chain)
+    return out
 
 
 def _exactly_checked(chains, curves, distance, nodes, tol):
@@ -389,12 +522,15 @@ def written_offsets(chains, distance, tol):
 
 def offset_check(shapes, tol):
     """How written offset ``shapes`` were checked against the true offset: ``{"certified": False,
-    "points_per_span": CHECKS, "max_error": e, "tol": CHAIN_SHARE tol}``. ``e`` is the largest
-    distance found at the check points of the span chains (``build``: ``CHECKS`` per span, each
-    chain within ``tol / 2``) and at the fitting samples of the compact forms (within
-    ``CHAIN_SHARE tol``), 0 without either; a line or an arc is within ``tol / 2`` of the true
-    points of the chain it was recognised from. Sampled, not certified."""
+    "points_per_span": CHECKS, "fitted_to_points": n, "max_error": e, "tol": CHAIN_SHARE tol}``.
+    ``n`` B-splines were fitted to the offset sampler's true points and checked at every one
+    of them (within ``CHAIN_SHARE tol``); the span chains were checked at ``CHECKS`` points per
+    span (``build``, within ``tol / 2``) and their compact forms at their fitting samples.
+    ``e`` is the largest distance found at any of those points, 0 without any; a line or an
+    arc is within ``tol / 2`` of the true points it was recognised from. Sampled, not
+    certified."""
     errors = [s.check["max_error"] if hasattr(s, "check") else s.error
               for s in shapes if getattr(s, "kind", None) in (None, "bspline")]
-    return {"certified": False, "points_per_span": CHECKS, "max_error": float(max(errors, default=0.0)),
-            "tol": CHAIN_SHARE * tol}
+    return {"certified": False, "points_per_span": CHECKS,
+            "fitted_to_points": sum(bool(getattr(s, "to_points", False)) for s in shapes),
+            "max_error": float(max(errors, default=0.0)), "tol": CHAIN_SHARE * tol}

@@ -87,13 +87,15 @@ def _off_line(pts, a, ab, L):
     return np.abs(rel[:, 0] * ab[1] - rel[:, 1] * ab[0]) / L
 
 
-def as_line(chain, tol):
-    a, b = chain.start, chain.end
+def as_line(nodes, truth, start, end, closed, tol):
+    """The ``Line`` from ``start`` to ``end`` when the true points ``nodes`` (tried first) and
+    ``truth`` are within ``tol`` of it, else None."""
+    a, b = start, end
     ab = b - a
     L = float(np.linalg.norm(ab))
-    if chain.closed or L <= tol or _off_line(_nodes(chain), a, ab, L).max() > tol:
+    if closed or L <= tol or _off_line(nodes, a, ab, L).max() > tol:
         return None
-    rel = chain.truth - a
+    rel = truth - a
     along = rel @ ab / L
     off = np.abs(rel[:, 0] * ab[1] - rel[:, 1] * ab[0]) / L
     if off.max() > tol or along.min() < -tol or along.max() > L + tol:
@@ -101,13 +103,16 @@ def as_line(chain, tol):
     return Line(a, b)
 
 
-def as_arc(chain, tol):
-    nodes = _nodes(chain)
+def as_arc(nodes, truth, start, end, closed, walk, tol):
+    """The ``Arc`` (a whole circle when ``closed``) from ``start`` to ``end`` when the true points
+    ``nodes`` (tried first) and ``truth`` are within ``tol`` of one circle and the points
+    ``walk(r)`` (the curve in order, within ``0.01 r`` of it) run monotonically round its
+    centre, else None."""
     if len(nodes) >= 3:
         centre, r = _kasa(nodes)
         if centre is None or np.abs(np.linalg.norm(nodes - centre, axis=1) - r).max() > tol:
             return None  # the true nodes are already off every circle near them
-    pts = chain.truth
+    pts = truth
     if len(pts) < 5:
         return None
     centre, r = _kasa(pts)
@@ -115,13 +120,13 @@ def as_arc(chain, tol):
         return None
     if np.abs(np.linalg.norm(pts - centre, axis=1) - r).max() > tol:
         return None
-    walk = chain.sample(0.01 * r)
-    ang = np.unwrap(np.arctan2(walk[:, 1] - centre[1], walk[:, 0] - centre[0]))
+    steps_along = walk(r)
+    ang = np.unwrap(np.arctan2(steps_along[:, 1] - centre[1], steps_along[:, 0] - centre[0]))
     steps = np.diff(ang)
     if not (np.all(steps > 0) or np.all(steps < 0)):
         return None
     sweep = ang[-1] - ang[0]
-    if chain.closed:
+    if closed:
         if abs(abs(sweep) - 2 * math.pi) > 1e-6:
             return None
         return Arc(centre, r, ang[0], ang[0] + 2 * math.pi)
@@ -130,11 +135,20 @@ def as_arc(chain, tol):
     a0, a1 = (ang[0], ang[-1]) if sweep > 0 else (ang[-1], ang[0])
     arc = Arc(centre, r, a0, a1)
     ends = arc.point([a0, a1]) if sweep > 0 else arc.point([a1, a0])
-    if max(np.linalg.norm(ends[0] - chain.start), np.linalg.norm(ends[1] - chain.end)) > tol:
+    if max(np.linalg.norm(ends[0] - start), np.linalg.norm(ends[1] - end)) > tol:
         return None
     return arc
 
 
 def recognise(chain, tol):
     """``Line``, ``Arc`` or None (keep the chain)."""
-    return as_line(chain, tol) or as_arc(chain, tol)
+    nodes, ends = _nodes(chain), (chain.start, chain.end, chain.closed)
+    return as_line(nodes, chain.truth, *ends, tol) or \
+        as_arc(nodes, chain.truth, *ends, lambda r: chain.sample(0.01 * r), tol)
+
+
+def recognise_points(pts, closed, tol, stride=64):
+    """``Line``, ``Arc`` or None for true points ``pts`` of a curve in order, dense enough that
+    their polyline is within ``tol`` of it (every ``stride``-th of them is tried first)."""
+    nodes, ends = np.vstack([pts[::stride], pts[-1:]]), (pts[0], pts[-1], closed)
+    return as_line(nodes, pts, *ends, tol) or as_arc(nodes, pts, *ends, lambda r: pts, tol)

@@ -42,7 +42,9 @@ class Piece:
     """A smooth regular planar curve piece: ``derivs(t) -> array (3, 2)`` of ``P, P', P''``.
 
     ``breaks`` are interior parameters where the piece is less smooth (knots): the
-    sampler always puts a sample there. ``reversed()`` runs it the other way.
+    sampler always puts a sample there. ``joints`` are those of them where its third
+    derivative may jump (all of them unless told: a cubic B-spline's simple knots), where a
+    fitted quintic may need a knot of lower continuity. ``reversed()`` runs it the other way.
     """
 
     def __init__(self, derivs, domain, breaks=(), label=None, batch=None):
@@ -52,6 +54,7 @@ class Piece:
         self._derivs = derivs
         self.domain = (a, b)
         self.breaks = tuple(sorted(float(t) for t in breaks if a < t < b))
+        self.joints = self.breaks
         self.label = label
         self.batch = batch
         self.cache = {}
@@ -93,6 +96,7 @@ class Piece:
         rev = Piece(lambda t: sign * self.derivs(a + b - t), (a, b),
                     [a + b - t for t in self.breaks], self.label, backwards(self.batch))
         rev.min_samples, rev.straight, rev.exact = self.min_samples, self.straight, backwards(self.exact)
+        rev.joints = tuple(sorted(a + b - t for t in self.joints))
         rev.note = self.note
         if self.circle is not None:
             rev.circle = (self.circle[0], self.circle[1], -self.circle[2])
