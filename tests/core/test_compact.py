@@ -51,3 +51,39 @@ def test_circle_is_written_as_its_arc_and_a_chain_without_carrier_as_itself():
     # no carrier to read true points from: nothing is fitted, the chain is kept
     bare = SpanChain(chain.cp, chain.breaks)
     assert compact.compact_forms([bare], CHAIN_SHARE * tol) == [None]
+
+
+def test_points_of_a_cubic_spline_are_fitted_with_c2_knots_at_its_joints():
+    """2001 points, equal parameter steps, of a planar cubic B-spline of 20 spans about a circle
+    of radius 10 (poles' radii 1 % off at random, seed 3; scipy's evaluation); its third
+    derivative jumps at every knot, which a quintic follows only as h^3 away from a knot of
+    its own there. From one fit span per three of the cubic's, at 1e-6 the error stays above
+    the tolerance all along and no joint stands out: the search with joints made knots when
+    they get hot finds nothing; searched again with C2 knots at every joint from the start it
+    finds a form within the tolerance at all its points and, at 20 000 points of it, within
+    the tolerance of the true curve (the distance to a polyline of 400 001 true points, itself
+    within 1e-9 of the curve)."""
+    from scipy.interpolate import BSpline
+    from scipy.spatial import cKDTree
+    rng = np.random.default_rng(3)
+    spans, tol = 20, 1e-6
+    knots = np.r_[[0.0] * 3, np.linspace(0.0, 1.0, spans + 1), [1.0] * 3]
+    angle = np.linspace(0.0, 1.5 * np.pi, spans + 3)
+    radius = 10.0 * (1.0 + 0.01 * rng.normal(size=spans + 3))
+    curve = BSpline(knots, np.column_stack([radius * np.cos(angle), radius * np.sin(angle)]), 3)
+    x = curve(np.linspace(0.0, 1.0, 2001))
+    joints = np.arange(100, 2000, 100)  # the points at the cubic's inner knots
+    hot = compact._points_state(x, joints[2::3], joints, False, joints_first=False)
+    assert compact._search({0: hot}, tol, lambda thin: []) == {}
+    (form,) = compact.fit_points([(x, joints[2::3], joints, False)], tol)
+    assert form is not None and form.to_points and form.error <= tol
+    assert sum(m == compact.JOINT_MULT for m in form.spline["mults"]) == len(joints)
+    truth = curve(np.linspace(0.0, 1.0, 400001))
+    got = _dense(form.spline, 20001)
+    j = np.clip(cKDTree(truth).query(got)[1], 1, len(truth) - 2)
+    gap = np.full(len(got), np.inf)
+    for a, b in ((truth[j - 1], truth[j]), (truth[j], truth[j + 1])):  # the two segments at the nearest
+        ab = b - a
+        w = np.clip(np.einsum("ij,ij->i", got - a, ab) / np.einsum("ij,ij->i", ab, ab), 0.0, 1.0)
+        gap = np.minimum(gap, np.hypot(*(got - a - w[:, None] * ab).T))
+    assert gap.max() <= tol

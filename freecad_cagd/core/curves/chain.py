@@ -98,7 +98,7 @@ class SpanChain:
     def locate(self, u):
         """(span index, local parameter w) of global parameters ``u`` (k,)."""
         u = np.asarray(u, float).reshape(-1)
-        i = np.clip(np.searchsorted(self.breaks, u, side="right") - 1, 0, self.spans - 1)
+        i = np.minimum(np.maximum(np.searchsorted(self.breaks, u, side="right") - 1, 0), self.spans - 1)
         h = self.breaks[i + 1] - self.breaks[i]
         return i, (u - self.breaks[i]) / h
 

@@ -105,7 +105,7 @@ class FrameInterpolant:
         if self.breaks is None:
             self._build()
         u = np.asarray(u, float).reshape(-1)
-        k = np.clip(np.searchsorted(self.breaks, u, side="right") - 1, 0, len(self.span) - 1)
+        k = np.minimum(np.maximum(np.searchsorted(self.breaks, u, side="right") - 1, 0), len(self.span) - 1)
         cb = self.chain_breaks
         span = self.span[k]
         w = (u - cb[span]) / (cb[span + 1] - cb[span])  # the chain span's local parameter

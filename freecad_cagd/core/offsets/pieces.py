@@ -250,7 +250,7 @@ def _chord_error(a, m, b):
     ab = b - a
     L2 = np.einsum("ij,ij->i", ab, ab)
     u = np.where(L2 > 0, np.einsum("ij,ij->i", m - a, ab) / np.where(L2 > 0, L2, 1), 0.0)
-    u = np.clip(u, 0.0, 1.0)
+    u = np.minimum(np.maximum(u, 0.0), 1.0)
     return np.hypot(*(m - a - u[:, None] * ab).T)
 
 
