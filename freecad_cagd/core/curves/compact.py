@@ -275,7 +275,7 @@ def _points_state(x, at, joints, closed, joints_first):
     """The search state of :func:`fit_points` for one curve (None for too few samples)."""
     x = np.asarray(x, float)
     u = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
-    brk = u[np.unique(np.r_[0, np.asarray(at, int), len(x) - 1])]
+    brk = u[np.unique(np.concatenate([[0], np.asarray(at, int), [len(x) - 1]]))]
     if len(x) < SAMPLES_PER_FIT_SPAN or not u[-1] > 0 or (np.diff(brk) <= 0).any():
         return None
     joints = u[np.asarray(joints, int)]

@@ -301,7 +301,7 @@ def _on_offset(st, distance):
     cut = np.nonzero(st.pos % 1.0 != 0.0)[0]
     if cut.size:
         t[cut] = _project(st.piece, st.side, distance, pts[cut], t[cut])
-    fresh = np.unique(np.r_[0, cut, len(t) - 1])
+    fresh = np.unique(np.concatenate([[0], cut, [len(t) - 1]]))
     pts[fresh] = _offset_points(st.piece, st.side, distance, t[fresh])
     return t, pts
 
@@ -357,7 +357,7 @@ def _exact_deviations(stretches, distance):
         if st.piece.exact is not None:
             by_piece.setdefault((id(st.piece), st.side), []).append(k)
     for ks in by_piece.values():
-        rows = [np.unique(np.r_[np.arange(0, len(stretches[k].t), EXACT_STRIDE), len(stretches[k].t) - 1]) for k in ks]
+        rows = [np.unique(np.append(np.arange(0, len(stretches[k].t), EXACT_STRIDE), len(stretches[k].t) - 1)) for k in ks]
         first = stretches[ks[0]]
         truth = _offset_points(first.piece, first.side, distance,
                                np.concatenate([stretches[k].t[r] for k, r in zip(ks, rows)]), exact=True)
@@ -387,7 +387,7 @@ def _chain_curves(stretches, distance, tol):
     curves = [(st.piece, st.side) for st in stretches]
     nodes = []
     for st in stretches:
-        keep = np.unique(np.r_[np.arange(0, len(st.t), NODE_STRIDE), len(st.t) - 1])
+        keep = np.unique(np.append(np.arange(0, len(st.t), NODE_STRIDE), len(st.t) - 1))
         nodes.append(np.column_stack([st.t[keep], np.zeros(len(keep))]))
     built = _exactly_checked(build_chains(OffsetCarrier(curves, distance), nodes, 0.5 * tol), curves, distance,
                              nodes, 0.5 * tol)

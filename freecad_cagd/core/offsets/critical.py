@@ -348,7 +348,7 @@ def _end_contacts(chains, grid, side, tol):
             N = side * np.array([-D1[0, 1], D1[0, 0]]) / np.hypot(*D1[0])
             f = _contact_radii(P, E[0], N, tol)
             f[max(e - 1, 0):e + 2] = np.inf  # E itself (f = 0 / 0) and its neighbours, whose brackets hold it
-            lows = np.nonzero(np.isfinite(f) & (f <= np.r_[np.inf, f[:-1]]) & (f <= np.r_[f[1:], np.inf]))[0]
+            lows = np.nonzero(np.isfinite(f) & (f <= np.concatenate([[np.inf], f[:-1]])) & (f <= np.append(f[1:], np.inf)))[0]
             rows += [(len(ends), j, f[j]) for j in lows[np.argsort(f[lows])][:END_CANDIDATES]]
             ends.append((E[0], N))
     if not rows:

@@ -375,7 +375,7 @@ def _resampled(piece, data, e_mid, bad, ratio, limit=None):
     (``e_mid`` infinite), and ``known`` holds their midpoints' frames, evaluated with the new
     samples in one call; None, before any evaluation, where that is more than ``limit`` samples."""
     t = data[0]
-    gap = np.r_[True, np.diff(bad) != 1]
+    gap = np.concatenate([[True], np.diff(bad) != 1])
     run = np.cumsum(gap) - 1  # the run of each bad interval
     runs = run[-1] + 1
     W = np.bincount(run, weights=ratio, minlength=runs)
@@ -385,8 +385,9 @@ def _resampled(piece, data, e_mid, bad, ratio, limit=None):
     after = np.cumsum(ratio) + run
     before = after - ratio
     first = np.nonzero(gap)[0]
-    xp = np.concatenate([before, after[np.r_[first[1:] - 1, len(bad) - 1]]])
-    fp = np.concatenate([t[bad], t[bad[np.r_[first[1:] - 1, len(bad) - 1]] + 1]])
+    last = np.append(first[1:] - 1, len(bad) - 1)  # each run's last bad interval
+    xp = np.concatenate([before, after[last]])
+    fp = np.concatenate([t[bad], t[bad[last] + 1]])
     order = np.argsort(xp, kind="stable")
     xp, fp = xp[order], fp[order]
     which = np.repeat(np.arange(runs), n - 1)
