@@ -231,6 +231,30 @@ def test_a_plane_through_a_face_gives_its_loops_edge_by_edge():
     assert np.max(_distance_to_curves(points, sec.components)) <= 10 * tol
 
 
+def test_the_sketch_of_a_face_lying_in_the_plane_follows_its_edges(doc):
+    """``face2.brep`` cut by its own plane, as a sketch: its two loops with lines, arcs and
+    B-splines of very different point spacings (steps 6e-4 to 189) were each ONE B-spline
+    interpolated through all their points (no approximation passed its check), which swung
+    out between them: 48 from the face's edges; the check of the fits let a B-spline swing
+    out by a quarter of a long line step next to a dense arc (its allowance for the chords'
+    sag came from second differences). Now such a loop is cut at its corners (and where its
+    step changes 50 times) and each part fitted on its own, checked with the sag its curvature gives: 60 points of every sketch
+    curve lie within 10 tolerances of the face's edges (OCC's distances), and the lines
+    between two corners are lines."""
+    import os
+    from freecad_cagd.app import make_section, owned_sketches
+    shape = Part.read(os.path.join(os.path.dirname(__file__), "data", "face2.brep"))
+    src = doc.addObject("Part::Feature", "Face2")
+    src.Shape = shape
+    tol = default_tolerance(shape.Faces)
+    (sketch,) = owned_sketches(make_section(src, (0, 0, 1), [56.0], doc=doc))
+    edges = Part.Compound(shape.Edges)
+    for edge in sketch.Shape.Edges:
+        for p in edge.discretize(60):
+            assert Part.Vertex(p).distToShape(edges)[0] <= 10 * tol
+    assert any(isinstance(g, Part.LineSegment) for g in sketch.Geometry)
+
+
 def test_a_curve_on_a_degenerate_part_of_a_surface_is_refined_within_bounds():
     """A face of OCCT's ``linkrods.step`` (``tests/data/linkrods_face35.brep``): the plane misses
     the face but cuts its untrimmed surface where the projections of check points fail. The

@@ -8,10 +8,14 @@
   every point within ``tol``, else a ``Part.BSplineCurve`` approximating the
   points (OpenCASCADE's GeomAPI_PointsToBSpline, chord-length parameters).
   Every result is checked: each point is within ``tol`` of the curve and the
-  curve's midpoints between consecutive points are within ``tol`` of the polyline.
+  curve's midpoints between consecutive points are within ``tol`` of the polyline;
+  where no fit passes, the polyline itself is written (a degree-1 B-spline).
 * ``fill_sketch`` replaces a sketch's geometry by those curves plus sketch
   points, with Block constraints so that the generated geometry cannot be
-  dragged by accident.
+  dragged by accident; a polyline that is no line or circle is cut at its corners
+  (``fit_polyline_2d``, ``split_at_turns``: where it turns by more than ``CORNER_TURN``
+  at one point, or its step changes ``STEP_RATIO`` times), each part its own geometry: the
+  loop of a face lying in the plane, edge by edge.
 * ``plane_placement`` / ``to_sketch_coords`` / ``from_sketch_coords``: the
   placement of a sketch on the plane ``n . x = level`` (sketch normal = n, in-plane
   x axis = the projection of the world axis least parallel to n) and the change
@@ -29,6 +33,11 @@ import Sketcher
 from freecad_cagd.core.errors import InputError
 
 _Z = FreeCAD.Vector(0, 0, 1)
+CORNER_TURN = 0.1  # radians: a polyline turning more at one point has a corner there (a dense
+# polyline of a smooth curve turns by its step times the curvature; a finer split only makes
+# more geometries, each still within the tolerance of its points)
+STEP_RATIO = 50.0  # ... or where one step is this many times its neighbour (a line edge's one step
+# next to an arc's dense ones: adaptive samples of one smooth curve change by a few times at most)
 
 
 def _vec(p):
@@ -112,17 +121,24 @@ def _as_circle(pts, tol, closed):
 
 
 def _chord_sag_allowance(pts):
-    """Per segment, an estimate of how far the true curve may leave the chord:
-    a quarter of the larger neighbouring second difference (the sag of a chord
-    of a smooth curve sampled at spacing h is about |p'' h^2| / 8)."""
+    """Per segment, an estimate of how far the true curve may leave the chord: twice the
+    sag ``h^2 k / 8`` of a chord of length ``h`` on a curve of curvature ``k``, with ``k``
+    the larger of the curvatures at its two ends estimated from the polyline (the turn at
+    a point over the mean of its two steps). (Half the second difference, as before, is
+    that only for equal steps: where a long line step meets a dense arc it allowed a swing of
+    a quarter of the long step.)"""
     k = len(pts)
     if k < 3:
         return np.zeros(max(k - 1, 0))
-    second = np.linalg.norm(pts[:-2] - 2 * pts[1:-1] + pts[2:], axis=1)
-    seg = np.zeros(k - 1)
-    seg[:-1] = np.maximum(seg[:-1], second)
-    seg[1:] = np.maximum(seg[1:], second)
-    return seg / 4
+    d = np.diff(pts, axis=0)
+    h = np.linalg.norm(d, axis=1)
+    heading = np.arctan2(d[:, 1], d[:, 0])
+    turn = np.abs(np.remainder(np.diff(heading) + np.pi, 2 * np.pi) - np.pi)
+    curvature = turn / (0.5 * (h[:-1] + h[1:]))  # at the inner points
+    at_ends = np.zeros(k - 1)
+    at_ends[:-1] = np.maximum(at_ends[:-1], curvature)
+    at_ends[1:] = np.maximum(at_ends[1:], curvature)
+    return h * h * at_ends / 4
 
 
 def curve_deviation(geometry, pts):
@@ -157,8 +173,8 @@ def _approximate(pts, tol):
 def _as_bspline(pts, tol, closed):
     """Approximation (tolerance tol/2, then tighter) checked by ``curve_deviation`` on
     every point; dense polylines are first approximated through every 4th point (much
-    faster, and usually within tol already). Interpolation through all points is the
-    last resort (sparse polylines)."""
+    faster, and usually within tol already); then interpolation through all points (sparse
+    polylines), checked too. None where none passes."""
     attempts = []
     if len(pts) > 400:
         sub = np.vstack([pts[:-1:4], pts[-1:]])
@@ -173,28 +189,91 @@ def _as_bspline(pts, tol, closed):
             return curve
     curve = Part.BSplineCurve()  # passes through every point
     vecs = [_vec(p) for p in pts]
-    curve.interpolate(Points=vecs[:-1] if closed else vecs, PeriodicFlag=closed)
+    try:
+        curve.interpolate(Points=vecs[:-1] if closed else vecs, PeriodicFlag=closed)
+    except Part.OCCError:
+        return None
+    return curve if curve_deviation(curve, pts) <= tol else None
+
+
+def _polyline_bspline(pts):
+    """The polyline ``pts`` itself as a degree-1 B-spline (chord-length knots)."""
+    knots = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+    curve = Part.BSplineCurve()
+    curve.buildFromPolesMultsKnots([_vec(p) for p in pts], [2] + [1] * (len(pts) - 2) + [2], knots.tolist(),
+                                   False, 1)
     return curve
+
+
+def _validated(points, tol, closed):
+    """The cleaned points (``_clean``) of a polyline to fit, ``InputError`` for bad ones."""
+    if not tol > 0:
+        raise InputError("tolerance must be > 0, got %r" % (tol,))
+    pts = _clean(points, closed)
+    if len(pts) < 2 or (closed and len(pts) < 4):
+        raise InputError("a curve needs at least two distinct points (closed: three)")
+    return pts
+
+
+def _line_or_circle(pts, tol, closed):
+    """The line (open polylines only), circle or arc every point is within ``tol`` of, or None."""
+    line = None if closed else _as_line(pts, tol)
+    return line if line is not None else _as_circle(pts, tol, closed)
 
 
 def fit_curve_2d(points, tol, closed=False):
     """One Part geometry in the XY plane through ``points`` ((k, 2)), within ``tol``.
 
     Line, circle or arc when the points really are one (every point within tol),
-    else a B-spline approximation, checked against the polyline."""
-    if not tol > 0:
-        raise InputError("tolerance must be > 0, got %r" % (tol,))
+    else a B-spline approximation, checked against the polyline; the polyline itself (a
+    degree-1 B-spline) where no approximation passes."""
+    pts = _validated(points, tol, closed)
+    geometry = _line_or_circle(pts, tol, closed) or _as_bspline(pts, tol, closed)
+    return geometry if geometry is not None else _polyline_bspline(pts)
+
+
+def fit_polyline_2d(points, tol, closed=False):
+    """Part geometries through ``points``, within ``tol``: its line, circle or arc where it is
+    one; else, where it has corners (``split_at_turns``), each part between them fitted on
+    its own (``fit_curve_2d``: the loop of a face lying in the plane, lines and arcs of very
+    different steps, that no one B-spline followed: on ``face2.brep`` OCC's approximations of
+    its two loops took 20 s and failed, the parts take 1 s); else ``fit_curve_2d``'s one
+    geometry."""
+    pts = _validated(points, tol, closed)
+    simple = _line_or_circle(pts, tol, closed)
+    if simple is not None:
+        return [simple]
+    parts = split_at_turns(pts, closed)
+    if len(parts) == 1:
+        return [fit_curve_2d(pts, tol, closed)]
+    return [fit_curve_2d(part, tol, part_closed) for part, part_closed in parts]
+
+
+def split_at_turns(points, closed, angle=CORNER_TURN, ratio=STEP_RATIO):
+    """``[(points, closed)]``: the polyline cut at every point where it turns by more than
+    ``angle`` or where one step is more than ``ratio`` times the next or the one before (a
+    closed one with such points becomes open parts starting at one of them)."""
     pts = _clean(points, closed)
-    if len(pts) < 2 or (closed and len(pts) < 4):
-        raise InputError("a curve needs at least two distinct points (closed: three)")
-    if not closed:
-        line = _as_line(pts, tol)
-        if line is not None:
-            return line
-    circle = _as_circle(pts, tol, closed)
-    if circle is not None:
-        return circle
-    return _as_bspline(pts, tol, closed)
+    if len(pts) < 3:
+        return [(pts, closed)]
+    ring = pts[:-1] if closed else pts
+    d = np.diff(np.vstack([ring, ring[:1]]) if closed else ring, axis=0)
+    heading, step = np.arctan2(d[:, 1], d[:, 0]), np.hypot(d[:, 0], d[:, 1])
+    nxt, nxt_step = (np.roll(heading, -1), np.roll(step, -1)) if closed else (heading[1:], step[1:])
+    turn = np.abs(np.remainder(nxt - heading[:len(nxt)] + np.pi, 2 * np.pi) - np.pi)
+    jump = np.maximum(nxt_step, step[:len(nxt)]) > ratio * np.minimum(nxt_step, step[:len(nxt)])
+    corners = np.nonzero((turn > angle) | jump)[0] + 1  # the point after step i
+    if closed:
+        corners %= len(ring)
+        if not len(corners):
+            return [(pts, True)]
+        corners = np.sort(corners)
+        ring = np.roll(ring, -int(corners[0]), axis=0)
+        cuts = np.concatenate([corners - corners[0], [len(ring)]])
+        ring = np.vstack([ring, ring[:1]])
+        return [(ring[a:b + 1], False) for a, b in zip(cuts[:-1], cuts[1:]) if b > a]
+    cuts = np.concatenate([[0], corners[corners < len(pts) - 1], [len(pts) - 1]])
+    return [(pts[a:b + 1], False) for a, b in zip(cuts[:-1], cuts[1:]) if b > a]
 
 
 def placed_edges(geometries, placement):
@@ -213,7 +292,7 @@ def fill_sketch(sketch, polylines, points=(), tol=1e-7, block=True, geometries=(
     when ``block``.
 
     Returns {"curves": [geometry indices], "points": [geometry indices]}."""
-    geometries = list(geometries) + [fit_curve_2d(pl, tol, closed=bool(closed)) for pl, closed in polylines]
+    geometries = list(geometries) + [g for pl, closed in polylines for g in fit_polyline_2d(pl, tol, bool(closed))]
     geometries_pts = [Part.Point(_vec(p)) for p in points]
     sketch.deleteAllGeometry()
     curves, pts_idx = [], []

@@ -327,7 +327,7 @@ def section_pieces(section, tol):
             if comp.kind == "point" or len(comp.points) < 2:
                 continue
             pts = sketch_writer.to_sketch_coords(placement, comp.points)
-            geos = [sketch_writer.fit_curve_2d(pts, tol, closed=comp.kind == "closed")]
+            geos = sketch_writer.fit_polyline_2d(pts, tol, closed=comp.kind == "closed")
             pieces.extend(pieces_of_edges([g.toShape() for g in geos], FreeCAD.Placement(), tol))
             continue
         pieces.extend(_branch_pieces(comp, geos, tol))

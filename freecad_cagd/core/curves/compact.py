@@ -37,6 +37,7 @@ certified. A sketch asks for ``CHAIN_SHARE tol``, what its chains are built to
 import numpy as np
 
 from freecad_cagd.core import budget
+from freecad_cagd.core.geom2d import segment_distances
 
 from . import lsq_spline
 from .build import CHAIN_SHARE
@@ -244,19 +245,22 @@ def compact_forms(chains, tol):
     return [found.get(k) for k in range(len(chains))]
 
 
-def fit_points(curves, tol):
+def fit_points(curves, tol, between=0.0):
     """A :class:`CompactSpline` within ``tol`` of fixed samples, or None: ``curves`` is a list
     of ``(x, breaks, joints, closed)``: the samples ``x`` (R, dim) of one curve in order
-    (dense: the polyline through them is within the caller's share of the curve), its first
-    inner breaks and its joints as indices into ``x``. Chord parameters; end poles at the
-    first and last samples (the first one for a ``closed`` curve); the search of the module
+    (dense: the polyline through them is within ``between`` of the curve), its first inner
+    breaks and its joints as indices into ``x``. Chord parameters; end poles at the first
+    and last samples (the first one for a ``closed`` curve); the search of the module
     docstring, its joints given knots of multiplicity ``JOINT_MULT`` where they get hot. A
     curve not found so is searched again with those knots at every joint from the start
     (dense samples can leave the error above ``tol`` all along at first, where no joint
     stands out: a section across 10 x 10 patches got none within 8 fits, and 278 poles so).
-    A curve whose fit spans would hold fewer than ``SAMPLES_PER_FIT_SPAN`` samples, or that
-    is not within ``tol`` after ``ROUNDS`` fits, gets None (its samples are too few for this
-    form)."""
+    A form is kept only if it is also within ``tol + between`` of the chord between every
+    two consecutive samples at their middle parameter (where samples crowd, a least-squares
+    span can swing far out between them: on a wandering fitted sketch curve, a spike 10
+    long between two samples 0.001 apart). A curve whose fit spans would hold fewer than
+    ``SAMPLES_PER_FIT_SPAN`` samples, or that is not within ``tol`` after ``ROUNDS`` fits,
+    gets None (its samples are too few for this form)."""
     found = {}
     for joints_first in (False, True):
         state = {}
@@ -265,10 +269,21 @@ def fit_points(curves, tol):
                 st = _points_state(x, at, joints, closed, joints_first)
                 if st is not None:
                     state[k] = st
-        found.update(_search(state, tol, lambda thin: []))
-    for form in found.values():
-        form.to_points = True
+        for k, form in _search(state, tol, lambda thin: []).items():
+            if _off_chords(form.spline, state[k]["x"], state[k]["u"]) <= tol + between:
+                form.to_points = True
+                found[k] = form
     return [found.get(k) for k in range(len(curves))]
+
+
+def _off_chords(spline, x, u):
+    """The largest distance of a B-spline (parameters: the chord lengths ``u`` of the samples
+    ``x``) at the middle parameter of every two consecutive samples from the chord between
+    them."""
+    knots = lsq_spline.Knots([np.asarray(spline["knots"])], spline["degree"], [np.asarray(spline["mults"][1:-1])])
+    mid = 0.5 * (u[:-1] + u[1:])
+    N, first = knots.basis(np.zeros(len(mid), int), mid)
+    return float(segment_distances(lsq_spline.values(np.asarray(spline["poles"]), N, first), x[:-1], x[1:]).max())
 
 
 def _points_state(x, at, joints, closed, joints_first):

@@ -340,7 +340,7 @@ def _fitted_stretches(stretches, distance, tol):
         fits.append((st.pts, _inside(st.piece.breaks, st.t)[FIRST_RATIO - 1::FIRST_RATIO], _inside(st.piece.joints, st.t),
                      st.closed))
         fitted.append(k)
-    for k, form in zip(fitted, fit_points(fits, share - deviation[fitted].max()) if fits else []):
+    for k, form in zip(fitted, fit_points(fits, share - deviation[fitted].max(), 0.25 * tol) if fits else []):
         if form is not None:
             form.error += deviation[k]
             out[k] = form
