@@ -60,22 +60,26 @@ def test_points_of_a_cubic_spline_are_fitted_with_c2_knots_at_its_joints():
     its own there. From one fit span per three of the cubic's, at 1e-6 the error stays above
     the tolerance all along and no joint stands out: the search with joints made knots when
     they get hot finds nothing; searched again with C2 knots at every joint from the start it
-    finds a form within the tolerance at all its points and, at 20 000 points of it, within
+    finds a form within the tolerance at all its points (and, midway between them, within the
+    tolerance of their chords plus the chords' own sag) and, at 20 000 points of it, within
     the tolerance of the true curve (the distance to a polyline of 400 001 true points, itself
     within 1e-9 of the curve)."""
     from scipy.interpolate import BSpline
     from scipy.spatial import cKDTree
+    from freecad_cagd.core.geom2d import segment_distances
     rng = np.random.default_rng(3)
     spans, tol = 20, 1e-6
     knots = np.r_[[0.0] * 3, np.linspace(0.0, 1.0, spans + 1), [1.0] * 3]
     angle = np.linspace(0.0, 1.5 * np.pi, spans + 3)
     radius = 10.0 * (1.0 + 0.01 * rng.normal(size=spans + 3))
     curve = BSpline(knots, np.column_stack([radius * np.cos(angle), radius * np.sin(angle)]), 3)
-    x = curve(np.linspace(0.0, 1.0, 2001))
+    t = np.linspace(0.0, 1.0, 2001)
+    x = curve(t)
+    sag = segment_distances(curve(0.5 * (t[:-1] + t[1:])), x[:-1], x[1:]).max()  # the chords' own
     joints = np.arange(100, 2000, 100)  # the points at the cubic's inner knots
     hot = compact._points_state(x, joints[2::3], joints, False, joints_first=False)
     assert compact._search({0: hot}, tol, lambda thin: []) == {}
-    (form,) = compact.fit_points([(x, joints[2::3], joints, False)], tol)
+    (form,) = compact.fit_points([(x, joints[2::3], joints, False)], tol, 1.5 * sag)
     assert form is not None and form.to_points and form.error <= tol
     assert sum(m == compact.JOINT_MULT for m in form.spline["mults"]) == len(joints)
     truth = curve(np.linspace(0.0, 1.0, 400001))
