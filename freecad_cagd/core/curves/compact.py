@@ -30,6 +30,10 @@ few poles as the search below finds within ``tol`` of them:
   where a span would hold fewer than ``SAMPLES_PER_FIT_SPAN`` samples at the densest
   sampling, or after ``ROUNDS`` fits.
 
+``fit_points`` runs the same knot search on fixed samples (the offset sampler's true
+points of an offset: no resampling; C2 knots at every joint from the start where the hot
+joints find nothing; checked between the samples too).
+
 Checked at the samples only (``SAMPLES_PER_FIT_SPAN`` per span at least): sampled, not
 certified. A sketch asks for ``CHAIN_SHARE tol``, what its chains are built to
 (:mod:`.build`).
