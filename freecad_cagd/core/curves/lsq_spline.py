@@ -58,9 +58,10 @@ class Knots:
         g = self.first_span[curve] + self.span_of(curve, u)
         s = self.span_knot[g]
         N = np.ones((len(u), 1))
+        k = np.arange(1, p + 1)
+        left_all, right_all = u[:, None] - T[s[:, None] + 1 - k], T[s[:, None] + k] - u[:, None]
         for r in range(1, p + 1):
-            left = np.stack([u - T[s + 1 - k] for k in range(1, r + 1)], axis=1)
-            right = np.stack([T[s + k] - u for k in range(1, r + 1)], axis=1)
+            left, right = left_all[:, :r], right_all[:, :r]
             new = np.zeros((len(u), r + 1))
             saved = np.zeros(len(u))
             for j in range(r):
