@@ -255,6 +255,30 @@ def test_the_sketch_of_a_face_lying_in_the_plane_follows_its_edges(doc):
     assert any(isinstance(g, Part.LineSegment) for g in sketch.Geometry)
 
 
+@pytest.mark.parametrize("name", ["pump_nut_faces.brep", "axis_bearing_faces5.brep"])
+def test_a_section_through_edges_in_the_plane_is_sketched_on_the_shape(doc, name):
+    """The middle horizontal plane of two models where it holds edges of the model (written
+    from their points, not from chains): the sketch was off the shape by 0.74 and 1.44 (one
+    B-spline through a loop of lines and arcs swung out along the lines) and longer than
+    OCC's slice (46.632 against 46.288, 195.213 against 193.536). Now its length is OCC's
+    and 40 points of every curve lie within 10 tolerances of the shape (OCC's distances)."""
+    import os
+    from freecad_cagd.app import make_section, owned_sketches
+    shape = Part.Shape()
+    shape.read(os.path.join(os.path.dirname(__file__), "data", name))
+    bb = shape.BoundBox
+    z = bb.ZMin + 0.5 * (bb.ZMax - bb.ZMin)
+    src = doc.addObject("Part::Feature", "Model")
+    src.Shape = shape
+    tol = default_tolerance(shape.Faces)
+    (sketch,) = owned_sketches(make_section(src, (0, 0, 1), [z], doc=doc))
+    occ = sum(w.Length for w in shape.slice(FreeCAD.Vector(0, 0, 1), z))
+    assert sketch.Shape.Length == pytest.approx(occ, rel=1e-6)
+    for edge in sketch.Shape.Edges:
+        for p in edge.discretize(40):
+            assert Part.Vertex(p).distToShape(shape)[0] <= 10 * tol
+
+
 def test_a_curve_on_a_degenerate_part_of_a_surface_is_refined_within_bounds():
     """A face of OCCT's ``linkrods.step`` (``tests/data/linkrods_face35.brep``): the plane misses
     the face but cuts its untrimmed surface where the projections of check points fail. The

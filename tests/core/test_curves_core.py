@@ -143,3 +143,14 @@ def test_refinement_that_runs_out_of_levels_still_checks_every_span(monkeypatch)
     u = np.linspace(chain.breaks[0], chain.breaks[-1], 401)
     truth = np.abs(np.hypot(*chain.evaluate(u).T) - 0.8).max()  # the true circle, radius 0.8
     assert chain.check["max_error"] > tol and truth <= 4 * chain.check["max_error"]
+
+
+def test_polylines_that_are_each_one_point_build_no_chain():
+    """Nodes that repeat each other (the two ends of a stretch of an offset that closes on
+    itself within rounding) leave a polyline no span: each such polyline gets None, also
+    when no polyline of the build has a span (that build once failed on an empty check)."""
+    d = 0.64
+    point = arc_nodes(0.8, 2, 0.3, 0.3)
+    assert build_chains(paraboloid_carrier([d, d]), [point, point], 1e-8) == [None, None]
+    chains = build_chains(paraboloid_carrier([d, d]), [point, arc_nodes(0.8, 5)], 1e-8)
+    assert chains[0] is None and chains[1] is not None

@@ -296,6 +296,8 @@ def build_chains(carrier, polylines, tol):
     _refine(nodes, tol, checked)
     absorbed, owner = _coarsen(nodes, tol, checked)
     s = nodes.span_starts()
+    if not len(s):  # every polyline was one point (its nodes repeat each other)
+        return [None] * len(polylines)
     slot = {int(lab): k for k, lab in enumerate(nodes.label[s])}
     extra_span = np.array([slot[int(o)] for o in owner], int)
     err, truth = checked.get(checked.key(nodes, s, s + 1))
