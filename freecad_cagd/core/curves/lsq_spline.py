@@ -60,16 +60,15 @@ class Knots:
         N = np.ones((len(u), 1))
         k = np.arange(1, p + 1)
         left_all, right_all = u[:, None] - T[s[:, None] + 1 - k], T[s[:, None] + k] - u[:, None]
-        for r in range(1, p + 1):
-            left, right = left_all[:, :r], right_all[:, :r]
-            new = np.zeros((len(u), r + 1))
-            saved = np.zeros(len(u))
-            for j in range(r):
-                den = right[:, j] + left[:, r - j - 1]
-                tmp = N[:, j] / np.where(den > 0, den, 1.0)
-                new[:, j] = saved + right[:, j] * tmp
-                saved = left[:, r - j - 1] * tmp
-            new[:, r] = saved
+        for r in range(1, p + 1):  # A2.2's inner loop over j at once: N_j / (right_j + left_(r-1-j))
+            left, right = left_all[:, r - 1::-1], right_all[:, :r]  # left reversed: left_(r-1-j) at j
+            den = right + left
+            tmp = N / np.where(den > 0, den, 1.0)
+            a, b = right * tmp, left * tmp  # new_j = b_(j-1) + a_j (b_-1 = a_r = 0)
+            new = np.empty((len(u), r + 1))
+            new[:, 0] = a[:, 0]
+            new[:, 1:r] = b[:, :r - 1] + a[:, 1:]
+            new[:, r] = b[:, r - 1]
             N = new
         return N, self.span_pole[g]
 
