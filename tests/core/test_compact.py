@@ -77,7 +77,7 @@ def test_points_of_a_cubic_spline_are_fitted_with_c2_knots_at_its_joints():
     x = curve(t)
     sag = segment_distances(curve(0.5 * (t[:-1] + t[1:])), x[:-1], x[1:]).max()  # the chords' own
     joints = np.arange(100, 2000, 100)  # the points at the cubic's inner knots
-    hot = compact._points_state(x, joints[2::3], joints, False, joints_first=False)
+    hot = compact._points_state(x, joints[2::3], joints, False, False, 1.5 * sag)
     assert compact._search({0: hot}, tol, lambda thin: []) == {}
     (form,) = compact.fit_points([(x, joints[2::3], joints, False)], tol, 1.5 * sag)
     assert form is not None and form.to_points and form.error <= tol

@@ -163,7 +163,9 @@ def _search(state, tol, denser):
     """The knot search of the module docstring on every curve of ``state`` together:
     ``state[k]`` holds its samples ``x`` at chord parameters ``u``, its ``breaks`` and inner
     ``mults``, candidate ``joints``, whether it is ``closed`` and the ``most`` poles it may
-    have (fewer than that). ``denser(thin)`` is given the curves ``[k]`` whose refined breaks left a fit span
+    have (fewer than that); with ``between``, a fit within ``tol`` is kept only if at the middle
+    parameter of every two consecutive samples it is within ``tol + between`` of their chord
+    (else the curve is given up). ``denser(thin)`` is given the curves ``[k]`` whose refined breaks left a fit span
     with fewer than ``SAMPLES_PER_FIT_SPAN`` samples; it samples those it can anew (updating
     their state) and returns them; the others are given up. Returns ``{k: CompactSpline}``
     for the curves found within ``tol``."""
@@ -178,7 +180,12 @@ def _search(state, tol, denser):
         u = np.concatenate([state[k]["u"] for k in pending])
         local = np.repeat(np.arange(len(pending)), [len(state[k]["u"]) for k in pending])
         knots = lsq_spline.Knots([state[k]["breaks"] for k in pending], DEGREE, [state[k]["mults"] for k in pending])
-        N, fp = knots.basis(local, u)
+        mids = [0.5 * (state[k]["u"][:-1] + state[k]["u"][1:]) if "between" in state[k] else np.zeros(0)
+                for k in pending]
+        mid_first = np.concatenate([[0], np.cumsum([len(m) for m in mids])])
+        N, fp = knots.basis(np.concatenate([local, np.repeat(np.arange(len(pending)), np.diff(mid_first))]),
+                            np.concatenate([u] + mids))  # the samples' rows, then the middles'
+        N, fp, N_mid, fp_mid = N[:len(u)], fp[:len(u)], N[len(u):], fp[len(u):]
         counts = np.bincount(local)
         first = np.concatenate([[0], np.cumsum(counts)[:-1]])
         ends = x[first + counts - 1].copy()
@@ -187,6 +194,7 @@ def _search(state, tol, denser):
         poles = lsq_spline.solve(knots, N, fp, x, x[first], ends)
         gspan = knots.first_span[local] + knots.span_of(local, u)
         sample_err = np.linalg.norm(lsq_spline.values(poles, N, fp) - x, axis=1)
+        at_mid = lsq_spline.values(poles, N_mid, fp_mid)
         err = np.zeros(int(knots.spans.sum()))
         np.maximum.at(err, gspan, sample_err)
         keep_going, thin = [], []
@@ -194,7 +202,9 @@ def _search(state, tol, denser):
             st = state[k]
             e = err[knots.first_span[j]:knots.first_span[j] + knots.spans[j]]
             if e.max() <= tol:
-                out[k] = CompactSpline(knots.as_dict(j, poles), e.max())
+                if "between" not in st or _off_chords(at_mid[mid_first[j]:mid_first[j + 1]], st["x"]) <= \
+                        tol + st["between"]:
+                    out[k] = CompactSpline(knots.as_dict(j, poles), e.max())
                 continue
             brk = st["breaks"]
             fresh = _hot_joints(brk, np.setdiff1d(st["joints"], brk), st["u"],
@@ -270,27 +280,22 @@ def fit_points(curves, tol, between=0.0):
         state = {}
         for k, (x, at, joints, closed) in enumerate(curves):
             if k not in found:
-                st = _points_state(x, at, joints, closed, joints_first)
+                st = _points_state(x, at, joints, closed, joints_first, between)
                 if st is not None:
                     state[k] = st
         for k, form in _search(state, tol, lambda thin: []).items():
-            if _off_chords(form.spline, state[k]["x"], state[k]["u"]) <= tol + between:
-                form.to_points = True
-                found[k] = form
+            form.to_points = True
+            found[k] = form
     return [found.get(k) for k in range(len(curves))]
 
 
-def _off_chords(spline, x, u):
-    """The largest distance of a B-spline (parameters: the chord lengths ``u`` of the samples
-    ``x``) at the middle parameter of every two consecutive samples from the chord between
-    them."""
-    knots = lsq_spline.Knots([np.asarray(spline["knots"])], spline["degree"], [np.asarray(spline["mults"][1:-1])])
-    mid = 0.5 * (u[:-1] + u[1:])
-    N, first = knots.basis(np.zeros(len(mid), int), mid)
-    return float(segment_distances(lsq_spline.values(np.asarray(spline["poles"]), N, first), x[:-1], x[1:]).max())
+def _off_chords(middles, x):
+    """The largest distance of the points ``middles`` (one between every two consecutive
+    samples ``x``) from the chords between those samples."""
+    return float(segment_distances(middles, x[:-1], x[1:]).max())
 
 
-def _points_state(x, at, joints, closed, joints_first):
+def _points_state(x, at, joints, closed, joints_first, between=0.0):
     """The search state of :func:`fit_points` for one curve (None for too few samples)."""
     x = np.asarray(x, float)
     u = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
@@ -301,7 +306,8 @@ def _points_state(x, at, joints, closed, joints_first):
     mults = np.ones(len(brk) - 2, int)
     if joints_first:
         brk, mults = _with_knots(brk, mults, joints, JOINT_MULT, u[-1])
-    return {"x": x, "u": u, "breaks": brk, "mults": mults, "joints": joints, "closed": closed, "most": np.inf}
+    return {"x": x, "u": u, "breaks": brk, "mults": mults, "joints": joints, "closed": closed, "most": np.inf,
+            "between": between}
 
 
 def written_forms(chains, tol):
