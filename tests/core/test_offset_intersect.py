@@ -99,3 +99,25 @@ def test_collinear_overlapping_segments_are_cut_at_the_ends_of_the_overlap():
     # a parallel segment off the line is no overlap
     c = path_of(np.array([[2.0, 1e-6], [8.0, 1e-6]]))
     assert segment_intersections([a, c]) == []
+
+
+def test_an_open_path_turning_less_than_pi_is_simple_and_the_others_are_not_taken_so():
+    """``is_simple_open``: random open paths (seed 11) turning by less than 0.9 pi in all are
+    simple, and the brute force finds no crossing on any of them; the loops of a prolate
+    cycloid (they cross) and closed paths are not taken as simple."""
+    from freecad_cagd.core.offsets.intersect import is_simple_open
+    rng = np.random.default_rng(11)
+    simple = 0
+    for _ in range(200):
+        heading = np.cumsum(rng.normal(scale=0.1, size=30))
+        P = np.cumsum(np.column_stack([np.cos(heading), np.sin(heading)]) * rng.uniform(0.1, 2, (30, 1)), axis=0)
+        path = path_of(P)
+        if is_simple_open(path):
+            simple += 1
+            assert not brute_force([path])
+    assert simple >= 50
+    t = np.linspace(0, 4 * np.pi, 200)
+    cycloid = path_of(np.column_stack([t - 2 * np.sin(t), 1 - 2 * np.cos(t)]))
+    assert brute_force([cycloid]) and not is_simple_open(cycloid)
+    square = path_of(np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]], float), closed=True)
+    assert not is_simple_open(square)

@@ -73,6 +73,13 @@ def _turning(path, scale):
     return np.concatenate([[0.0], np.cumsum(turn), [0.0]])[:len(path.V)]
 
 
+def is_simple_open(path):
+    """Whether an open path turns by less than ``SIMPLE_TURN`` in all, so that it cannot cross
+    itself (see ``_drop_simple_runs``)."""
+    return not path.closed and len(path.V) >= 2 and \
+        float(_turning(path, _power_of_two_scale([path]))[len(path.V) - 2]) < SIMPLE_TURN
+
+
 def _drop_simple_runs(paths, ch, I, J):
     """The chunk pairs without those of one path whose stretch from the first chunk to the
     second turns by less than ``pi`` in all (``SIMPLE_TURN``): a polyline turning by less

@@ -31,7 +31,7 @@ import numpy as np
 
 from freecad_cagd.core import budget
 from freecad_cagd.core.geom2d import turn_angle
-from freecad_cagd.core.offsets.intersect import segment_intersections
+from freecad_cagd.core.offsets.intersect import is_simple_open, segment_intersections
 
 RESOLUTION_FACTOR = 1000.0
 MAX_SOURCE_SAMPLES = 500_000   # samples of the source at the tolerance (refused above)
@@ -74,7 +74,9 @@ class SourceExtent:
         """Whether any chains' samples cross each other or themselves (found once): where they
         do, the offsets meet at every ``d > 0`` (a figure eight's lobes at its double point)."""
         if "all" not in self._crossing:
-            self._crossing["all"] = bool(segment_intersections([_polyline(P, closed) for P, closed in self._points]))
+            polylines = [_polyline(P, closed) for P, closed in self._points]
+            self._crossing["all"] = not (len(polylines) == 1 and is_simple_open(polylines[0])) and \
+                bool(segment_intersections(polylines))  # one open chain turning less than pi: no
         return self._crossing["all"]
 
     def crosses_itself(self, k):
