@@ -102,7 +102,7 @@ def solve(knots, N, first, x, start, end):
     pole = first[:, None] + np.arange(w)
     col = unknown[pole]  # (R, w): consecutive where not -1 (a curve's inner poles are numbered along it)
     val = np.where(col >= 0, N, 0.0)
-    rhs = x - np.einsum("rk,rkd->rd", N, fixed[pole])
+    rhs = x - _combine(N, fixed[pole])
     p = knots.degree
     band = np.zeros((p + 1, m))
     for d in range(w):  # entries (col_i, col_i + d): band row p - d at the column col_i + d
@@ -119,4 +119,10 @@ def solve(knots, N, first, x, start, end):
 
 def values(poles, N, first):
     """``sum_k N[:, k] poles[first + k]``: points (R, D)."""
-    return np.einsum("rk,rkd->rd", N, poles[first[:, None] + np.arange(N.shape[1])])
+    return _combine(N, poles[first[:, None] + np.arange(N.shape[1])])
+
+
+def _combine(N, P):
+    """``sum_k N[:, k] P[:, k]`` (rows (R, D)), one coordinate at a time (twice as fast as
+    ``einsum`` for these shapes, the same sums)."""
+    return np.stack([(N * P[:, :, d]).sum(axis=1) for d in range(P.shape[2])], axis=1)
