@@ -105,13 +105,13 @@ def solve(knots, N, first, x, start, end):
     rhs = x - _combine(N, fixed[pole])
     p = knots.degree
     band = np.zeros((p + 1, m))
+    # a fixed pole's terms are 0 (``val``): they go to a spare bin ``m`` or add 0 where they fall
+    col = np.where(col >= 0, col, m)
     for d in range(w):  # entries (col_i, col_i + d): band row p - d at the column col_i + d
-        c = col[:, d:]
-        ok = (c >= 0) & (col[:, :w - d] >= 0)
-        band[p - d] = np.bincount(c[ok], weights=(val[:, :w - d] * val[:, d:])[ok], minlength=m)
-    ok = col >= 0
-    b = np.stack([np.bincount(col[ok], weights=(val * rhs[:, d:d + 1])[ok], minlength=m) for d in range(x.shape[1])],
-                 axis=1)
+        band[p - d] = np.bincount(col[:, d:].ravel(), weights=(val[:, :w - d] * val[:, d:]).ravel(),
+                                  minlength=m + 1)[:m]
+    b = np.stack([np.bincount(col.ravel(), weights=(val * rhs[:, d:d + 1]).ravel(), minlength=m + 1)[:m]
+                  for d in range(x.shape[1])], axis=1)
     band[p] += RIDGE * max(float(band[p].max()), 1e-300)
     poles[inner] = solveh_banded(band, b, lower=False, check_finite=False)
     return poles
