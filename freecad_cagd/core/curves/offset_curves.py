@@ -306,9 +306,9 @@ def _on_offset(st, distance):
     return t, pts
 
 
-def _offset_points(piece, side, distance, t, exact=False):
-    """``O(t) = P(t) + s d N(t)`` of ``piece`` (``exact``: on its exact frames)."""
-    P, D1, D2 = piece.frames(t, exact)
+def _offset_points(piece, side, distance, t):
+    """``O(t) = P(t) + s d N(t)`` of ``piece``."""
+    P, D1, D2 = piece.frames(t)
     return P + side * distance * frame_quantities(D1, D2)[0]
 
 
@@ -350,20 +350,20 @@ def _fitted_stretches(stretches, distance, tol):
 def _exact_deviations(stretches, distance):
     """Per stretch, the largest distance of its points from the same points on the exact
     frames, at every ``EXACT_STRIDE``-th point and the last (0 where its piece's frames are
-    exact)."""
+    exact); one evaluation per piece, for both sides."""
     dev = np.zeros(len(stretches))
     by_piece = {}
     for k, st in enumerate(stretches):
         if st.piece.exact is not None:
-            by_piece.setdefault((id(st.piece), st.side), []).append(k)
+            by_piece.setdefault(id(st.piece), []).append(k)
     for ks in by_piece.values():
         rows = [np.unique(np.append(np.arange(0, len(stretches[k].t), EXACT_STRIDE), len(stretches[k].t) - 1)) for k in ks]
-        first = stretches[ks[0]]
-        truth = _offset_points(first.piece, first.side, distance,
-                               np.concatenate([stretches[k].t[r] for k, r in zip(ks, rows)]), exact=True)
+        P, D1, D2 = stretches[ks[0]].piece.frames(np.concatenate([stretches[k].t[r] for k, r in zip(ks, rows)]), True)
+        N = frame_quantities(D1, D2)[0]
         start = 0
         for k, r in zip(ks, rows):
-            gap = np.hypot(*(truth[start:start + len(r)] - stretches[k].pts[r]).T)
+            sl = slice(start, start + len(r))
+            gap = np.hypot(*(P[sl] + stretches[k].side * distance * N[sl] - stretches[k].pts[r]).T)
             dev[k] = gap.max() if np.isfinite(gap).all() else np.inf
             start += len(r)
     return dev
