@@ -228,7 +228,9 @@ def fit_curve_2d(points, tol, closed=False):
     else a B-spline approximation, checked against the polyline; the polyline itself (a
     degree-1 B-spline) where no approximation passes."""
     pts = _validated(points, tol, closed)
-    geometry = _line_or_circle(pts, tol, closed) or _as_bspline(pts, tol, closed)
+    geometry = _line_or_circle(pts, tol, closed)
+    if geometry is None:
+        geometry = _as_bspline(pts, tol, closed)
     return geometry if geometry is not None else _polyline_bspline(pts)
 
 
