@@ -120,6 +120,11 @@ def _as_circle(pts, tol, closed):
     return Part.ArcOfCircle(circle, float(a0), float(a1))
 
 
+def _turns(h0, h1):
+    """The unsigned turns from headings ``h0`` to ``h1`` (radians, in [0, pi])."""
+    return np.abs(np.remainder(h1 - h0 + np.pi, 2 * np.pi) - np.pi)
+
+
 def _chord_sag_allowance(pts):
     """Per segment, an estimate of how far the true curve may leave the chord: twice the
     sag ``h^2 k / 8`` of a chord of length ``h`` on a curve of curvature ``k``, with ``k``
@@ -133,8 +138,7 @@ def _chord_sag_allowance(pts):
     d = np.diff(pts, axis=0)
     h = np.linalg.norm(d, axis=1)
     heading = np.arctan2(d[:, 1], d[:, 0])
-    turn = np.abs(np.remainder(np.diff(heading) + np.pi, 2 * np.pi) - np.pi)
-    curvature = turn / (0.5 * (h[:-1] + h[1:]))  # at the inner points
+    curvature = _turns(heading[:-1], heading[1:]) / (0.5 * (h[:-1] + h[1:]))  # at the inner points
     at_ends = np.zeros(k - 1)
     at_ends[:-1] = np.maximum(at_ends[:-1], curvature)
     at_ends[1:] = np.maximum(at_ends[1:], curvature)
@@ -262,7 +266,7 @@ def split_at_turns(points, closed, angle=CORNER_TURN, ratio=STEP_RATIO):
     d = np.diff(np.vstack([ring, ring[:1]]) if closed else ring, axis=0)
     heading, step = np.arctan2(d[:, 1], d[:, 0]), np.hypot(d[:, 0], d[:, 1])
     nxt, nxt_step = (np.roll(heading, -1), np.roll(step, -1)) if closed else (heading[1:], step[1:])
-    turn = np.abs(np.remainder(nxt - heading[:len(nxt)] + np.pi, 2 * np.pi) - np.pi)
+    turn = _turns(heading[:len(nxt)], nxt)
     jump = np.maximum(nxt_step, step[:len(nxt)]) > ratio * np.minimum(nxt_step, step[:len(nxt)])
     corners = np.nonzero((turn > angle) | jump)[0] + 1  # the point after step i
     if closed:

@@ -134,6 +134,11 @@ class SpanChain:
         scale = np.maximum(np.linalg.norm(left, axis=1), np.linalg.norm(right, axis=1))
         return np.linalg.norm(left - right, axis=1) <= C1_RELATIVE * np.maximum(scale, 1e-300)
 
+    def joint_breaks(self):
+        """Per inner break, whether one carrier curve (a patch's section) meets the next there."""
+        piece = np.stack([self.span_carrier, self.curve_ids], axis=1)
+        return np.any(piece[1:] != piece[:-1], axis=1)
+
     def pole_count(self):
         """The number of poles of :meth:`to_bspline` (each C1 inner break saves one)."""
         if self.degree < 2:

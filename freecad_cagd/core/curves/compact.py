@@ -67,8 +67,8 @@ class CompactSpline:
     chain (``compact_forms``)."""
     kind = "bspline"
 
-    def __init__(self, spline, error, to_points=False):
-        self.spline, self.error, self.to_points = spline, float(error), to_points
+    def __init__(self, spline, error):
+        self.spline, self.error, self.to_points = spline, float(error), False
 
     def to_bspline(self):
         return self.spline
@@ -108,8 +108,7 @@ def _samples(chains, counts, before=None):
 
 def _joints(chain, at):
     """Parameters ``at`` of the chain's breaks where one piece (carrier curve) meets the next."""
-    piece = np.stack([chain.span_carrier, chain.curve_ids], axis=1)
-    return at[1:-1][np.any(piece[1:] != piece[:-1], axis=1)]
+    return at[1:-1][chain.joint_breaks()]
 
 
 def _hot_joints(brk, joints, u, err, tol):

@@ -65,12 +65,6 @@ def _derivatives(P, T, k, s):
     return out
 
 
-def _joints(chain):
-    """The chain's breaks where one carrier curve (a patch's section) meets the next."""
-    piece = np.stack([chain.span_carrier, chain.curve_ids], axis=1)
-    return chain.breaks[1:-1][np.any(piece[1:] != piece[:-1], axis=1)]
-
-
 def piece_from_chain(chain):
     """The exact-frame piece of ``chain`` (see the module docstring), or None."""
     if chain.qcp is None or not chain.carriers or np.isnan(chain.qcp).any() or \
@@ -85,7 +79,7 @@ def piece_from_chain(chain):
     fast = FrameInterpolant(lambda idx, w: _derivatives(*frames.at(idx, w)), chain.breaks)
     piece = Piece(lambda t: fast([t])[0], (chain.breaks[0], chain.breaks[-1]), chain.breaks[1:-1], None, fast)
     piece.exact = exact
-    piece.joints = tuple(_joints(chain))
+    piece.joints = tuple(chain.breaks[1:-1][chain.joint_breaks()])
     piece.min_samples = SAMPLES_PER_SPAN
     piece.know_ends(chain.cp[0, 0, :2], chain.cp[-1, -1, :2])  # its end nodes: true points
     return piece
