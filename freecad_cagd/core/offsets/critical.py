@@ -39,6 +39,7 @@ import math
 
 import numpy as np
 
+from freecad_cagd.core.offsets.normal_cells import sign_change_cells
 from freecad_cagd.core.offsets.pieces import frame_quantities, maximise, sample_offset
 from freecad_cagd.core.geom2d import turn_angle
 from freecad_cagd.core.offsets.raw import CORNER_ANGLE, SIDES
@@ -216,25 +217,22 @@ def _newton_double_normals(pieces, pid_a, a, pid_b, b):
 
 def _double_normal_cells(chains, tol):
     """The side-independent part of the collision search: the grid (``_grid``), the dense
-    source samples, ``g1[i, j] = (P_j - P_i) . T_i`` and the cells ``(I, J)`` of the grid where
-    both ``g1`` and ``g2[i, j] = (P_j - P_i) . T_j`` change sign. As ``g2 = -g1^T``, the cell
-    ``(i, j)`` of ``g2`` changes sign exactly when the cell ``(j, i)`` of ``g1`` does: one sign
-    test serves both (``g2`` itself is ``-g1[j, i]`` where asked for)."""
+    source samples and the cells ``(I, J)`` of the grid where both ``g1[i, j] = (P_j - P_i) . T_i``
+    and ``g2[i, j] = (P_j - P_i) . T_j`` change sign (``normal_cells.sign_change_cells``: as
+    ``g2 = -g1^T``, the cell ``(i, j)`` of ``g2`` changes sign exactly when the cell ``(j, i)`` of
+    ``g1`` does), above the diagonal's neighbours, on chain steps."""
     grid = _grid(chains, tol)
     pieces, chain_ids, P, T = grid[0], grid[3], grid[6], grid[7]
     dense = np.vstack([sample_offset(p, 1, 0.0, tol).P for p in pieces])
-    # with M = T P^T: g1[i, j] = (P_j - P_i) . T_i = M_ij - P_i . T_i
-    g1 = T @ P.T
-    g1 -= np.einsum("ik,ik->i", P, T)[:, None]
     step_ok = chain_ids[:-1] == chain_ids[1:]
-    up, down = g1 >= 0, g1 <= 0  # a cell whose corners have g <= 0 and g >= 0
-    up, down = up[:-1] | up[1:], down[:-1] | down[1:]
-    change = (up[:, :-1] | up[:, 1:]) & (down[:, :-1] | down[:, 1:])
-    change &= change.T
-    I, J = np.divmod(np.flatnonzero(change), change.shape[1])  # row by row (np.nonzero's order, 8 times
-    # faster on a 700 x 700 grid); the cells above the diagonal's neighbours, on chain steps:
-    keep = (J >= I + 2) & step_ok[I] & step_ok[J]
-    return grid, dense, g1, (I[keep], J[keep])
+    I, J = sign_change_cells(P, T)
+    keep = step_ok[I] & step_ok[J]
+    return grid, dense, (I[keep], J[keep])
+
+
+def _g1(P, T, a, b):
+    """``g1[a, b] = (P_b - P_a) . T_a`` of one pair of grid rows."""
+    return float((P[b] - P[a]) @ T[a])
 
 
 def collision_distance(chains, side, tol, cells=None):
@@ -245,7 +243,7 @@ def collision_distance(chains, side, tol, cells=None):
     (across pieces, or a family of double normals), else 0; ``from_grid``: the distance is such a
     pair's (sampled, within ``slack``). ``cells``: ``_double_normal_cells(chains, tol)`` if already
     computed (for the other side)."""
-    grid, dense, g1, (I, J) = cells or _double_normal_cells(chains, tol)
+    grid, dense, (I, J) = cells or _double_normal_cells(chains, tol)
     pieces, ids, ts, chain_ids, arc, loop, P, T = grid
     size = float(np.ptp(P, axis=0).max()) or 1.0
     best, pair = math.inf, None
@@ -284,8 +282,8 @@ def collision_distance(chains, side, tol, cells=None):
         sol = newton(pos) if inside[pos] else None
         if sol is None:  # across pieces (polylines) or a family (parallel lines): the best
             a, b = min(((a, b) for a in (i, i + 1) for b in (j, j + 1)),   # sample pair
-                       key=lambda ab: abs(g1[ab]) + abs(g1[ab[::-1]]))  # |g2[a, b]| = |g1[b, a]|
-            if max(abs(g1[a, b]), abs(g1[b, a])) > 2 * spacing:
+                       key=lambda ab: abs(_g1(P, T, *ab)) + abs(_g1(P, T, *ab[::-1])))  # |g2[a, b]| = |g1[b, a]|
+            if max(abs(_g1(P, T, a, b)), abs(_g1(P, T, b, a))) > 2 * spacing:
                 continue
             sampled = True
             Pa, Pb, Ta, Tb = P[a], P[b], T[a], T[b]
