@@ -35,7 +35,6 @@ def sign_change_cells(P, T):
         return np.zeros(0, int), np.zeros(0, int)
     c = np.einsum("ik,ik->i", P, T)  # P_i . T_i
     starts = np.arange(0, n - 1, BLOCK)
-    nb = len(starts)
     pts = np.minimum(starts[:, None] + np.arange(BLOCK + 1)[None, :], n - 1)  # each block's points
     box_lo, box_hi = P[pts].min(axis=1), P[pts].max(axis=1)  # (nb, 2)
     mid, half = 0.5 * (box_lo + box_hi), 0.5 * (box_hi - box_lo)
