@@ -91,3 +91,35 @@ def test_points_of_a_cubic_spline_are_fitted_with_c2_knots_at_its_joints():
         w = np.clip(np.einsum("ij,ij->i", got - a, ab) / np.einsum("ij,ij->i", ab, ab), 0.0, 1.0)
         gap = np.minimum(gap, np.hypot(*(got - a - w[:, None] * ab).T))
     assert gap.max() <= tol
+
+
+def test_a_form_fitted_to_points_stays_within_the_chords_between_them():
+    """``fit_points`` keeps a form only where, midway between every two consecutive samples (their
+    mean chord parameter), it lies within ``tol + between`` of their chord. Points of random
+    cubic B-splines (seed 11; scipy's evaluation), at equal parameter steps and at steps growing
+    as ``s^3`` (600 times apart), ``between`` twice the chords' own largest sag, the cubic's knots
+    as joints: every form returned, evaluated by scipy at those middles, keeps to it, and most
+    cases give one."""
+    from scipy.interpolate import BSpline
+    from freecad_cagd.core.geom2d import segment_distances
+    rng = np.random.default_rng(11)
+    tol, found = 1e-5, 0
+    for case in range(12):
+        poles = np.cumsum(rng.normal(size=(7, 2)), axis=0)
+        curve = BSpline(np.r_[[0.0] * 4, [0.25, 0.5, 0.75], [1.0] * 4], poles, 3)
+        s = np.linspace(0.0, 1.0, 3001)
+        t = s if case % 2 == 0 else s ** 3
+        x = curve(t)
+        between = 2 * segment_distances(curve(0.5 * (t[:-1] + t[1:])), x[:-1], x[1:]).max()
+        joints = np.array([np.argmin(np.abs(t - k)) for k in (0.25, 0.5, 0.75)])
+        (form,) = compact.fit_points([(x, np.arange(300, len(x) - 1, 300), joints, False)], tol, between)
+        if form is None:
+            continue
+        found += 1
+        spline = form.spline
+        u = np.r_[0.0, np.cumsum(np.hypot(*np.diff(x, axis=0).T))]
+        fitted = BSpline(np.repeat(spline["knots"], spline["mults"]), np.array(spline["poles"]), spline["degree"])
+        assert form.error <= tol
+        assert np.hypot(*(fitted(u) - x).T).max() <= tol * (1 + 1e-9)
+        assert segment_distances(fitted(0.5 * (u[:-1] + u[1:])), x[:-1], x[1:]).max() <= tol + between
+    assert found >= 7
