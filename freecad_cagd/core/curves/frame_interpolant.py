@@ -50,14 +50,17 @@ def _transform(n):
 
 
 def chebyshev_rows(x, n):
-    """``T_0(x) .. T_n(x)`` at the points ``x``: (k, n + 1)."""
-    T = np.empty((len(x), n + 1))
-    T[:, 0] = 1.0
+    """``T_0(x) .. T_n(x)`` at the points ``x``: (k, n + 1) (built in contiguous rows of the
+    transpose, which it returns a view of)."""
+    T = np.empty((n + 1, len(x)))
+    T[0] = 1.0
     if n:
-        T[:, 1] = x
+        T[1] = x
+    x2 = 2.0 * x
     for k in range(2, n + 1):
-        T[:, k] = 2.0 * x * T[:, k - 1] - T[:, k - 2]
-    return T
+        np.multiply(x2, T[k - 1], out=T[k])
+        T[k] -= T[k - 2]
+    return T.T
 
 
 class FrameInterpolant:

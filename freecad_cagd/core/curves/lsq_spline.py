@@ -10,10 +10,13 @@ coordinate) is banded (a sample touches ``p + 1`` consecutive poles) and block d
 over the curves: one Cholesky factorisation of a band matrix solves all curves and
 coordinates together (``scipy.linalg.solveh_banded``).
 
-Basis values are the Cox-de Boor triangle (The NURBS Book, algorithm A2.2).
+Basis values are the Cox-de Boor triangle (The NURBS Book, algorithm A2.2), run once per span
+on polynomials in the span's local parameter (``Knots.span_forms``).
 """
 import numpy as np
 from scipy.linalg import solveh_banded
+
+from freecad_cagd.core.poly.dense import power_rows
 
 RIDGE = 1e-13  # relative diagonal shift that keeps the factorisation of a barely sampled span alive
 
@@ -53,24 +56,52 @@ class Knots:
         return np.clip(g, 0, self.spans[curve] - 1)
 
     def basis(self, curve, u):
-        """(N (R, p+1), first pole index (R,)) of the basis functions at ``u`` on ``curve``."""
-        p, T = self.degree, self.flat
+        """(N (R, p+1), first pole index (R,)) of the basis functions at ``u`` on ``curve``: each
+        span's ``p + 1`` functions in power form (``span_forms``) at the local parameter
+        ``x = (u - a) / h`` of its span ``[a, a + h]``, rows grouped by span (one matrix product
+        per span)."""
+        p = self.degree
         g = self.first_span[curve] + self.span_of(curve, u)
-        s = self.span_knot[g]
-        N = np.ones((len(u), 1))
-        k = np.arange(1, p + 1)
-        left_all, right_all = u[:, None] - T[s[:, None] + 1 - k], T[s[:, None] + k] - u[:, None]
-        for r in range(1, p + 1):  # A2.2's inner loop over j at once: N_j / (right_j + left_(r-1-j))
-            left, right = left_all[:, r - 1::-1], right_all[:, :r]  # left reversed: left_(r-1-j) at j
-            den = right + left
-            tmp = N / np.where(den > 0, den, 1.0)
-            a, b = right * tmp, left * tmp  # new_j = b_(j-1) + a_j (b_-1 = a_r = 0)
-            new = np.empty((len(u), r + 1))
-            new[:, 0] = a[:, 0]
-            new[:, 1:r] = b[:, :r - 1] + a[:, 1:]
-            new[:, r] = b[:, r - 1]
-            N = new
+        forms, start, width = self.span_forms()
+        order = np.argsort(g, kind="stable")
+        gs = g[order]
+        X = power_rows((u[order] - start[gs]) / width[gs], p + 1)
+        cuts = np.concatenate([[0], np.flatnonzero(gs[1:] != gs[:-1]) + 1, [len(gs)]])
+        N = np.empty((len(u), p + 1))
+        for lo, hi in zip(cuts[:-1], cuts[1:]):
+            X[lo:hi] = X[lo:hi] @ forms[gs[lo]]
+        N[order] = X
         return N, self.span_pole[g]
+
+    def span_forms(self):
+        """``(forms, start, width)``: per span ``[a, a + h]`` (``start`` a, ``width`` h) the power
+        coefficients ``forms[g][k, j]`` of ``x^k`` in its ``j``-th nonzero basis function, ``x =
+        (u - a) / h``; made once. The Cox-de Boor triangle (A2.2) run on polynomials in ``x``:
+        ``u - t = (a - t) + h x`` and ``t - u = (t - a) - h x`` are linear in ``x`` and its
+        denominators ``right_(j+1) + left_(r-j)`` are knot differences, free of ``u``."""
+        if getattr(self, "_forms", None) is None:
+            p, T = self.degree, self.flat
+            s = self.span_knot
+            a, h = T[s], T[s + 1] - T[s]
+            k = np.arange(1, p + 1)
+            left0 = a[:, None] - T[s[:, None] + 1 - k]  # u - t_(s+1-k) = left0 + h x
+            right0 = T[s[:, None] + k] - a[:, None]  # t_(s+k) - u = right0 - h x
+            hh = h[:, None]
+            N = np.zeros((len(s), 1, p + 1))
+            N[:, 0, 0] = 1.0
+            for r in range(1, p + 1):
+                l0, r0 = left0[:, r - 1::-1], right0[:, :r]  # (G, r): left_(r-1-j) and right_j at j
+                den = r0 + l0
+                tmp = N / np.where(den > 0, den, 1.0)[:, :, None]  # 0 / 0 where a knot repeats: N is 0
+                a_ = _times_linear(tmp, r0, -hh)  # right_j tmp_j
+                b_ = _times_linear(tmp, l0, hh)  # left_(r-1-j) tmp_j
+                new = np.empty((len(s), r + 1, p + 1))
+                new[:, 0] = a_[:, 0]
+                new[:, 1:r] = b_[:, :r - 1] + a_[:, 1:]
+                new[:, r] = b_[:, r - 1]
+                N = new
+            self._forms = (N.transpose(0, 2, 1).copy(), a, h)
+        return self._forms
 
     def as_dict(self, c, poles):
         """Curve ``c`` as {"degree", "knots", "mults", "poles", "weights"} (``poles``: all curves')."""
@@ -78,6 +109,14 @@ class Knots:
         return {"degree": self.degree, "knots": self.breaks[c].tolist(),
                 "mults": [self.degree + 1] + self.mults[c].tolist() + [self.degree + 1],
                 "poles": poles[f:f + n].tolist(), "weights": [1.0] * n}
+
+def _times_linear(P, c0, c1):
+    """Polynomials ``P`` (G, m, p+1: coefficients of ``x^0 .. x^p``) times ``c0 + c1 x`` (c0 (G, m),
+    c1 (G, 1)), the degree staying within ``p``."""
+    out = P * c0[:, :, None]
+    out[:, :, 1:] += P[:, :, :-1] * c1[:, :, None]
+    return out
+
 
 def solve(knots, N, first, x, start, end):
     """Least-squares poles (all curves, flattened) for samples ``x`` (R, D) with basis rows

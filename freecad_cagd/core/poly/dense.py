@@ -167,12 +167,14 @@ def subtract2(a, b):
 
 
 def power_rows(x, n):
-    """Rows ``x^0 .. x^(n-1)`` (k, n) of a 1-D array ``x``."""
-    p = np.empty((x.size, n))
-    p[:, 0] = 1.0
+    """Rows ``x^0 .. x^(n-1)`` (k, n) of a 1-D array ``x`` (built power by power in contiguous
+    rows of the transpose, which it returns a view of)."""
+    x = np.asarray(x, dtype=float).reshape(-1)
+    p = np.empty((n, x.size))
+    p[0] = 1.0
     for i in range(1, n):
-        p[:, i] = p[:, i - 1] * x
-    return p
+        np.multiply(p[i - 1], x, out=p[i])
+    return p.T
 
 
 def eval2(c, s, t):
