@@ -62,3 +62,15 @@ def test_spans_that_cannot_be_interpolated_are_evaluated_exactly():
     assert slow[np.abs(u - 0.3) < 1e-3].all() and not slow[~near].any()
     assert np.array_equal(F[slow], E[slow])
     assert np.abs(F - E).max() <= 1e-12
+
+
+def test_chebyshev_rows_are_numpys_by_cosines_and_by_the_recurrence():
+    """``chebyshev_rows`` against numpy's ``chebvander``: few points inside [-1, 1] (the cosine
+    path), many points, and points outside (an interpolant evaluated beyond its span: the
+    recurrence), to a few rounding units."""
+    from numpy.polynomial.chebyshev import chebvander
+    from freecad_cagd.core.curves.frame_interpolant import TRIG_ROWS, chebyshev_rows
+    rng = np.random.default_rng(7)
+    for x in (np.array([-1.0, 1.0, 0.0]), rng.uniform(-1, 1, TRIG_ROWS), rng.uniform(-1, 1, 5 * TRIG_ROWS),
+              np.array([-1.0 - 1e-9, 0.3, 1.25])):
+        assert np.abs(chebyshev_rows(x, 8) - chebvander(x, 8)).max() <= 1e-14

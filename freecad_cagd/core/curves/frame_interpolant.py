@@ -19,7 +19,8 @@ Chebyshev-Lobatto points ``x_j = cos(pi j / n)`` of the span converges geometric
   straight span's near-zero ``P''`` counts against the curvatures that matter). For geometric decay that tail is the size of the interpolation
   error: an estimate from the coefficients, not a bound. A span that fails is halved, at
   most ``MAX_HALVINGS`` times; what still fails is evaluated exactly, point by point.
-* **Evaluation.** ``T_k(x)`` by the recurrence ``T_k+1 = 2 x T_k - T_k-1``, then one contraction
+* **Evaluation.** ``T_k(x)`` by the recurrence ``T_k+1 = 2 x T_k - T_k-1`` (for a few points
+  as ``cos(k acos x)``), ``x`` from ``u`` by each sub-span's affine map, then one contraction
   with each row's span coefficients.
 
 ``FrameInterpolant(exact_at, breaks)`` is built on first use (``exact_at(spans, w)`` gives the
@@ -34,6 +35,7 @@ NODES = 8  # polynomial degree per span: the points of the section chains tried 
 REL = 1e-12  # accepted tail, as a share of each component's scale
 ROUNDING = 1e-13  # ... or of the largest coordinate for points (their own rounding, dozens of eps)
 MAX_HALVINGS = 4  # a span is halved at most this often before its points are evaluated exactly
+TRIG_ROWS = 64  # points up to which the Chebyshev rows come from cosines (fewer calls than the recurrence)
 
 
 @functools.lru_cache(maxsize=None)
@@ -50,8 +52,11 @@ def _transform(n):
 
 
 def chebyshev_rows(x, n):
-    """``T_0(x) .. T_n(x)`` at the points ``x``: (k, n + 1) (built in contiguous rows of the
-    transpose, which it returns a view of)."""
+    """``T_0(x) .. T_n(x)`` at the points ``x``: (k, n + 1). Up to ``TRIG_ROWS`` points within
+    ``[-1, 1]`` as ``cos(k acos x)`` (three operations: rounding of a few ``k eps``), others by
+    the recurrence, built in contiguous rows of the transpose (which it returns a view of)."""
+    if 0 < len(x) <= TRIG_ROWS and np.abs(x).max() <= 1.0:
+        return np.cos(np.arccos(x)[:, None] * np.arange(n + 1.0))
     T = np.empty((n + 1, len(x)))
     T[0] = 1.0
     if n:
@@ -102,21 +107,22 @@ class FrameInterpolant:
         self.hi = np.array([r[2] for r in rows])
         self.breaks = np.append(cb[self.span] + h[self.span] * self.lo, cb[-1])
         self.exact = np.array([r[3] is None for r in rows])
+        self.any_exact = bool(self.exact.any())
         self.coef = np.stack([np.zeros((self.n + 1, 6)) if r[3] is None else r[3] for r in rows])
+        self.scale = 2.0 / np.diff(self.breaks)  # x = (u - start) scale - 1 on each sub-span
 
     def __call__(self, u):
         if self.breaks is None:
             self._build()
         u = np.asarray(u, float).reshape(-1)
         k = np.minimum(np.maximum(np.searchsorted(self.breaks, u, side="right") - 1, 0), len(self.span) - 1)
-        cb = self.chain_breaks
-        span = self.span[k]
-        w = (u - cb[span]) / (cb[span + 1] - cb[span])  # the chain span's local parameter
-        x = 2.0 * (w - self.lo[k]) / (self.hi[k] - self.lo[k]) - 1.0
+        x = (u - self.breaks[k]) * self.scale[k] - 1.0
         out = np.einsum("mk,mkc->mc", chebyshev_rows(x, self.n), self.coef[k]).reshape(-1, 3, 2)
-        slow = self.exact[k]
-        if slow.any():
-            out[slow] = self.exact_at(span[slow], w[slow])
+        if self.any_exact:
+            slow = np.nonzero(self.exact[k])[0]
+            if len(slow):
+                cb, span = self.chain_breaks, self.span[k[slow]]
+                out[slow] = self.exact_at(span, (u[slow] - cb[span]) / (cb[span + 1] - cb[span]))
         return out
 
 

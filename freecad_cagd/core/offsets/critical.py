@@ -157,10 +157,13 @@ def _grid(chains, tol):
 def _frames_at(pieces, pid, t, exact=False):
     """``P, P', P''`` (each (k, 2)) of the pieces ``pid`` at the parameters ``t`` (one batch per
     piece; ``exact``: see ``Piece.frames``)."""
-    out = np.empty((len(t), 3, 2))
-    for k in np.unique(pid):
-        m = pid == k
-        out[m] = np.stack(pieces[k].frames(t[m], exact), axis=1)
+    if len(pid) and (pid == pid[0]).all():
+        out = pieces[pid[0]].frame_array(t, exact)
+    else:
+        out = np.empty((len(t), 3, 2))
+        for k in np.unique(pid):
+            m = pid == k
+            out[m] = pieces[k].frame_array(t[m], exact)
     return out[:, 0], out[:, 1], out[:, 2]
 
 

@@ -71,13 +71,16 @@ class Piece:
     def frames(self, ts, exact=False):
         """Arrays ``P, D1, D2`` (each (k, 2)) at the parameters ``ts`` (``exact``: from
         ``self.exact`` where the batch interpolates, e.g. ``exact_pieces``)."""
+        data = self.frame_array(ts, exact)
+        return data[:, 0], data[:, 1], data[:, 2]
+
+    def frame_array(self, ts, exact=False):
+        """``frames`` as one (k, 3, 2) array."""
         ts = np.atleast_1d(np.asarray(ts, dtype=float))
         batch = self.exact if exact and self.exact is not None else self.batch
         if batch is not None:
-            data = np.asarray(batch(ts), dtype=float).reshape(-1, 3, 2)
-        else:
-            data = np.array([self.derivs(t) for t in ts]).reshape(-1, 3, 2)
-        return data[:, 0], data[:, 1], data[:, 2]
+            return np.asarray(batch(ts), dtype=float).reshape(-1, 3, 2)
+        return np.array([self.derivs(t) for t in ts]).reshape(-1, 3, 2)
 
     def point(self, t):
         return self.derivs(t)[0]
