@@ -25,6 +25,7 @@ The "CAGD Offset-surface section" lives in ``offset_surface_section``.
 """
 import FreeCAD
 
+from freecad_cagd.core.curves.exact_pieces import prebuild
 from freecad_cagd.core.curves.offset_curves import offset_check, written_offsets
 from freecad_cagd.core.errors import InputError
 from freecad_cagd.core.offsets.critical import critical_distances
@@ -79,7 +80,9 @@ def _presample(chains, distance, tol):
     """Sample every piece at ``distance`` first (``sample_frames``): the source samples the critical
     distances and the limits ask for (d = 0) are then these, one pass instead of two. It stops
     at the first piece that would need more than ``limits.MAX_EXTRA_SAMPLES``: there the
-    limits raise the tolerance first (an offset far beyond the model's size)."""
+    limits raise the tolerance first (an offset far beyond the model's size). The pieces' frame
+    interpolants are built first, all together (``exact_pieces.prebuild``)."""
+    prebuild([piece for chain in chains for piece in chain.pieces])
     for chain in chains:
         for piece in chain.pieces:
             if sample_frames(piece, tol, distance, limit=MAX_EXTRA_SAMPLES) is None:

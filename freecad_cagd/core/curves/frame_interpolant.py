@@ -77,28 +77,12 @@ class FrameInterpolant:
         self.breaks = None  # the accepted sub-spans' ends, built on first use
 
     def _build(self):
-        x, M = _transform(self.n)
-        w_nodes = 0.5 * (1.0 - x)  # increasing local parameters of the nodes
+        build_together([self], lambda requests: [self.exact_at(spans, w) for _, spans, w in requests])
+
+    def _finish(self, kept, exact):
+        """Keep the accepted sub-spans ``kept`` ((span, lo, hi), coefficients) and the ``exact``
+        ones (span, lo, hi), in order along the chain."""
         cb = self.chain_breaks
-        todo = [(i, 0.0, 1.0) for i in range(len(cb) - 1)]  # (chain span, local sub-range)
-        kept, exact = [], []
-        limits = None
-        for _ in range(MAX_HALVINGS + 1):
-            spans = np.array([s for s, _, _ in todo])
-            lo, hi = (np.array([r[k] for r in todo]) for k in (1, 2))
-            w = lo[:, None] + (hi - lo)[:, None] * w_nodes[None, :]
-            F = self.exact_at(np.repeat(spans, self.n + 1), w.reshape(-1)).reshape(len(todo), self.n + 1, 6)
-            if limits is None:
-                limits = _tail_limits(F)
-            C = np.einsum("kj,sjc->skc", M, F[:, ::-1])  # values at increasing x
-            tail = np.abs(C[:, -2:]).max(axis=1)  # (spans, 6)
-            ok = (tail <= limits).all(axis=1)
-            kept += [(todo[m], C[m]) for m in np.nonzero(ok)[0]]
-            todo = [todo[m] for m in np.nonzero(~ok)[0]]
-            if not todo:
-                break
-            todo = [(s, a + h * (b - a), a + (h + 0.5) * (b - a)) for s, a, b in todo for h in (0.0, 0.5)]
-        exact += todo
         rows = sorted([(s, a, b, C) for (s, a, b), C in kept] + [(s, a, b, None) for s, a, b in exact],
                       key=lambda r: (r[0], r[1]))
         h = np.diff(cb)
@@ -124,6 +108,43 @@ class FrameInterpolant:
                 cb, span = self.chain_breaks, self.span[k[slow]]
                 out[slow] = self.exact_at(span, (u[slow] - cb[span]) / (cb[span + 1] - cb[span]))
         return out
+
+
+def build_together(interpolants, exact_many):
+    """Build the ``interpolants`` not built yet, their passes together: each pass evaluates the
+    nodes of all of them in one call ``exact_many([(interpolant, spans, w)])``, which gives their
+    exact frames as a list of (k, 3, 2) arrays (one per request; ``exact_at`` of each, or one
+    evaluation for chains that share a carrier). A sub-span is kept when its Chebyshev tail is
+    within the limits (the module docstring), else halved, at most ``MAX_HALVINGS`` times."""
+    work = []
+    for it in interpolants:
+        if it.breaks is None and not any(it is other for other, _s in work):
+            work.append((it, {"todo": [(i, 0.0, 1.0) for i in range(len(it.chain_breaks) - 1)],
+                              "kept": [], "limits": None}))
+    for _ in range(MAX_HALVINGS + 1):
+        live = [(it, st) for it, st in work if st["todo"]]
+        if not live:
+            break
+        requests = []
+        for it, st in live:
+            x, _M = _transform(it.n)
+            spans = np.array([s for s, _, _ in st["todo"]])
+            lo, hi = (np.array([r[k] for r in st["todo"]]) for k in (1, 2))
+            w = lo[:, None] + (hi - lo)[:, None] * (0.5 * (1.0 - x))[None, :]  # increasing local nodes
+            requests.append((it, np.repeat(spans, it.n + 1), w.reshape(-1)))
+        for (it, st), F in zip(live, exact_many(requests)):
+            todo = st["todo"]
+            F = np.asarray(F, float).reshape(len(todo), it.n + 1, 6)
+            if st["limits"] is None:
+                st["limits"] = _tail_limits(F)
+            C = np.einsum("kj,sjc->skc", _transform(it.n)[1], F[:, ::-1])  # values at increasing x
+            tail = np.abs(C[:, -2:]).max(axis=1)  # (spans, 6)
+            ok = (tail <= st["limits"]).all(axis=1)
+            st["kept"] += [(todo[m], C[m]) for m in np.nonzero(ok)[0]]
+            st["todo"] = [(s, a + h * (b - a), a + (h + 0.5) * (b - a))
+                          for m in np.nonzero(~ok)[0] for s, a, b in [todo[m]] for h in (0.0, 0.5)]
+    for it, st in work:
+        it._finish(st["kept"], st["todo"])  # what still fails (halved once more) is evaluated exactly
 
 
 def _tail_limits(F):

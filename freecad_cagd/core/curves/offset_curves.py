@@ -33,7 +33,7 @@ import math
 
 import numpy as np
 
-from freecad_cagd.core.offsets.pieces import frame_quantities
+from freecad_cagd.core.offsets.pieces import exact_arrays, frame_quantities
 from freecad_cagd.core.precision import CONFUSION
 
 from . import bezier_spans
@@ -350,18 +350,23 @@ def _fitted_stretches(stretches, distance, tol):
 def _exact_deviations(stretches, distance):
     """Per stretch, the largest distance of its points from the same points on the exact
     frames, at every ``EXACT_STRIDE``-th point and the last (0 where its piece's frames are
-    exact); one evaluation per piece, for both sides."""
+    exact); one evaluation per piece, for both sides (pieces that share an exact evaluator
+    together: ``exact_arrays``)."""
     dev = np.zeros(len(stretches))
     by_piece = {}
     for k, st in enumerate(stretches):
         if st.piece.exact is not None:
             by_piece.setdefault(id(st.piece), []).append(k)
-    for ks in by_piece.values():
-        rows = [np.unique(np.append(np.arange(0, len(stretches[k].t), EXACT_STRIDE), len(stretches[k].t) - 1)) for k in ks]
-        P, D1, D2 = stretches[ks[0]].piece.frames(np.concatenate([stretches[k].t[r] for k, r in zip(ks, rows)]), True)
-        N = frame_quantities(D1, D2)[0]
+    groups = list(by_piece.values())
+    rows = [[np.unique(np.append(np.arange(0, len(stretches[k].t), EXACT_STRIDE), len(stretches[k].t) - 1))
+             for k in ks] for ks in groups]
+    arrays = exact_arrays([stretches[ks[0]].piece for ks in groups],
+                          [np.concatenate([stretches[k].t[r] for k, r in zip(ks, rs)]) for ks, rs in zip(groups, rows)])
+    for ks, rs, F in zip(groups, rows, arrays):
+        N = frame_quantities(F[:, 1], F[:, 2])[0]
+        P = F[:, 0]
         start = 0
-        for k, r in zip(ks, rows):
+        for k, r in zip(ks, rs):
             sl = slice(start, start + len(r))
             gap = np.hypot(*(P[sl] + stretches[k].side * distance * N[sl] - stretches[k].pts[r]).T)
             dev[k] = gap.max() if np.isfinite(gap).all() else np.inf

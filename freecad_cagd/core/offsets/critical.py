@@ -40,7 +40,7 @@ import math
 import numpy as np
 
 from freecad_cagd.core.offsets.normal_cells import sign_change_cells
-from freecad_cagd.core.offsets.pieces import frame_quantities, maximise, sample_offset
+from freecad_cagd.core.offsets.pieces import exact_arrays, frame_quantities, maximise, sample_offset
 from freecad_cagd.core.geom2d import turn_angle
 from freecad_cagd.core.offsets.raw import CORNER_ANGLE, SIDES
 
@@ -156,14 +156,17 @@ def _grid(chains, tol):
 
 def _frames_at(pieces, pid, t, exact=False):
     """``P, P', P''`` (each (k, 2)) of the pieces ``pid`` at the parameters ``t`` (one batch per
-    piece; ``exact``: see ``Piece.frames``)."""
+    piece; ``exact``: see ``Piece.frames``, pieces that share an exact evaluator together)."""
     if len(pid) and (pid == pid[0]).all():
         out = pieces[pid[0]].frame_array(t, exact)
     else:
         out = np.empty((len(t), 3, 2))
-        for k in np.unique(pid):
-            m = pid == k
-            out[m] = pieces[k].frame_array(t[m], exact)
+        ks = np.unique(pid)
+        rows = [pid == k for k in ks]
+        arrays = exact_arrays([pieces[k] for k in ks], [t[m] for m in rows]) if exact else \
+            [pieces[k].frame_array(t[m]) for k, m in zip(ks, rows)]
+        for m, arr in zip(rows, arrays):
+            out[m] = arr
     return out[:, 0], out[:, 1], out[:, 2]
 
 

@@ -63,6 +63,9 @@ class Piece:
         self.straight = False  # a straight segment: its two end samples are exact
         self.circle = None  # an arc of a circle: (centre, radius, +1 counter-clockwise / -1 clockwise)
         self.exact = None  # where ``batch`` interpolates: the exact evaluation (same protocol)
+        self.exact_many = None  # (evaluate, token): ``evaluate(tokens, ts_list)`` gives the exact
+        # frames of several pieces sharing ``evaluate`` in one call (``exact_arrays``); not reversed
+        self.interpolant = None  # what ``batch`` reads, where it is built on first use (``exact_pieces``)
         self.note = None  # a sentence on how the piece was read, reported with the offset's messages
 
     def derivs(self, t):
@@ -99,6 +102,7 @@ class Piece:
         rev = Piece(lambda t: sign * self.derivs(a + b - t), (a, b),
                     [a + b - t for t in self.breaks], self.label, backwards(self.batch))
         rev.min_samples, rev.straight, rev.exact = self.min_samples, self.straight, backwards(self.exact)
+        rev.interpolant = self.interpolant
         rev.joints = tuple(sorted(a + b - t for t in self.joints))
         rev.note = self.note
         if self.circle is not None:
@@ -219,6 +223,25 @@ def piece_from_expressions(x_expr, y_expr, domain, var="t", label=None):
         return np.stack([np.stack([v[0], v[1]], -1), np.stack([v[2], v[3]], -1),
                          np.stack([v[4], v[5]], -1)], axis=1)
     return Piece(lambda u: batch(np.array([u]))[0], domain, (), label, batch)
+
+
+def exact_arrays(pieces, ts_list):
+    """``piece.frame_array(ts, exact=True)`` of each piece: those that share an evaluator
+    (``Piece.exact_many``) in one call of it, the others one by one."""
+    out = [None] * len(pieces)
+    groups = {}
+    for k, piece in enumerate(pieces):
+        if piece.exact_many is None:
+            out[k] = piece.frame_array(ts_list[k], True)
+        else:
+            groups.setdefault(id(piece.exact_many[0]), []).append(k)
+    for ks in groups.values():
+        evaluate = pieces[ks[0]].exact_many[0]
+        arrays = evaluate([pieces[k].exact_many[1] for k in ks],
+                          [np.atleast_1d(np.asarray(ts_list[k], dtype=float)) for k in ks])
+        for k, arr in zip(ks, arrays):
+            out[k] = arr
+    return out
 
 
 def frame_quantities(D1, D2):
