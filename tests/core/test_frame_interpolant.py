@@ -4,7 +4,8 @@ against closed forms.
 * The section ``z = 0.64`` of the paraboloid ``z = x^2 + y^2`` is the circle of radius 0.8:
   the interpolated frames of its chain's exact piece have their points on that circle, their
   normals radial and their curvature ``1 / 0.8``, to rounding, at 5000 random parameters;
-  ``exact=True`` evaluates the carrier itself, to the same truth.
+  ``exact=True`` evaluates the carrier itself, to the same truth; two circles of one carrier
+  are built and evaluated together, one carrier call per pass.
 * A function with a kink inside one span (``|w - 0.3|``, not analytic there) cannot be
   interpolated to the tolerance: the spans round the kink are halved until the limit and then
   evaluated exactly (their values are the function's own, bit for bit); the smooth spans are
@@ -18,17 +19,31 @@ from freecad_cagd.core.curves.frame_interpolant import MAX_HALVINGS, FrameInterp
 from freecad_cagd.core.curves.section_carrier import SectionCarrier
 
 
-def circle_piece(radius=0.8):
-    """The exact piece of the section of z = x^2 + y^2 (x = s, y = t) at z = radius^2."""
+def circle_pieces(*radii):
+    """The exact pieces of the sections of z = x^2 + y^2 (x = s, y = t) at z = radius^2, all on
+    one carrier."""
     stack = np.zeros((5, 3, 3))
     stack[0, 1, 0] = stack[1, 0, 1] = 1.0
     stack[2, 2, 0] = stack[2, 0, 2] = 1.0
     stack[3, 0, 0] = 1.0
     stack[4] = stack[2]  # n = (0, 0, 1)
-    carrier = SectionCarrier(stack[None], [0], [radius ** 2], (0, 0, 1))
+    carrier = SectionCarrier(stack[None], [0] * len(radii), [r ** 2 for r in radii], (0, 0, 1))
     a = np.linspace(0.05, 2.5, 9)
-    chain = build_chains(carrier, [radius * np.column_stack([np.cos(a), np.sin(a)])], 1e-7)[0]
-    return piece_from_chain(chain)
+    chains = build_chains(carrier, [r * np.column_stack([np.cos(a), np.sin(a)]) for r in radii], 1e-7)
+    return carrier, [piece_from_chain(chain) for chain in chains]
+
+
+def circle_piece(radius=0.8):
+    return circle_pieces(radius)[1][0]
+
+
+def circle_errors(P, D1, D2, r):
+    """Distances from the closed form of the circle of radius ``r`` (counter-clockwise): of the
+    points, the unit normals (``-P / r``) and the curvatures (``1 / r``)."""
+    speed = np.hypot(*D1.T)
+    normal = np.column_stack([-D1[:, 1], D1[:, 0]]) / speed[:, None]
+    kappa = (D1[:, 0] * D2[:, 1] - D1[:, 1] * D2[:, 0]) / speed ** 3
+    return np.abs(np.hypot(*P.T) - r).max(), np.abs(normal + P / r).max(), np.abs(kappa - 1 / r).max()
 
 
 def test_interpolated_frames_of_a_section_circle_are_its_closed_form():
@@ -36,14 +51,34 @@ def test_interpolated_frames_of_a_section_circle_are_its_closed_form():
     piece = circle_piece(r)
     u = np.random.default_rng(7).uniform(*piece.domain, 5000)
     for exact in (False, True):
-        P, D1, D2 = piece.frames(u, exact)
-        speed = np.hypot(*D1.T)
-        normal = np.column_stack([-D1[:, 1], D1[:, 0]]) / speed[:, None]
-        kappa = (D1[:, 0] * D2[:, 1] - D1[:, 1] * D2[:, 0]) / speed ** 3
-        assert np.abs(np.hypot(*P.T) - r).max() <= 1e-13
-        assert np.abs(normal + P / r).max() <= 1e-11  # counter-clockwise: the left normal points in
-        assert np.abs(kappa - 1 / r).max() <= 1e-10
+        e_point, e_normal, e_kappa = circle_errors(*piece.frames(u, exact), r)
+        assert e_point <= 1e-13 and e_normal <= 1e-11 and e_kappa <= 1e-10  # the left normal points in
     assert piece.batch.exact.sum() == 0  # every span interpolated (none evaluated point by point)
+
+
+def test_pieces_on_one_carrier_are_built_and_evaluated_together():
+    """Two circles (radii 0.8 and 0.5) of one carrier: ``prebuild`` builds both interpolants with
+    one carrier call per pass (counted on the carrier), ``exact_arrays`` evaluates both in one
+    call, and both give the closed forms as above."""
+    from freecad_cagd.core.curves.exact_pieces import prebuild
+    from freecad_cagd.core.offsets.pieces import exact_arrays
+    carrier, pieces = circle_pieces(0.8, 0.5)
+    calls = []
+    own = carrier.curvature_frames
+    carrier.curvature_frames = lambda q, ids, **kw: calls.append(len(ids)) or own(q, ids, **kw)
+    prebuild(pieces)
+    assert 1 <= len(calls) <= MAX_HALVINGS + 1 and all(p.interpolant.breaks is not None for p in pieces)
+    passes = len(calls)
+    rng = np.random.default_rng(9)
+    u = [rng.uniform(*p.domain, 2000) for p in pieces]
+    for r, p, t in zip((0.8, 0.5), pieces, u):
+        e_point, e_normal, e_kappa = circle_errors(*p.frames(t), r)
+        assert e_point <= 1e-13 and e_normal <= 1e-11 and e_kappa <= 1e-10
+    arrays = exact_arrays(pieces, u)
+    assert len(calls) == passes + 1
+    for r, F in zip((0.8, 0.5), arrays):
+        e_point, e_normal, e_kappa = circle_errors(F[:, 0], F[:, 1], F[:, 2], r)
+        assert e_point <= 1e-13 and e_normal <= 1e-11 and e_kappa <= 1e-10
 
 
 def test_spans_that_cannot_be_interpolated_are_evaluated_exactly():
