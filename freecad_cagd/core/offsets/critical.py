@@ -55,7 +55,8 @@ BREAK_GAP = 1e-9  # share of a bracket's part kept from a break, where the curva
 NEWTON_STOP = 1e-12  # relative parameter step at which a Newton iteration stops: its points are then
 # at the rounding of the frames (a few 1e-16 of the coordinates, which reach 1e4 of the parameters;
 # an interpolant of exact frames is within about 1e-12 of its size), far below the 1e-9 the critical
-# distances are asked for; the solutions' points are then evaluated on the exact frames
+# distances are asked for; the reported points (and the distances from them) are then evaluated on
+# the exact frames, those of both sides in one evaluation (``critical_distances``)
 
 
 def cusp_distance(chains, side, tol):
@@ -65,7 +66,15 @@ def cusp_distance(chains, side, tol):
     A curvature ``k`` that bends a chain of length ``L`` by less than ``tol`` over its
     whole length (sagitta ``k L^2 / 8 <= tol``) does not count: the chain is straight
     within the tolerance there, and such ``k`` (radii of 1e10 on a model of size 100)
-    is rounding in the straight spans of a B-spline, not a radius of the curve."""
+    is rounding in the straight spans of a B-spline, not a radius of the curve. Found on the
+    pieces' frames, its value and point then on the exact frames (``_exact_cusp``)."""
+    where = _cusp_candidate(chains, side, tol)
+    return _exact_cusp(where, side, _exact_rows([where] if where else []))
+
+
+def _cusp_candidate(chains, side, tol):
+    """``(piece, t)`` of ``cusp_distance``'s largest curvature on ``side``, on the pieces' frames,
+    or None."""
     best, where = 0.0, None
     for chain in chains:
         samples = [sample_offset(piece, side, 0.0, tol) for piece in chain.pieces]
@@ -80,23 +89,40 @@ def cusp_distance(chains, side, tol):
             t, kmax = max((maximise(lambda u: _side_curvatures(piece, side, u), a, b)
                            for a, b in _smooth_brackets(piece, lo, hi)), key=lambda tk: tk[1])
             if kmax < k[i]:
-                t = s.t[i]
-            P, kmax = _side_curvatures(piece, side, [t], exact=True)
-            if kmax[0] > found[0]:
-                found = (kmax[0], P[0])
+                t, kmax = s.t[i], k[i]
+            if kmax > found[0]:
+                found = (kmax, (piece, t))
         if found[0] > best and found[0] * length ** 2 / 8.0 > tol:
             best, where = found
-    if best <= 0.0:
+    return where
+
+
+def _exact_cusp(where, side, rows):
+    """``(1 / k, P)`` of the cusp candidate ``where`` from its exact frames ``rows`` (``_exact_rows``),
+    or ``(None, None)``."""
+    if where is None:
         return None, None
-    return 1.0 / best, where
+    P, D1, D2 = rows
+    k = side * frame_quantities(D1, D2)[2][0]
+    return (1.0 / k, P[0]) if k > 0 else (None, None)
 
 
-def _side_curvatures(piece, side, ts, exact=False):
-    """``side`` times the signed curvatures of ``piece`` at ``ts`` (one batched evaluation; with
-    ``exact``, on the exact frames, ``Piece.frames``, and with the points: ``(P, curvatures)``)."""
-    P, D1, D2 = piece.frames(ts, exact)
-    k = side * frame_quantities(D1, D2)[2]
-    return (P, k) if exact else k
+def _exact_rows(requests):
+    """``P, P', P''`` (each (k, 2)) on the exact frames at the ``(piece, t)`` of ``requests``: one
+    evaluation for all (``_frames_at``)."""
+    pieces, slot = [], {}
+    for piece, _t in requests:
+        if id(piece) not in slot:
+            slot[id(piece)] = len(pieces)
+            pieces.append(piece)
+    return _frames_at(pieces, np.array([slot[id(p)] for p, _t in requests], int),
+                      np.array([t for _p, t in requests], float), exact=True)
+
+
+def _side_curvatures(piece, side, ts):
+    """``side`` times the signed curvatures of ``piece`` at ``ts`` (one batched evaluation)."""
+    P, D1, D2 = piece.frames(ts)
+    return side * frame_quantities(D1, D2)[2]
 
 
 def _smooth_brackets(piece, lo, hi):
@@ -184,7 +210,8 @@ def _dot(u, v):
 def _newton_double_normals(pieces, pid_a, a, pid_b, b):
     """Newton on ``F = ((Q - P) . P', (Q - P) . Q') = 0`` (``P = P(a)``, ``Q = Q(b)``) for many
     starting pairs at once (each stops on its own: converged, singular or left its domain).
-    Returns ``ok`` and, at the solutions, ``a, b`` and ``P, P', Q, Q'`` of the exact frames."""
+    Returns ``ok`` and, at the solutions, ``a, b`` and ``P, P', Q, Q'`` (the pieces' frames:
+    the reported pair is evaluated on the exact ones by ``critical_distances``)."""
     a, b = np.array(a, dtype=float), np.array(b, dtype=float)
     dom_a = np.array([pieces[k].domain for k in pid_a]).reshape(-1, 2)
     dom_b = np.array([pieces[k].domain for k in pid_b]).reshape(-1, 2)
@@ -214,7 +241,7 @@ def _newton_double_normals(pieces, pid_a, a, pid_b, b):
         active[idx[failed | done]] = False
     P, P1, Q, Q1 = (np.full((len(a), 2), np.nan) for _ in range(4))
     idx = np.nonzero(ok)[0]  # still inside the domains
-    (P[idx], Q[idx]), (P1[idx], Q1[idx]), _ = _pair_frames(pieces, pid_a[idx], a[idx], pid_b[idx], b[idx], True)
+    (P[idx], Q[idx]), (P1[idx], Q1[idx]), _ = _pair_frames(pieces, pid_a[idx], a[idx], pid_b[idx], b[idx])
     D = Q[idx] - P[idx]
     scale = np.hypot(*D.T) * np.maximum(np.hypot(*P1[idx].T), np.hypot(*Q1[idx].T))
     ok[idx] = (np.abs(_dot(D, P1[idx])) <= 1e-8 * scale) & (np.abs(_dot(D, Q1[idx])) <= 1e-8 * scale)
@@ -248,11 +275,34 @@ def collision_distance(chains, side, tol, cells=None):
     approximation: twice the grid spacing when a candidate was a grid pair not refined by Newton
     (across pieces, or a family of double normals), else 0; ``from_grid``: the distance is such a
     pair's (sampled, within ``slack``). ``cells``: ``_double_normal_cells(chains, tol)`` if already
-    computed (for the other side)."""
+    computed (for the other side). Found on the pieces' frames, the distance and its pair then
+    on the exact frames (``_exact_collision``)."""
+    best, pair, slack, from_grid, where = _collision_candidate(chains, side, tol, cells)
+    if where is None:
+        return None, None, slack, False
+    return _exact_collision(where, side, tol, _exact_rows(where[1]), (best, pair)) + (slack, from_grid)
+
+
+def _exact_collision(where, side, tol, rows, found):
+    """``(distance, (P, Q))`` of ``_collision_candidate``'s ``where`` from the exact frames ``rows``
+    at its two points: half their distance for a pair, the contact radius of an end (its exact
+    normal) for a contact; ``found`` where the exact contact leaves the tangent line's band."""
+    P, D1, _ = rows
+    if where[0] == "pair":
+        return float(np.linalg.norm(P[1] - P[0])) / 2, (P[0], P[1])
+    N = side * np.array([-D1[0, 1], D1[0, 0]]) / np.hypot(*D1[0])
+    radius = float(_contact_radii(P[1:2], P[0], N, tol)[0])
+    return (radius, (P[0], P[1])) if math.isfinite(radius) else found
+
+
+def _collision_candidate(chains, side, tol, cells=None):
+    """``collision_distance`` on the pieces' frames: ``(distance, (P, Q), slack, from_grid, where)``,
+    ``where`` = ``("pair" or "contact", [(piece, t), (piece, t)])`` of the two points (an end
+    first for a contact), None (with distance and pair) if none."""
     grid, dense, (I, J) = cells or _double_normal_cells(chains, tol)
     pieces, ids, ts, chain_ids, arc, loop, P, T = grid
     size = float(np.ptp(P, axis=0).max()) or 1.0
-    best, pair = math.inf, None
+    best, pair, where = math.inf, None, None
     # one end's normal on this side pointing at the other (sampled N = (-T_y, T_x)) before any Newton
     Dij = P[J] - P[I]
     face_i = side * (Dij[:, 1] * T[I, 0] - Dij[:, 0] * T[I, 1]) > 0
@@ -293,8 +343,10 @@ def collision_distance(chains, side, tol, cells=None):
                 continue
             sampled = True
             Pa, Pb, Ta, Tb = P[a], P[b], T[a], T[b]
+            at = [(pieces[ids[a]], ts[a]), (pieces[ids[b]], ts[b])]
         else:
             Pa, Ta, Pb, Tb = sol[2:]
+            at = [(pieces[ids[i]], sol[0]), (pieces[ids[j]], sol[1])]
         width = float(np.linalg.norm(Pb - Pa))
         along = abs(arc[j] - arc[i])
         if chain_ids[i] == chain_ids[j] and loop[i] > 0:
@@ -311,21 +363,21 @@ def collision_distance(chains, side, tol, cells=None):
             if not _empty_ball(dense, Pa, Pb, margin):
                 continue
             stale = 0 if width / 2 < best - tol else stale + 1
-            best, pair, from_grid = width / 2, (Pa, Pb), sol is None
-    for E, Q in _end_pairs(chains, grid, side, size, best, spacing):
+            best, pair, from_grid, where = width / 2, (Pa, Pb), sol is None, ("pair", at)
+    for E, Q, at in _end_pairs(chains, grid, side, size, best, spacing):
         if np.linalg.norm(Q - E) / 2 < best and _empty_ball(dense, E, Q, max(10 * tol, 1e-9 * size)):
-            best, pair, from_grid = float(np.linalg.norm(Q - E)) / 2, (E, Q), False
-    for radius, E, Y in _end_contacts(chains, grid, side, tol):
+            best, pair, from_grid, where = float(np.linalg.norm(Q - E)) / 2, (E, Q), False, ("pair", at)
+    for radius, E, Y, at in _end_contacts(chains, grid, side, tol):
         if radius < best:
-            best, pair, from_grid = radius, (E, Y), False
+            best, pair, from_grid, where = radius, (E, Y), False, ("contact", at)
     slack = 2.0 * spacing if sampled else 0.0
     if pair is None:
-        return None, None, slack, False
-    return best, pair, slack, from_grid
+        return None, None, slack, False, None
+    return best, pair, slack, from_grid, where
 
 
 def _end_contacts(chains, grid, side, tol):
-    """``(r, E, Y)`` for each end ``E`` of an open chain: ``r`` the radius of the largest disc
+    """``(r, E, Y, [(piece, t_E), (piece, t_Y)])`` for each end ``E`` of an open chain: ``r`` the radius of the largest disc
     tangent to the chain at ``E`` on ``side`` that holds no curve point, ``Y`` the point it
     touches. The circle tangent at ``E`` (unit normal ``N`` on that side) through a point ``Y``
     with ``h = (Y - E) . N > 0`` has radius ``f(Y) = |Y - E|^2 / (2 h)``; ``r = min f`` over the
@@ -342,7 +394,7 @@ def _end_contacts(chains, grid, side, tol):
     left out (``g`` vanishes at ``E`` itself, where Newton from them would go)."""
     pieces, ids, ts, chain_ids, arc, loop, P, T = grid
     rows = []  # (end index, grid row, f there) of each candidate
-    ends = []
+    ends = []  # (E, N, (piece, t)) of each end
     for c, chain in enumerate(chains):
         if chain.closed:
             continue
@@ -355,7 +407,7 @@ def _end_contacts(chains, grid, side, tol):
             f[max(e - 1, 0):e + 2] = np.inf  # E itself (f = 0 / 0) and its neighbours, whose brackets hold it
             lows = np.nonzero(np.isfinite(f) & (f <= np.concatenate([[np.inf], f[:-1]])) & (f <= np.append(f[1:], np.inf)))[0]
             rows += [(len(ends), j, f[j]) for j in lows[np.argsort(f[lows])][:END_CANDIDATES]]
-            ends.append((E[0], N))
+            ends.append((E[0], N, (piece, piece.domain[1] if at_end else piece.domain[0])))
     if not rows:
         return []
     e_of, j, f_grid = (np.array(col) for col in zip(*rows))
@@ -383,8 +435,9 @@ def _end_contacts(chains, grid, side, tol):
     u = np.where(r <= f_grid, u, ts[j])  # Newton that left the grid value for worse keeps the grid point
     best = [mine[np.argmin(np.minimum(r, f_grid)[mine])] for mine in
             (np.nonzero(e_of == k)[0] for k in range(len(ends))) if len(mine)]
-    Y = _frames_at(pieces, ids[j[best]], u[best], exact=True)[0]  # the reported points, exactly
-    return [(float(radius), E[m], y) for radius, m, y in zip(_radii_rows(Y, E[best], N[best], tol), best, Y)]
+    Y = _frames_at(pieces, ids[j[best]], u[best])[0]
+    return [(float(radius), E[m], y, [ends[e_of[m]][2], (pieces[ids[j[m]]], u[m])])
+            for radius, m, y in zip(_radii_rows(Y, E[best], N[best], tol), best, Y)]
 
 
 def _radii_rows(Y, E, N, tol):
@@ -406,7 +459,7 @@ def _empty_ball(dense, A, B, margin):
 
 
 def _end_pairs(chains, grid, side, size, best, spacing):
-    """``(E, Q)`` for each end ``E`` of an open chain and each foot ``Q = P(b)`` of a normal through
+    """``(E, Q, [(piece, t_E), (piece, b)])`` for each end ``E`` of an open chain and each foot ``Q = P(b)`` of a normal through
     it, ``(Q - E) . P'(b) = 0``, whose normal on ``side`` points at ``E`` and which lies farther
     from ``E`` along its own chain than from it in the plane: sign changes of ``(P_j - E) . T_j``
     along the grid (only those whose sampled half-width could beat ``best``, facing ``E`` at a
@@ -449,13 +502,13 @@ def _end_pairs(chains, grid, side, size, best, spacing):
         new = np.clip(t[k] - step, lo[k], hi[k])
         active[k[np.abs(new - t[k]) <= NEWTON_STOP * (1 + np.abs(new))]] = False
         t[k] = new
-    Q, D1, _ = _frames_at(pieces, ids[j], t, exact=True)
+    Q, D1, _ = _frames_at(pieces, ids[j], t)
     width = np.hypot(*(Q - E).T)
     along = np.where(chain_ids[j] == chain_ids[e_of], np.abs(arc[j] - arc[e_of]), np.inf)
     N = np.column_stack([-D1[:, 1], D1[:, 0]])
     ok = ((width > 1e-9 * size) & (along > width) & (side * np.einsum("kd,kd->k", E - Q, N) > 0)
           & (np.abs(np.einsum("kd,kd->k", Q - E, D1)) <= 1e-8 * width * np.hypot(*D1.T)))
-    return [(E[k], Q[k]) for k in np.nonzero(ok)[0]]
+    return [(E[k], Q[k], [(pieces[ids[e_of[k]]], ts[e_of[k]]), (pieces[ids[j[k]]], t[k])]) for k in np.nonzero(ok)[0]]
 
 
 def corner_turns(chains):
@@ -486,9 +539,22 @@ def critical_distances(chains, side="both", tol=1e-7):
     grid pair's, within that slack)."""
     out = []
     cells, turns = _double_normal_cells(chains, tol), corner_turns(chains)
-    for s in SIDES[side]:
-        cusp, at = cusp_distance(chains, s, tol)
-        coll, pair, slack, from_grid = collision_distance(chains, s, tol, cells)
+    found = [(s, _cusp_candidate(chains, s, tol), _collision_candidate(chains, s, tol, cells)) for s in SIDES[side]]
+    requests = [r for _s, cusp_at, coll in found for r in ([cusp_at] if cusp_at else []) + (coll[4][1] if coll[4] else [])]
+    P, D1, D2 = _exact_rows(requests)  # the reported points of both sides, exactly, in one evaluation
+    start = 0
+    for s, cusp_at, (coll, pair, slack, from_grid, where) in found:
+        if cusp_at:
+            cusp, at = _exact_cusp(cusp_at, s, (P[start:start + 1], D1[start:start + 1], D2[start:start + 1]))
+            start += 1
+        else:
+            cusp, at = None, None
+        if where:
+            sl = slice(start, start + 2)
+            coll, pair = _exact_collision(where, s, tol, (P[sl], D1[sl], D2[sl]), (coll, pair))
+            start += 2
+        else:
+            coll, pair, from_grid = None, None, False
         corners = concave_corners(chains, s, tol, turns)
         finite = [v for v in (cusp, coll) if v is not None]
         out.append({
