@@ -31,7 +31,9 @@ import functools
 
 import numpy as np
 
-NODES = 8  # polynomial degree per span: the points of the section chains tried converge by 8
+NODES = 10  # polynomial degree per span: the section chains tried converge by 8; at 10 most spans of
+# a real face (hammer.brep face 18) pass at once, where at 8 a fifth of them were halved: one
+# evaluation of the exact frames instead of two
 REL = 1e-12  # accepted tail, as a share of each component's scale
 ROUNDING = 1e-13  # ... or of the largest coordinate for points (their own rounding, dozens of eps)
 MAX_HALVINGS = 4  # a span is halved at most this often before its points are evaluated exactly
