@@ -122,7 +122,8 @@ def solve(knots, N, first, x, start, end):
     """Least-squares poles (all curves, flattened) for samples ``x`` (R, D) with basis rows
     ``N`` (R, p+1) on poles ``first .. first + p``, the end poles fixed at ``start``/``end``
     (C, D): the normal equations of the inner poles in band form (bandwidth ``p``, one
-    matrix for every coordinate), one Cholesky solve."""
+    matrix for every coordinate; summed per run of rows on the same poles, ``_pole_runs``), one
+    Cholesky solve."""
     C = len(knots.spans)
     n = knots.poles
     NP = int(n.sum())
@@ -138,27 +139,58 @@ def solve(knots, N, first, x, start, end):
     if m == 0:
         return poles
     w = N.shape[1]
+    order, cuts = _pole_runs(first)
+    N, x, first = N[order], x[order], first[order]
     pole = first[:, None] + np.arange(w)
     col = unknown[pole]  # (R, w): consecutive where not -1 (a curve's inner poles are numbered along it)
     val = np.where(col >= 0, N, 0.0)
-    rhs = x - _combine(N, fixed[pole])
+    rhs = x.copy()
+    ends = np.nonzero((col < 0).any(axis=1))[0]  # the rows on a fixed pole: near a curve's ends
+    rhs[ends] -= _combine(N[ends], fixed[pole[ends]])
+    # per run of rows on the same poles, the blocks of the normal matrix and of the right side
+    starts = cuts[:-1]
+    G = np.empty((len(starts), w, w))
+    B = np.empty((len(starts), w, x.shape[1]))
+    for r, (lo, hi) in enumerate(zip(starts, cuts[1:])):
+        G[r] = val[lo:hi].T @ val[lo:hi]
+        B[r] = val[lo:hi].T @ rhs[lo:hi]
+    run_col = col[starts]
     p = knots.degree
     band = np.zeros((p + 1, m))
-    # a fixed pole's terms are 0 (``val``): they go to a spare bin ``m`` or add 0 where they fall
-    col = np.where(col >= 0, col, m)
     for d in range(w):  # entries (col_i, col_i + d): band row p - d at the column col_i + d
-        band[p - d] = np.bincount(col[:, d:].ravel(), weights=(val[:, :w - d] * val[:, d:]).ravel(),
-                                  minlength=m + 1)[:m]
-    b = np.stack([np.bincount(col.ravel(), weights=(val * rhs[:, d:d + 1]).ravel(), minlength=m + 1)[:m]
-                  for d in range(x.shape[1])], axis=1)
+        i = np.arange(w - d)
+        ok = (run_col[:, :w - d] >= 0) & (run_col[:, d:] >= 0)
+        np.add.at(band[p - d], run_col[:, d:][ok], G[:, i, i + d][ok])
+    b = np.zeros((m, x.shape[1]))
+    ok = run_col >= 0
+    np.add.at(b, run_col[ok], B[ok])
     band[p] += RIDGE * max(float(band[p].max()), 1e-300)
     poles[inner] = solveh_banded(band, b, lower=False, check_finite=False)
     return poles
 
 
 def values(poles, N, first):
-    """``sum_k N[:, k] poles[first + k]``: points (R, D)."""
-    return _combine(N, poles[first[:, None] + np.arange(N.shape[1])])
+    """``sum_k N[:, k] poles[first + k]``: points (R, D), one product per run of rows on the
+    same poles."""
+    order, cuts = _pole_runs(first)
+    w = N.shape[1]
+    Ns, fs = N[order], first[order]
+    out = np.empty((len(N), poles.shape[1]))
+    for lo, hi in zip(cuts[:-1], cuts[1:]):
+        out[lo:hi] = Ns[lo:hi] @ poles[fs[lo]:fs[lo] + w]
+    result = np.empty_like(out)
+    result[order] = out
+    return result
+
+
+def _pole_runs(first):
+    """``(order, cuts)``: the rows ordered by their first pole (stable; rows of a curve at
+    increasing parameters are already) and the bounds of each run of one first pole."""
+    order = np.argsort(first, kind="stable")
+    f = first[order]
+    if not len(f):
+        return order, np.zeros(1, int)
+    return order, np.concatenate([[0], np.flatnonzero(f[1:] != f[:-1]) + 1, [len(f)]])
 
 
 def _combine(N, P):
