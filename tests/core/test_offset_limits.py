@@ -147,3 +147,35 @@ def test_self_crossing_closed_polyline_offset_is_at_distance_d(V, d, side, join)
         P = chain.points()
         Q = (P[:-1, None] + np.linspace(0, 1, 9)[None, :, None] * np.diff(P, axis=0)[:, None]).reshape(-1, 2)
         assert closed_polyline_distance(Q, V).min() >= d - 4 * TOL
+
+
+def _brute_crossing(polylines):
+    """Whether two segments of the polylines, not neighbours on one, properly cross (signs of
+    the four orientation tests), pair by pair."""
+    segs = [(k, i, P[i], P[i + 1]) for k, P in enumerate(polylines) for i in range(len(P) - 1)]
+    def orient(a, b, c):
+        return np.sign((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
+    for x, (k1, i1, a, b) in enumerate(segs):
+        for k2, i2, c, d in segs[x + 1:]:
+            if k1 == k2 and abs(i1 - i2) <= 1:
+                continue
+            if orient(a, b, c) * orient(a, b, d) < 0 and orient(c, d, a) * orient(c, d, b) < 0:
+                return True
+    return False
+
+
+@pytest.mark.parametrize("centres, crossing", [
+    (((0.0, 0.0), (5.0, 0.0)), False),  # boxes apart: no search
+    (((0.0, 0.0), (1.5, 0.6)), False),  # boxes overlap, arcs apart
+    (((0.0, 0.0), (0.3, -0.5)), True),  # the arcs cross
+])
+def test_open_chains_cross_where_their_samples_do(centres, crossing):
+    """``SourceExtent.crossing`` of two open arcs (radius 1, a third of a turn each) against a
+    pair-by-pair test of their sample polylines."""
+    from freecad_cagd.core.offsets.limits import SourceExtent
+    chains = chain_pieces([piece_from_expressions(cx + sp.cos(T), cy + sp.sin(T), (0.2, 0.2 + 2 * math.pi / 3))
+                           for cx, cy in centres], 1e-9)
+    extent = SourceExtent(chains, TOL)
+    polylines = [np.vstack([s.P for s in chain.samples(TOL)]) for chain in chains]
+    assert _brute_crossing([P[::25] if len(P) > 400 else P for P in polylines]) == crossing
+    assert extent.crossing() == crossing

@@ -75,9 +75,15 @@ class SourceExtent:
         do, the offsets meet at every ``d > 0`` (a figure eight's lobes at its double point)."""
         if "all" not in self._crossing:
             polylines = [_polyline(P, closed) for P, closed in self._points]
-            self._crossing["all"] = not (len(polylines) == 1 and is_simple_open(polylines[0])) and \
-                bool(segment_intersections(polylines))  # one open chain turning less than pi: no
+            # open chains each turning less than pi whose boxes are apart: no crossing
+            self._crossing["all"] = not (all(is_simple_open(p) for p in polylines) and self._boxes_apart()) and \
+                bool(segment_intersections(polylines))
         return self._crossing["all"]
+
+    def _boxes_apart(self):
+        """Whether no two chains' boxes meet (each pair is apart along some axis)."""
+        return all(bool(((self.boxes[a][1] < self.boxes[b][0]) | (self.boxes[b][1] < self.boxes[a][0])).any())
+                   for a in range(len(self.boxes)) for b in range(a))
 
     def crosses_itself(self, k):
         """Whether chain ``k``'s samples (within tol of it) cross each other (found once)."""
