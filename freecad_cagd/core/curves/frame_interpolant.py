@@ -21,7 +21,7 @@ Chebyshev-Lobatto points ``x_j = cos(pi j / n)`` of the span converges geometric
   most ``MAX_HALVINGS`` times; what still fails is evaluated exactly, point by point.
 * **Evaluation.** ``T_k(x)`` by the recurrence ``T_k+1 = 2 x T_k - T_k-1`` (for a few points
   as ``cos(k acos x)``), ``x`` from ``u`` by each sub-span's affine map, then one contraction
-  with each row's span coefficients.
+  with each row's span coefficients (for many rows, one product per sub-span).
 
 ``FrameInterpolant(exact_at, breaks)`` is built on first use (``exact_at(spans, w)`` gives the
 exact ``(k, 3, 2)`` frames at local parameters ``w`` of spans, each span's own, ends
@@ -103,7 +103,19 @@ class FrameInterpolant:
         u = np.asarray(u, float).reshape(-1)
         k = np.minimum(np.maximum(np.searchsorted(self.breaks, u, side="right") - 1, 0), len(self.span) - 1)
         x = (u - self.breaks[k]) * self.scale[k] - 1.0
-        out = np.einsum("mk,mkc->mc", chebyshev_rows(x, self.n), self.coef[k]).reshape(-1, 3, 2)
+        if len(u) <= TRIG_ROWS:
+            out = np.einsum("mk,mkc->mc", chebyshev_rows(x, self.n), self.coef[k]).reshape(-1, 3, 2)
+        else:  # rows by sub-span, one product each: no (rows, n + 1, 6) copy of the coefficients
+            order = np.argsort(k, kind="stable")
+            ks = k[order]
+            cuts = np.concatenate([[0], np.flatnonzero(ks[1:] != ks[:-1]) + 1, [len(ks)]])
+            T = chebyshev_rows(x[order], self.n)
+            by_span = np.empty((len(u), 6))
+            for lo, hi in zip(cuts[:-1], cuts[1:]):
+                np.matmul(T[lo:hi], self.coef[ks[lo]], out=by_span[lo:hi])
+            out = np.empty((len(u), 6))
+            out[order] = by_span
+            out = out.reshape(-1, 3, 2)
         if self.any_exact:
             slow = np.nonzero(self.exact[k])[0]
             if len(slow):
