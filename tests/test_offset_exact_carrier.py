@@ -295,3 +295,24 @@ def test_offset_of_a_section_across_many_patches_is_as_compact_as_the_section(do
     for edge in out.Shape.Edges:
         for p in edge.discretize(60):
             assert abs(Part.Vertex(p).distToShape(source)[0] - d) <= 2 * tol
+
+
+def test_a_section_sketch_is_read_on_the_true_curve_until_a_curve_of_it_moves(doc):
+    """As written, the section's sketch is read on its section's true curve (pieces with exact
+    frames); once a pole of its B-spline moves by 1e-6 of the sketch's size, its geometries are
+    no longer the section's, and the sketch is read as it is."""
+    obj = doc.addObject("Part::Feature", "ParabolicCylinder")
+    obj.Shape = parabolic_cylinder()
+    (sketch,) = owned_sketches(make_section(obj, (0, 0, 1), levels=[0.0], doc=doc))
+    _, pieces, _ = object_source(sketch)
+    assert pieces and all(p.exact is not None for p in pieces)
+    geos = sketch.Geometry
+    k = next(i for i, g in enumerate(geos) if isinstance(g, Part.BSplineCurve))
+    spline = geos[k]
+    nudge = 1e-6 * sketch.Shape.BoundBox.DiagonalLength
+    spline.setPole(2, spline.getPole(2) + FreeCAD.Vector(0, nudge, 0))
+    geos[k] = spline
+    sketch.Geometry = geos
+    doc.recompute()
+    _, pieces, _ = object_source(sketch)
+    assert pieces and all(p.exact is None for p in pieces)

@@ -245,43 +245,53 @@ def pieces_of_edges(edges, placement, tol):
 def sketch_source(sketch, tol):
     """(placement, pieces) of a sketch's non-construction curves (sketch coordinates)."""
     placement = sketch.getGlobalPlacement() if hasattr(sketch, "getGlobalPlacement") else sketch.Placement
-    edges = []
-    for i, geo in enumerate(sketch.Geometry):
-        if isinstance(geo, Part.Point) or sketch.getConstruction(i):
-            continue
-        edges.append(geo.toShape())
-    if not edges:
+    curves = [geo for i, geo in enumerate(sketch.Geometry)
+              if not (isinstance(geo, Part.Point) or sketch.getConstruction(i))]
+    if not curves:
         raise InputError("%s is empty: no curves to offset" % sketch.Label)
-    exact = _written_section_pieces(sketch, edges, tol)
+    exact = _written_section_pieces(sketch, curves, tol)
     if exact is not None:
         return placement, exact
     # the geometry is in sketch coordinates already: identity placement for the conversion
-    return placement, pieces_of_edges(edges, FreeCAD.Placement(), tol)
+    return placement, pieces_of_edges([geo.toShape() for geo in curves], FreeCAD.Placement(), tol)
 
 
-def _written_section_pieces(sketch, edges, tol):
-    """For a sketch a CAGD Section wrote and nobody edited since (the same curves, end
-    points within rounding), the pieces of its section read on the true curve
+def _written_section_pieces(sketch, curves, tol):
+    """For a sketch a CAGD Section wrote and nobody edited since (the same geometries within
+    rounding, ``_same_geometry``), the pieces of its section read on the true curve
     (``section_pieces``); else None."""
     from .section_feature import section_of_sketch
     found = section_of_sketch(sketch)
     if found is None:
         return None
     section, section_tol = found
-    curves = [c for c in section.components if c.kind != "point"]  # points are not offset
-    per_component = [chain_sketch.component_geometries(c, section_tol) for c in curves]
+    components = [c for c in section.components if c.kind != "point"]  # points are not offset
+    per_component = [chain_sketch.component_geometries(c, section_tol) for c in components]
     if any(geos is None for geos in per_component):  # a component fitted from points: read the sketch
         return None
     written = [g for geos in per_component for g in geos]
-    if len(written) != len(edges):
-        return None
     size = max(1.0, sketch.Shape.BoundBox.DiagonalLength)
-    for geo, edge in zip(written, edges):
-        mine = geo.toShape()
-        if abs(mine.Length - edge.Length) > 1e-9 * size or any(
-                (a.Point - b.Point).Length > 1e-9 * size for a, b in zip(mine.Vertexes, edge.Vertexes)):
-            return None
-    return [p for comp, geos in zip(curves, per_component) for p in _branch_pieces(comp, geos, tol)]
+    if len(written) != len(curves) or not all(_same_geometry(a, b, 1e-9 * size) for a, b in zip(written, curves)):
+        return None
+    return [p for comp, geos in zip(components, per_component) for p in _branch_pieces(comp, geos, tol)]
+
+
+def _same_geometry(a, b, eps):
+    """Whether two sketch geometries are the same curve within ``eps``: the same type; a
+    B-spline's degree, multiplicities, weights (to 1e-12), knots (to 1e-12 of their range) and
+    poles (within ``eps``), or the end points, centre and radius of the others."""
+    if type(a) is not type(b):
+        return False
+    if isinstance(a, Part.BSplineCurve):
+        ka, kb = a.getKnots(), b.getKnots()
+        span = max(abs(ka[-1] - ka[0]), 1e-300)
+        return a.Degree == b.Degree and a.getMultiplicities() == b.getMultiplicities() and len(ka) == len(kb) \
+            and all(abs(x - y) <= 1e-12 * span for x, y in zip(ka, kb)) \
+            and all(abs(x - y) <= 1e-12 for x, y in zip(a.getWeights(), b.getWeights())) \
+            and all((p - q).Length <= eps for p, q in zip(a.getPoles(), b.getPoles()))
+    points = [n for n in ("StartPoint", "EndPoint", "Center") if hasattr(a, n)]
+    return all((getattr(a, n) - getattr(b, n)).Length <= eps for n in points) and \
+        abs(getattr(a, "Radius", 0.0) - getattr(b, "Radius", 0.0)) <= eps
 
 
 def shape_source(shape, tol, label="the source"):
