@@ -393,27 +393,34 @@ def _end_contacts(chains, grid, side, tol):
     there, which the cusp distance bounds already: the grid points within one step of ``E`` are
     left out (``g`` vanishes at ``E`` itself, where Newton from them would go)."""
     pieces, ids, ts, chain_ids, arc, loop, P, T = grid
-    rows = []  # (end index, grid row, f there) of each candidate
-    ends = []  # (E, N, (piece, t)) of each end
+    ends = []  # (grid row, (piece, t)) of each end of an open chain
     for c, chain in enumerate(chains):
-        if chain.closed:
-            continue
-        own = np.nonzero(chain_ids == c)[0][[0, -1]]  # the grid rows at its ends
-        for piece, at_end, e in ((chain.pieces[0], False, own[0]), (chain.pieces[-1], True, own[1])):
-            # (an interpolant is exact at its spans' ends: these are the exact frames)
-            E, D1, _ = piece.frames([piece.domain[1] if at_end else piece.domain[0]])
-            N = side * np.array([-D1[0, 1], D1[0, 0]]) / np.hypot(*D1[0])
-            f = _contact_radii(P, E[0], N, tol)
-            f[max(e - 1, 0):e + 2] = np.inf  # E itself (f = 0 / 0) and its neighbours, whose brackets hold it
-            lows = np.nonzero(np.isfinite(f) & (f <= np.concatenate([[np.inf], f[:-1]])) & (f <= np.append(f[1:], np.inf)))[0]
-            rows += [(len(ends), j, f[j]) for j in lows[np.argsort(f[lows])][:END_CANDIDATES]]
-            ends.append((E[0], N, (piece, piece.domain[1] if at_end else piece.domain[0])))
-    if not rows:
+        if not chain.closed:
+            first, last = np.nonzero(chain_ids == c)[0][[0, -1]]  # the grid rows at its ends
+            ends += [(first, (chain.pieces[0], chain.pieces[0].domain[0])),
+                     (last, (chain.pieces[-1], chain.pieces[-1].domain[1]))]
+    if not ends:
         return []
-    e_of, j, f_grid = (np.array(col) for col in zip(*rows))
-    e_of, j = e_of.astype(int), j.astype(int)
-    E = np.array([ends[k][0] for k in e_of])
-    N = np.array([ends[k][1] for k in e_of])
+    rows_e = np.array([e for e, _ in ends])
+    E_all = P[rows_e]  # (the grid's frames at the chains' ends: an interpolant is exact at its spans' ends)
+    N_all = side * np.column_stack([-T[rows_e, 1], T[rows_e, 0]])
+    D = P[None, :, :] - E_all[:, None, :]
+    hh = D[..., 0] * N_all[:, None, 0] + D[..., 1] * N_all[:, None, 1]
+    f = np.where(hh > tol, (D[..., 0] ** 2 + D[..., 1] ** 2) / (2.0 * np.where(hh > tol, hh, 1.0)), np.inf)
+    grid_row = np.arange(len(ts))
+    f[np.abs(grid_row[None, :] - rows_e[:, None]) <= 1] = np.inf  # E itself (f = 0 / 0) and its
+    # neighbours, whose brackets hold it
+    inf_col = np.full((len(ends), 1), np.inf)
+    low = np.isfinite(f) & (f <= np.hstack([inf_col, f[:, :-1]])) & (f <= np.hstack([f[:, 1:], inf_col]))
+    ranked = np.argsort(np.where(low, f, np.inf), axis=1, kind="stable")[:, :END_CANDIDATES]
+    e_of = np.repeat(np.arange(len(ends)), ranked.shape[1])
+    j = ranked.reshape(-1)
+    keep = low[e_of, j]
+    if not keep.any():
+        return []
+    e_of, j = e_of[keep], j[keep]
+    f_grid = f[e_of, j]
+    E, N = E_all[e_of], N_all[e_of]
     lo, hi = np.maximum(j - 1, 0), np.minimum(j + 1, len(ts) - 1)
     lo, hi = np.where(ids[lo] == ids[j], lo, j), np.where(ids[hi] == ids[j], hi, j)
     a, b = ts[lo], ts[hi]
@@ -432,12 +439,10 @@ def _end_contacts(chains, grid, side, tol):
             break
     Y = _frames_at(pieces, ids[j], u)[0]
     r = _radii_rows(Y, E, N, tol)
-    u = np.where(r <= f_grid, u, ts[j])  # Newton that left the grid value for worse keeps the grid point
-    best = [mine[np.argmin(np.minimum(r, f_grid)[mine])] for mine in
-            (np.nonzero(e_of == k)[0] for k in range(len(ends))) if len(mine)]
-    Y = _frames_at(pieces, ids[j[best]], u[best])[0]
-    return [(float(radius), E[m], y, [ends[e_of[m]][2], (pieces[ids[j[m]]], u[m])])
-            for radius, m, y in zip(_radii_rows(Y, E[best], N[best], tol), best, Y)]
+    better = r <= f_grid  # Newton that left the grid value for worse keeps the grid point
+    u, Y, r = np.where(better, u, ts[j]), np.where(better[:, None], Y, P[j]), np.minimum(r, f_grid)
+    best = [mine[np.argmin(r[mine])] for mine in (np.nonzero(e_of == k)[0] for k in range(len(ends))) if len(mine)]
+    return [(float(r[m]), E[m], Y[m], [ends[e_of[m]][1], (pieces[ids[j[m]]], u[m])]) for m in best]
 
 
 def _radii_rows(Y, E, N, tol):
@@ -469,25 +474,25 @@ def _end_pairs(chains, grid, side, size, best, spacing):
     pieces, ids, ts, chain_ids, arc, loop, P, T = grid
     ends = [r for c, chain in enumerate(chains) if not chain.closed
             for r in (np.nonzero(chain_ids == c)[0][[0, -1]])]
-    E_rows, J = [], []
-    N = np.column_stack([-T[:, 1], T[:, 0]])
-    for e in ends:
-        D = P - P[e]
-        h = np.einsum("jk,jk->j", D, T)
-        facing = side * np.einsum("jk,jk->j", -D, N) > 0
-        width = np.hypot(*D.T)
-        along = np.where(chain_ids == chain_ids[e], np.abs(arc - arc[e]), np.inf)
-        own = np.zeros(len(h) - 1, bool)  # the cells at E itself: h(E) = 0 there, its foot is E
-        own[max(e - 1, 0):e + 1] = True
-        cand = (~own & (ids[:-1] == ids[1:]) & (np.sign(h[:-1]) * np.sign(h[1:]) <= 0) & (facing[:-1] | facing[1:])
-                & (np.minimum(width[:-1], width[1:]) / 2 < best + 2 * spacing)
-                & (np.maximum(along[:-1], along[1:]) > np.minimum(width[:-1], width[1:])))
-        j = np.nonzero(cand)[0]
-        E_rows.append(np.full(len(j), e))
-        J.append(j)
-    if not ends or not sum(len(j) for j in J):
+    if not ends:
         return []
-    e_of, j = np.concatenate(E_rows), np.concatenate(J)
+    ends = np.array(ends)
+    N = np.column_stack([-T[:, 1], T[:, 0]])
+    D = P[None, :, :] - P[ends][:, None, :]  # (ends, grid, 2): all ends at once
+    h = D[..., 0] * T[:, 0] + D[..., 1] * T[:, 1]
+    facing = side * (D[..., 0] * N[:, 0] + D[..., 1] * N[:, 1]) < 0
+    width = np.hypot(D[..., 0], D[..., 1])
+    along = np.where(chain_ids[None, :] == chain_ids[ends][:, None], np.abs(arc[None, :] - arc[ends][:, None]), np.inf)
+    cell = np.arange(len(ts) - 1)
+    own = (cell[None, :] >= ends[:, None] - 1) & (cell[None, :] <= ends[:, None])  # the cells at E itself:
+    # h(E) = 0 there, its foot is E
+    narrow = np.minimum(width[:, :-1], width[:, 1:])
+    cand = (~own & (ids[:-1] == ids[1:]) & (np.sign(h[:, :-1]) * np.sign(h[:, 1:]) <= 0) & (facing[:, :-1] | facing[:, 1:])
+            & (narrow / 2 < best + 2 * spacing) & (np.maximum(along[:, :-1], along[:, 1:]) > narrow))
+    which, j = np.nonzero(cand)
+    if not len(j):
+        return []
+    e_of = ends[which]
     E = P[e_of]
     lo, hi = ts[j], ts[j + 1]
     t = 0.5 * (lo + hi)
