@@ -247,10 +247,12 @@ def exact_arrays(pieces, ts_list):
 def frame_quantities(D1, D2):
     """Unit left normals ``N`` (k, 2), speeds ``|P'|`` and signed curvatures ``k``."""
     speed = np.hypot(D1[:, 0], D1[:, 1])
-    if np.any(speed == 0):
+    if not speed.all():
         raise InputError("the curve has a singular point (zero derivative): its normal is undefined")
-    normal = np.column_stack([-D1[:, 1], D1[:, 0]]) / speed[:, None]
-    kappa = (D1[:, 0] * D2[:, 1] - D1[:, 1] * D2[:, 0]) / speed ** 3
+    normal = np.empty((len(speed), 2))
+    np.divide(-D1[:, 1], speed, out=normal[:, 0])
+    np.divide(D1[:, 0], speed, out=normal[:, 1])
+    kappa = (D1[:, 0] * D2[:, 1] - D1[:, 1] * D2[:, 0]) / (speed * speed * speed)
     return normal, speed, kappa
 
 
