@@ -64,3 +64,21 @@ def test_fit_of_noisy_data_is_the_dense_least_squares_solution():
         mine = fitted[knots.first_pole[c]:knots.first_pole[c] + knots.poles[c]]
         assert np.abs(mine[1:-1] - inner).max() <= 1e-8
         assert np.array_equal(mine[0], start[c]) and np.array_equal(mine[-1], end[c])
+
+
+def test_many_spans_go_all_at_once_with_the_same_values_as_scipy():
+    """Past ``RUN_LOOP`` spans the basis, the solve and the values take all rows at once: a
+    quintic of 300 uneven spans (seed 6), fitted to points of itself, gives back its poles and
+    scipy's values."""
+    rng = np.random.default_rng(6)
+    breaks = np.concatenate([[0.0], np.cumsum(rng.uniform(0.5, 1.5, 300))])
+    knots = lsq_spline.Knots([breaks], 5)
+    assert knots.spans[0] > lsq_spline.RUN_LOOP
+    poles = rng.normal(size=(int(knots.poles[0]), 2))
+    u = np.sort(rng.uniform(breaks[0], breaks[-1], 20 * len(breaks)))
+    u[[0, -1]] = breaks[0], breaks[-1]
+    N, first = knots.basis(np.zeros(len(u), int), u)
+    ref = BSpline(_full(knots, 0), poles, 5)(u)
+    assert np.abs(lsq_spline.values(poles, N, first) - ref).max() <= 1e-12
+    fitted = lsq_spline.solve(knots, N, first, ref, ref[:1], ref[-1:])
+    assert np.abs(fitted - poles).max() <= 1e-7

@@ -19,6 +19,7 @@ from scipy.linalg import solveh_banded
 from freecad_cagd.core.poly.dense import power_rows
 
 RIDGE = 1e-13  # relative diagonal shift that keeps the factorisation of a barely sampled span alive
+RUN_LOOP = 64  # runs of rows on one span (or one first pole) up to which each run gets its own product
 
 
 class Knots:
@@ -63,10 +64,12 @@ class Knots:
         p = self.degree
         g = self.first_span[curve] + self.span_of(curve, u)
         forms, start, width = self.span_forms()
-        order = np.argsort(g, kind="stable")
+        order, cuts = _runs(g)
+        if len(cuts) - 1 > RUN_LOOP:  # many spans: each row with its span's form, all at once
+            X = power_rows((u - start[g]) / width[g], p + 1)
+            return np.einsum("rk,rkj->rj", X, forms[g]), self.span_pole[g]
         gs = g[order]
         X = power_rows((u[order] - start[gs]) / width[gs], p + 1)
-        cuts = np.concatenate([[0], np.flatnonzero(gs[1:] != gs[:-1]) + 1, [len(gs)]])
         N = np.empty((len(u), p + 1))
         for lo, hi in zip(cuts[:-1], cuts[1:]):
             X[lo:hi] = X[lo:hi] @ forms[gs[lo]]
@@ -122,7 +125,7 @@ def solve(knots, N, first, x, start, end):
     """Least-squares poles (all curves, flattened) for samples ``x`` (R, D) with basis rows
     ``N`` (R, p+1) on poles ``first .. first + p``, the end poles fixed at ``start``/``end``
     (C, D): the normal equations of the inner poles in band form (bandwidth ``p``, one
-    matrix for every coordinate; summed per run of rows on the same poles, ``_pole_runs``), one
+    matrix for every coordinate; summed per run of rows on the same poles, ``_runs``), one
     Cholesky solve."""
     C = len(knots.spans)
     n = knots.poles
@@ -139,7 +142,7 @@ def solve(knots, N, first, x, start, end):
     if m == 0:
         return poles
     w = N.shape[1]
-    order, cuts = _pole_runs(first)
+    order, cuts = _runs(first)
     N, x, first = N[order], x[order], first[order]
     pole = first[:, None] + np.arange(w)
     col = unknown[pole]  # (R, w): consecutive where not -1 (a curve's inner poles are numbered along it)
@@ -149,11 +152,15 @@ def solve(knots, N, first, x, start, end):
     rhs[ends] -= _combine(N[ends], fixed[pole[ends]])
     # per run of rows on the same poles, the blocks of the normal matrix and of the right side
     starts = cuts[:-1]
-    G = np.empty((len(starts), w, w))
-    B = np.empty((len(starts), w, x.shape[1]))
-    for r, (lo, hi) in enumerate(zip(starts, cuts[1:])):
-        G[r] = val[lo:hi].T @ val[lo:hi]
-        B[r] = val[lo:hi].T @ rhs[lo:hi]
+    if len(starts) > RUN_LOOP:  # many runs: the products of all rows at once, summed per run
+        G = np.add.reduceat(val[:, :, None] * val[:, None, :], starts, axis=0)
+        B = np.add.reduceat(val[:, :, None] * rhs[:, None, :], starts, axis=0)
+    else:
+        G = np.empty((len(starts), w, w))
+        B = np.empty((len(starts), w, x.shape[1]))
+        for r, (lo, hi) in enumerate(zip(starts, cuts[1:])):
+            G[r] = val[lo:hi].T @ val[lo:hi]
+            B[r] = val[lo:hi].T @ rhs[lo:hi]
     run_col = col[starts]
     p = knots.degree
     band = np.zeros((p + 1, m))
@@ -172,8 +179,10 @@ def solve(knots, N, first, x, start, end):
 def values(poles, N, first):
     """``sum_k N[:, k] poles[first + k]``: points (R, D), one product per run of rows on the
     same poles."""
-    order, cuts = _pole_runs(first)
+    order, cuts = _runs(first)
     w = N.shape[1]
+    if len(cuts) - 1 > RUN_LOOP:
+        return _combine(N, poles[first[:, None] + np.arange(w)])
     Ns, fs = N[order], first[order]
     out = np.empty((len(N), poles.shape[1]))
     for lo, hi in zip(cuts[:-1], cuts[1:]):
@@ -183,11 +192,13 @@ def values(poles, N, first):
     return result
 
 
-def _pole_runs(first):
-    """``(order, cuts)``: the rows ordered by their first pole (stable; rows of a curve at
-    increasing parameters are already) and the bounds of each run of one first pole."""
-    order = np.argsort(first, kind="stable")
-    f = first[order]
+def _runs(key):
+    """``(order, cuts)``: the rows ordered by ``key`` (a span or a first pole; stable: rows of a
+    curve at increasing parameters are in order already) and the bounds of each run of one
+    key. Up to ``RUN_LOOP`` runs, a small product per run beats one gathered product of all
+    rows (which copies a (rows, p + 1, p + 1) array); beyond it, the rows go all at once."""
+    order = np.argsort(key, kind="stable")
+    f = key[order]
     if not len(f):
         return order, np.zeros(1, int)
     return order, np.concatenate([[0], np.flatnonzero(f[1:] != f[:-1]) + 1, [len(f)]])
