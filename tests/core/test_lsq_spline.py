@@ -68,10 +68,10 @@ def test_fit_of_noisy_data_is_the_dense_least_squares_solution():
 
 def test_many_spans_go_all_at_once_with_the_same_values_as_scipy():
     """Past ``RUN_LOOP`` spans the basis, the solve and the values take all rows at once: a
-    quintic of 300 uneven spans (seed 6), fitted to points of itself, gives back its poles and
-    scipy's values."""
+    quintic of 2 RUN_LOOP uneven spans (seed 6), fitted to points of itself, gives back its
+    poles and scipy's values."""
     rng = np.random.default_rng(6)
-    breaks = np.concatenate([[0.0], np.cumsum(rng.uniform(0.5, 1.5, 300))])
+    breaks = np.concatenate([[0.0], np.cumsum(rng.uniform(0.5, 1.5, 2 * lsq_spline.RUN_LOOP))])
     knots = lsq_spline.Knots([breaks], 5)
     assert knots.spans[0] > lsq_spline.RUN_LOOP
     poles = rng.normal(size=(int(knots.poles[0]), 2))

@@ -19,7 +19,8 @@ from scipy.linalg import solveh_banded
 from freecad_cagd.core.poly.dense import power_rows
 
 RIDGE = 1e-13  # relative diagonal shift that keeps the factorisation of a barely sampled span alive
-RUN_LOOP = 64  # runs of rows on one span (or one first pole) up to which each run gets its own product
+RUN_LOOP = 512  # runs of rows on one span (or one first pole) up to which each run gets its own product
+# (offsets: 18 to 340 runs, faster by run; 100 section sketches of the 13x13 face: 1235 to 2705, faster at once)
 
 
 class Knots:
