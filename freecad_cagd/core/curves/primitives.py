@@ -89,13 +89,14 @@ def _off_line(pts, a, ab, L):
 
 def as_line(nodes, truth, start, end, closed, tol):
     """The ``Line`` from ``start`` to ``end`` when the true points ``nodes`` (tried first) and
-    ``truth`` are within ``tol`` of it, else None."""
+    ``truth`` (an array, or a function giving it: asked for only when the nodes pass) are within
+    ``tol`` of it, else None."""
     a, b = start, end
     ab = b - a
     L = float(np.linalg.norm(ab))
     if closed or L <= tol or _off_line(nodes, a, ab, L).max() > tol:
         return None
-    rel = truth - a
+    rel = _points(truth) - a
     along = rel @ ab / L
     off = np.abs(rel[:, 0] * ab[1] - rel[:, 1] * ab[0]) / L
     if off.max() > tol or along.min() < -tol or along.max() > L + tol:
@@ -105,14 +106,14 @@ def as_line(nodes, truth, start, end, closed, tol):
 
 def as_arc(nodes, truth, start, end, closed, walk, tol):
     """The ``Arc`` (a whole circle when ``closed``) from ``start`` to ``end`` when the true points
-    ``nodes`` (tried first) and ``truth`` are within ``tol`` of one circle and the points
-    ``walk(r)`` (the curve in order, within ``0.01 r`` of it) run monotonically round its
-    centre, else None."""
+    ``nodes`` (tried first) and ``truth`` (as for ``as_line``) are within ``tol`` of one circle
+    and the points ``walk(r)`` (the curve in order, within ``0.01 r`` of it) run monotonically
+    round its centre, else None."""
     if len(nodes) >= 3:
         centre, r = _kasa(nodes)
         if centre is None or np.abs(np.linalg.norm(nodes - centre, axis=1) - r).max() > tol:
             return None  # the true nodes are already off every circle near them
-    pts = truth
+    pts = _points(truth)
     if len(pts) < 5:
         return None
     centre, r = _kasa(pts)
@@ -141,10 +142,19 @@ def as_arc(nodes, truth, start, end, closed, walk, tol):
 
 
 def recognise(chain, tol):
-    """``Line``, ``Arc`` or None (keep the chain)."""
+    """``Line``, ``Arc`` or None (keep the chain); its true points (``chain.truth``, projected on
+    first use for a cut or joined chain) only where its span ends already fit."""
     nodes, ends = _nodes(chain), (chain.start, chain.end, chain.closed)
-    return as_line(nodes, chain.truth, *ends, tol) or \
-        as_arc(nodes, chain.truth, *ends, lambda r: chain.sample(0.01 * r), tol)
+
+    def truth():
+        return chain.truth
+    return as_line(nodes, truth, *ends, tol) or \
+        as_arc(nodes, truth, *ends, lambda r: chain.sample(0.01 * r), tol)
+
+
+def _points(truth):
+    """``truth`` itself, or what it gives when it is a function."""
+    return truth() if callable(truth) else truth
 
 
 def recognise_points(pts, closed, tol, stride=64):
