@@ -123,3 +123,23 @@ def test_a_form_fitted_to_points_stays_within_the_chords_between_them():
         assert np.hypot(*(fitted(u) - x).T).max() <= tol * (1 + 1e-9)
         assert segment_distances(fitted(0.5 * (u[:-1] + u[1:])), x[:-1], x[1:]).max() <= tol + between
     assert found >= 7
+
+
+def test_a_joined_chain_is_recognised_without_projecting_its_true_points_when_its_ends_do_not_fit():
+    """Five pieces of a circle joined into one chain (its true points are projected only when
+    asked for): recognised as the circle's arc, which needs them; the same chain with its
+    control points stretched 1.3 times in y (span ends on an ellipse: on no line or circle) is
+    rejected by its span ends alone, its true points never projected."""
+    from freecad_cagd.core.curves.primitives import recognise
+    tol = 1e-7
+    edges = np.linspace(0.1, 2.9, 6)
+    joined = concatenate(build_chains(paraboloid_carrier([0.64] * 5),
+                                      [arc_nodes(0.8, 4, a, b) for a, b in zip(edges, edges[1:])], CHAIN_SHARE * tol))
+    assert joined._truth is None
+    arc = recognise(joined, 0.5 * tol)
+    assert arc is not None and arc.kind == "arc" and abs(arc.radius - 0.8) <= tol
+    assert joined._truth is not None  # the arc was checked on them
+    spiral = concatenate(build_chains(paraboloid_carrier([0.64] * 5),
+                                      [arc_nodes(0.8, 4, a, b) for a, b in zip(edges, edges[1:])], CHAIN_SHARE * tol))
+    spiral.cp = spiral.cp * np.array([1.0, 1.3])  # an ellipse's span ends: on no circle
+    assert recognise(spiral, 0.5 * tol) is None and spiral._truth is None
