@@ -268,21 +268,6 @@ def _g1(P, T, a, b):
     return float((P[b] - P[a]) @ T[a])
 
 
-def collision_distance(chains, side, tol, cells=None):
-    """(half the narrowest facing double-normal width on ``side`` or an end's contact radius
-    (see the module docstring), (P, Q), slack, from_grid), (None, None, slack, False) if none.
-    ``slack`` is how far the distance may lie above the true one by the search's own
-    approximation: twice the grid spacing when a candidate was a grid pair not refined by Newton
-    (across pieces, or a family of double normals), else 0; ``from_grid``: the distance is such a
-    pair's (sampled, within ``slack``). ``cells``: ``_double_normal_cells(chains, tol)`` if already
-    computed (for the other side). Found on the pieces' frames, the distance and its pair then
-    on the exact frames (``_exact_collision``)."""
-    best, pair, slack, from_grid, where = _collision_candidate(chains, side, tol, cells)
-    if where is None:
-        return None, None, slack, False
-    return _exact_collision(where, side, tol, _exact_rows(where[1]), (best, pair)) + (slack, from_grid)
-
-
 def _exact_collision(where, side, tol, rows, found):
     """``(distance, (P, Q))`` of ``_collision_candidate``'s ``where`` from the exact frames ``rows``
     at its two points: half their distance for a pair, the contact radius of an end (its exact
@@ -296,9 +281,15 @@ def _exact_collision(where, side, tol, rows, found):
 
 
 def _collision_candidate(chains, side, tol, cells=None):
-    """``collision_distance`` on the pieces' frames: ``(distance, (P, Q), slack, from_grid, where)``,
-    ``where`` = ``("pair" or "contact", [(piece, t), (piece, t)])`` of the two points (an end
-    first for a contact), None (with distance and pair) if none."""
+    """The collision distance on the pieces' frames: ``(half the narrowest facing double-normal
+    width on side or an end's contact radius (see the module docstring), (P, Q), slack,
+    from_grid, where)``, ``(None, None, slack, False, None)`` if none. ``slack`` is how far the
+    distance may lie above the true one by the search's own approximation: twice the grid
+    spacing when a candidate was a grid pair not refined by Newton (across pieces, or a family
+    of double normals), else 0; ``from_grid``: the distance is such a pair's (sampled, within
+    ``slack``); ``where`` = ``("pair" or "contact", [(piece, t), (piece, t)])`` of the two points
+    (an end first for a contact), which ``_exact_collision`` evaluates on the exact frames.
+    ``cells``: ``_double_normal_cells(chains, tol)`` if already computed (for the other side)."""
     grid, dense, (I, J) = cells or _double_normal_cells(chains, tol)
     pieces, ids, ts, chain_ids, arc, loop, P, T = grid
     size = float(np.ptp(P, axis=0).max()) or 1.0
@@ -540,7 +531,7 @@ def concave_corners(chains, side, tol, turns=None):
 def critical_distances(chains, side="both", tol=1e-7):
     """Per side, a dict: ``side``, ``cusp`` (+ ``cusp_at``), ``collision`` (+ ``collision_between``),
     ``concave_corners`` (points), ``first`` = min(cusp, collision) (None = never) and
-    ``first_slack`` (``collision_distance``'s slack; ``collision_sampled``: the collision distance is a
+    ``first_slack`` (``_collision_candidate``'s slack; ``collision_sampled``: the collision distance is a
     grid pair's, within that slack)."""
     out = []
     cells, turns = _double_normal_cells(chains, tol), corner_turns(chains)
