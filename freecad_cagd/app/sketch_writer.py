@@ -30,7 +30,9 @@ import FreeCAD
 import Part
 import Sketcher
 
+from freecad_cagd.core.curves.primitives import kasa_circle
 from freecad_cagd.core.errors import InputError
+from freecad_cagd.core.geom2d import segment_distances
 
 _Z = FreeCAD.Vector(0, 0, 1)
 CORNER_TURN = 0.1  # radians: a polyline turning more at one point has a corner there (a dense
@@ -58,15 +60,6 @@ def _clean(points, closed):
     return pts
 
 
-def _segment_distances(q, a, b):
-    """Distance of each q[i] to the segment [a[i], b[i]] (arrays (k, 2))."""
-    d = b - a
-    dd = np.einsum("ij,ij->i", d, d)
-    t = np.where(dd > 0, np.einsum("ij,ij->i", q - a, d) / np.where(dd > 0, dd, 1.0), 0.0)
-    t = np.clip(t, 0.0, 1.0)
-    return np.linalg.norm(q - (a + t[:, None] * d), axis=1)
-
-
 def _as_line(pts, tol):
     a, b = pts[0], pts[-1]
     chord = b - a
@@ -82,22 +75,10 @@ def _as_line(pts, tol):
     return Part.LineSegment(_vec(a), _vec(b))
 
 
-def _circle_fit(pts):
-    """Kasa least-squares circle: centre, radius."""
-    A = np.column_stack([2 * pts[:, 0], 2 * pts[:, 1], np.ones(len(pts))])
-    rhs = (pts ** 2).sum(axis=1)
-    sol, *_ = np.linalg.lstsq(A, rhs, rcond=None)
-    centre = sol[:2]
-    r2 = sol[2] + centre @ centre
-    if not np.isfinite(r2) or r2 <= 0:
-        return None, None
-    return centre, math.sqrt(r2)
-
-
 def _as_circle(pts, tol, closed):
     if len(pts) < 4:
         return None
-    centre, radius = _circle_fit(pts)
+    centre, radius = kasa_circle(pts)
     if centre is None:
         return None
     extent = np.ptp(pts, axis=0).max()
@@ -161,7 +142,7 @@ def curve_deviation(geometry, pts):
     if len(pts) > 1:
         mids = 0.5 * (params[:-1] + params[1:])
         q = np.array([[c.x, c.y] for c in (geometry.value(float(t)) for t in mids)])
-        excess = _segment_distances(q, pts[:-1], pts[1:]) - _chord_sag_allowance(pts)
+        excess = segment_distances(q, pts[:-1], pts[1:]) - _chord_sag_allowance(pts)
         worst = max(worst, excess.max())
     return worst
 
@@ -233,9 +214,13 @@ def fit_curve_2d(points, tol, closed=False):
     degree-1 B-spline) where no approximation passes."""
     pts = _validated(points, tol, closed)
     geometry = _line_or_circle(pts, tol, closed)
-    if geometry is None:
-        geometry = _as_bspline(pts, tol, closed)
-    return geometry if geometry is not None else _polyline_bspline(pts)
+    return geometry if geometry is not None else _fitted_or_polyline(pts, tol, closed)
+
+
+def _fitted_or_polyline(pts, tol, closed):
+    """The checked B-spline approximation of ``pts`` (``_as_bspline``), else the polyline itself."""
+    curve = _as_bspline(pts, tol, closed)
+    return curve if curve is not None else _polyline_bspline(pts)
 
 
 def fit_polyline_2d(points, tol, closed=False):
@@ -250,8 +235,8 @@ def fit_polyline_2d(points, tol, closed=False):
     if simple is not None:
         return [simple]
     parts = split_at_turns(pts, closed)
-    if len(parts) == 1:
-        return [fit_curve_2d(pts, tol, closed)]
+    if len(parts) == 1:  # no corner: its line or circle was tried above
+        return [_fitted_or_polyline(pts, tol, closed)]
     return [fit_curve_2d(part, tol, part_closed) for part, part_closed in parts]
 
 

@@ -106,8 +106,7 @@ def piece_from_chain(chain):
     def exact(ts):
         return _derivatives(*frames(np.asarray(ts, dtype=float).reshape(-1)))
 
-    fast = FrameInterpolant(lambda idx, w: _derivatives(*frames.at(idx, w)), chain.breaks)
-    fast.source = frames
+    fast = FrameInterpolant(lambda idx, w: _derivatives(*frames.at(idx, w)), chain.breaks, source=frames)
     piece = Piece(lambda t: fast([t])[0], (chain.breaks[0], chain.breaks[-1]), chain.breaks[1:-1], None, fast)
     piece.exact = exact
     piece.exact_many = (_exact_arrays, frames)

@@ -73,8 +73,9 @@ def chebyshev_rows(x, n):
 class FrameInterpolant:
     """Interpolated exact frames of a chain (see the module docstring)."""
 
-    def __init__(self, exact_at, breaks, n=NODES):
+    def __init__(self, exact_at, breaks, n=NODES, source=None):
         self.exact_at, self.n = exact_at, n
+        self.source = source  # what ``exact_at`` evaluates, for callers that evaluate several together
         self.chain_breaks = np.asarray(breaks, float)
         self.breaks = None  # the accepted sub-spans' ends, built on first use
 

@@ -70,7 +70,8 @@ class Arc:
         return self.point(np.linspace(self.a0, self.a1, k + 1))
 
 
-def _kasa(pts):
+def kasa_circle(pts):
+    """The Kasa least-squares circle of points (k, 2): (centre, radius), (None, None) if none."""
     A = np.column_stack([2 * pts[:, 0], 2 * pts[:, 1], np.ones(len(pts))])
     sol, *_ = np.linalg.lstsq(A, (pts ** 2).sum(axis=1), rcond=None)
     r2 = sol[2] + sol[:2] @ sol[:2]
@@ -89,14 +90,13 @@ def _off_line(pts, a, ab, L):
 
 def as_line(nodes, truth, start, end, closed, tol):
     """The ``Line`` from ``start`` to ``end`` when the true points ``nodes`` (tried first) and
-    ``truth`` (an array, or a function giving it: asked for only when the nodes pass) are within
-    ``tol`` of it, else None."""
+    ``truth()`` (asked for only when the nodes pass) are within ``tol`` of it, else None."""
     a, b = start, end
     ab = b - a
     L = float(np.linalg.norm(ab))
     if closed or L <= tol or _off_line(nodes, a, ab, L).max() > tol:
         return None
-    rel = _points(truth) - a
+    rel = truth() - a
     along = rel @ ab / L
     off = np.abs(rel[:, 0] * ab[1] - rel[:, 1] * ab[0]) / L
     if off.max() > tol or along.min() < -tol or along.max() > L + tol:
@@ -106,17 +106,17 @@ def as_line(nodes, truth, start, end, closed, tol):
 
 def as_arc(nodes, truth, start, end, closed, walk, tol):
     """The ``Arc`` (a whole circle when ``closed``) from ``start`` to ``end`` when the true points
-    ``nodes`` (tried first) and ``truth`` (as for ``as_line``) are within ``tol`` of one circle
+    ``nodes`` (tried first) and ``truth()`` (as for ``as_line``) are within ``tol`` of one circle
     and the points ``walk(r)`` (the curve in order, within ``0.01 r`` of it) run monotonically
     round its centre, else None."""
     if len(nodes) >= 3:
-        centre, r = _kasa(nodes)
+        centre, r = kasa_circle(nodes)
         if centre is None or np.abs(np.linalg.norm(nodes - centre, axis=1) - r).max() > tol:
             return None  # the true nodes are already off every circle near them
-    pts = _points(truth)
+    pts = truth()
     if len(pts) < 5:
         return None
-    centre, r = _kasa(pts)
+    centre, r = kasa_circle(pts)
     if centre is None or r > 1e3 * max(np.ptp(pts, axis=0).max(), tol):
         return None
     if np.abs(np.linalg.norm(pts - centre, axis=1) - r).max() > tol:
@@ -145,20 +145,12 @@ def recognise(chain, tol):
     """``Line``, ``Arc`` or None (keep the chain); its true points (``chain.truth``, projected on
     first use for a cut or joined chain) only where its span ends already fit."""
     nodes, ends = _nodes(chain), (chain.start, chain.end, chain.closed)
-
-    def truth():
-        return chain.truth
-    return as_line(nodes, truth, *ends, tol) or \
-        as_arc(nodes, truth, *ends, lambda r: chain.sample(0.01 * r), tol)
-
-
-def _points(truth):
-    """``truth`` itself, or what it gives when it is a function."""
-    return truth() if callable(truth) else truth
+    return as_line(nodes, lambda: chain.truth, *ends, tol) or \
+        as_arc(nodes, lambda: chain.truth, *ends, lambda r: chain.sample(0.01 * r), tol)
 
 
 def recognise_points(pts, closed, tol, stride=64):
     """``Line``, ``Arc`` or None for true points ``pts`` of a curve in order, dense enough that
     their polyline is within ``tol`` of it (every ``stride``-th of them is tried first)."""
     nodes, ends = np.vstack([pts[::stride], pts[-1:]]), (pts[0], pts[-1], closed)
-    return as_line(nodes, pts, *ends, tol) or as_arc(nodes, pts, *ends, lambda r: pts, tol)
+    return as_line(nodes, lambda: pts, *ends, tol) or as_arc(nodes, lambda: pts, *ends, lambda r: pts, tol)

@@ -204,7 +204,8 @@ def _pair_frames(pieces, pid_a, a, pid_b, b, exact=False):
 
 
 def _dot(u, v):
-    return u[:, 0] * v[:, 0] + u[:, 1] * v[:, 1]
+    """Row-wise dot products of 2-D vectors on the last axis (any leading shapes that broadcast)."""
+    return u[..., 0] * v[..., 0] + u[..., 1] * v[..., 1]
 
 
 def _newton_double_normals(pieces, pid_a, a, pid_b, b):
@@ -276,7 +277,7 @@ def _exact_collision(where, side, tol, rows, found):
     if where[0] == "pair":
         return float(np.linalg.norm(P[1] - P[0])) / 2, (P[0], P[1])
     N = side * np.array([-D1[0, 1], D1[0, 0]]) / np.hypot(*D1[0])
-    radius = float(_contact_radii(P[1:2], P[0], N, tol)[0])
+    radius = float(_contact_radii(P[1], P[0], N, tol))
     return (radius, (P[0], P[1])) if math.isfinite(radius) else found
 
 
@@ -395,9 +396,7 @@ def _end_contacts(chains, grid, side, tol):
     rows_e = np.array([e for e, _ in ends])
     E_all = P[rows_e]  # (the grid's frames at the chains' ends: an interpolant is exact at its spans' ends)
     N_all = side * np.column_stack([-T[rows_e, 1], T[rows_e, 0]])
-    D = P[None, :, :] - E_all[:, None, :]
-    hh = D[..., 0] * N_all[:, None, 0] + D[..., 1] * N_all[:, None, 1]
-    f = np.where(hh > tol, (D[..., 0] ** 2 + D[..., 1] ** 2) / (2.0 * np.where(hh > tol, hh, 1.0)), np.inf)
+    f = _contact_radii(P[None, :, :], E_all[:, None, :], N_all[:, None, :], tol)  # (ends, grid)
     grid_row = np.arange(len(ts))
     f[np.abs(grid_row[None, :] - rows_e[:, None]) <= 1] = np.inf  # E itself (f = 0 / 0) and its
     # neighbours, whose brackets hold it
@@ -429,23 +428,19 @@ def _end_contacts(chains, grid, side, tol):
         if done.all():
             break
     Y = _frames_at(pieces, ids[j], u)[0]
-    r = _radii_rows(Y, E, N, tol)
+    r = _contact_radii(Y, E, N, tol)
     better = r <= f_grid  # Newton that left the grid value for worse keeps the grid point
     u, Y, r = np.where(better, u, ts[j]), np.where(better[:, None], Y, P[j]), np.minimum(r, f_grid)
     best = [mine[np.argmin(r[mine])] for mine in (np.nonzero(e_of == k)[0] for k in range(len(ends))) if len(mine)]
     return [(float(r[m]), E[m], Y[m], [ends[e_of[m]][1], (pieces[ids[j[m]]], u[m])]) for m in best]
 
 
-def _radii_rows(Y, E, N, tol):
-    """``_contact_radii`` row by row: each ``Y`` with its own ``E`` and ``N``."""
+def _contact_radii(Y, E, N, tol):
+    """``|Y - E|^2 / (2 h)``, ``h = (Y - E) . N``, for points ``Y``, ends ``E`` and normals ``N``
+    that broadcast on their leading axes; ``inf`` where ``h <= tol``."""
     D = Y - E
     h = _dot(D, N)
     return np.where(h > tol, _dot(D, D) / (2.0 * np.where(h > tol, h, 1.0)), np.inf)
-
-
-def _contact_radii(Y, E, N, tol):
-    """``|Y - E|^2 / (2 h)``, ``h = (Y - E) . N``, per row of ``Y``; ``inf`` where ``h <= tol``."""
-    return _radii_rows(Y, E[None, :], N[None, :], tol)
 
 
 def _empty_ball(dense, A, B, margin):
@@ -470,8 +465,8 @@ def _end_pairs(chains, grid, side, size, best, spacing):
     ends = np.array(ends)
     N = np.column_stack([-T[:, 1], T[:, 0]])
     D = P[None, :, :] - P[ends][:, None, :]  # (ends, grid, 2): all ends at once
-    h = D[..., 0] * T[:, 0] + D[..., 1] * T[:, 1]
-    facing = side * (D[..., 0] * N[:, 0] + D[..., 1] * N[:, 1]) < 0
+    h = _dot(D, T)
+    facing = side * _dot(D, N) < 0
     width = np.hypot(D[..., 0], D[..., 1])
     along = np.where(chain_ids[None, :] == chain_ids[ends][:, None], np.abs(arc[None, :] - arc[ends][:, None]), np.inf)
     cell = np.arange(len(ts) - 1)

@@ -82,8 +82,9 @@ class SourceExtent:
 
     def _boxes_apart(self):
         """Whether no two chains' boxes meet (each pair is apart along some axis)."""
-        return all(bool(((self.boxes[a][1] < self.boxes[b][0]) | (self.boxes[b][1] < self.boxes[a][0])).any())
-                   for a in range(len(self.boxes)) for b in range(a))
+        lo, hi = (np.array([box[k] for box in self.boxes]) for k in (0, 1))
+        apart = ((hi[:, None] < lo[None]) | (hi[None] < lo[:, None])).any(axis=2)
+        return bool(apart[np.triu_indices(len(self.boxes), 1)].all())
 
     def crosses_itself(self, k):
         """Whether chain ``k``'s samples (within tol of it) cross each other (found once)."""
