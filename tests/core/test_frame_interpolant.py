@@ -109,3 +109,36 @@ def test_chebyshev_rows_are_numpys_by_cosines_and_by_the_recurrence():
     for x in (np.array([-1.0, 1.0, 0.0]), rng.uniform(-1, 1, TRIG_ROWS), rng.uniform(-1, 1, 5 * TRIG_ROWS),
               np.array([-1.0 - 1e-9, 0.3, 1.25])):
         assert np.abs(chebyshev_rows(x, 8) - chebvander(x, 8)).max() <= 1e-14
+
+
+def test_measured_deviation_is_the_error_at_the_middle_gaps_of_the_nodes():
+    """``deviation(d)`` is ``max |dP| + d max |dN|`` between the interpolated and the exact frames
+    at the two middle gaps of every sub-span's nodes, ``x = cos(pi (j + 1/2) / n)``, ``j = n/2 - 1,
+    n/2``, recomputed here from the public evaluation and the exact frames: for a curve of size
+    1e6 carrying a wiggle of 1e-7 (below the accepted tail, 1e-12 of the size) it is about the
+    wiggle, and no more than the largest error of 20,000 random points beside the check points."""
+    def exact_at(span, w):
+        x = span + w
+        out = np.zeros((len(w), 3, 2))
+        out[:, 0, 0], out[:, 0, 1] = 1e6 * x, 1e6 * x * x + 1e-7 * np.cos(40 * x)
+        out[:, 1, 0], out[:, 1, 1] = 1e6, 2e6 * x  # (the wiggle in the points only: no halving)
+        out[:, 2, 1] = 2e6
+        return out
+    fi = FrameInterpolant(exact_at, [0.0, 1.0, 2.0], n=10)
+    fi(np.array([0.5]))  # built
+
+    def normals(F):
+        return np.column_stack([-F[:, 1, 1], F[:, 1, 0]]) / np.hypot(*F[:, 1].T)[:, None]
+    x = np.cos(np.pi * (np.array([4, 5]) + 0.5) / 10)
+    lo, hi = fi.breaks[:-1][~fi.exact], fi.breaks[1:][~fi.exact]
+    u = (lo[:, None] + (hi - lo)[:, None] * (1 + x) / 2).reshape(-1)
+    span = np.minimum(u.astype(int), 1)
+    F, E = fi(u), exact_at(span, u - span)
+    dP = np.hypot(*(F[:, 0] - E[:, 0]).T).max()
+    dN = np.hypot(*(normals(F) - normals(E)).T).max()
+    assert 1e-8 <= dP <= 1e-6 and fi.exact.sum() == 0 and len(fi.span) == 2
+    for d in (0.0, 3.0):
+        assert abs(fi.deviation(d) - (dP + d * dN)) <= 2e-9  # (a few rounding units of coordinates of 2e6)
+    v = np.concatenate([u, np.random.default_rng(5).uniform(0.0, 2.0, 20000)])
+    span = np.minimum(v.astype(int), 1)
+    assert fi.deviation(0.0) <= np.hypot(*(fi(v)[:, 0] - exact_at(span, v - span)[:, 0]).T).max()

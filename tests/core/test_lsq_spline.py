@@ -45,18 +45,30 @@ def test_fit_of_a_spline_in_the_space_gives_its_poles(degree):
     assert np.abs(fitted - poles).max() <= 1e-9
 
 
-def test_fit_of_noisy_data_is_the_dense_least_squares_solution():
-    """The same constrained problem solved with scipy's design matrix and numpy's lstsq."""
+def _many_breaks(rng):
+    """Three curves of 300 uneven spans each (past ``RUN_LOOP`` runs together), some knots triple."""
+    breaks = [np.concatenate([[0.0], np.cumsum(rng.uniform(0.5, 1.5, 300))]) for _ in range(3)]
+    mults = [np.where(rng.random(299) < 0.1, 3, 1) for _ in range(3)]
+    return breaks, mults
+
+
+@pytest.mark.parametrize("many", [False, True])
+def test_fit_of_noisy_data_is_the_dense_least_squares_solution(many):
+    """The same constrained problem solved with scipy's design matrix and numpy's lstsq: a few
+    runs of rows on the same poles (summed run by run) and thousands (binned by column)."""
     rng = np.random.default_rng(5)
     degree = 5
-    knots = lsq_spline.Knots(BREAKS, degree, _mults(degree))
-    curve = np.repeat(np.arange(len(BREAKS)), 150)
-    u = np.concatenate([np.sort(rng.uniform(b[0], b[-1], 150)) for b in BREAKS])
+    breaks, mults = _many_breaks(rng) if many else (BREAKS, _mults(degree))
+    knots = lsq_spline.Knots(breaks, degree, mults)
+    per_curve = 3000 if many else 150
+    curve = np.repeat(np.arange(len(breaks)), per_curve)
+    u = np.concatenate([np.sort(rng.uniform(b[0], b[-1], per_curve)) for b in breaks])
     x = rng.normal(size=(len(u), 2))
     start, end = rng.normal(size=(3, 2)), rng.normal(size=(3, 2))
     N, first = knots.basis(curve, u)
+    assert (np.count_nonzero(np.diff(first)) >= lsq_spline.RUN_LOOP) == many
     fitted = lsq_spline.solve(knots, N, first, x, start, end)
-    for c in range(len(BREAKS)):
+    for c in range(len(breaks)):
         rows = curve == c
         A = BSpline.design_matrix(u[rows], _full(knots, c), degree).toarray()
         rhs = x[rows] - np.outer(A[:, 0], start[c]) - np.outer(A[:, -1], end[c])

@@ -66,7 +66,7 @@ def test_a_tiny_kink_is_sampled_in_few_levels_and_the_offset_stays_within_tol():
         assert distance_to_polyline(np.vstack([true, arc]), V).max() <= TOL
 
 
-def ellipse_piece(a, b, calls):
+def ellipse_piece(a, b, calls, domain=(0.0, 2.0)):
     """``(a cos t, b sin t)`` with its first two derivatives, counting the evaluated points."""
     def batch(ts):
         ts = np.asarray(ts, float).reshape(-1)
@@ -74,7 +74,7 @@ def ellipse_piece(a, b, calls):
         c, s = np.cos(ts), np.sin(ts)
         return np.stack([np.column_stack([a * c, b * s]), np.column_stack([-a * s, b * c]),
                          np.column_stack([-a * c, -b * s])], axis=1)
-    return Piece(lambda t: batch([t])[0], (0.0, 2.0), batch=batch)
+    return Piece(lambda t: batch([t])[0], domain, batch=batch)
 
 
 def test_a_larger_distance_probes_again_only_where_the_kept_bound_fails():
@@ -184,3 +184,23 @@ def test_a_sampling_over_its_limit_stops_before_evaluating_and_caches_nothing():
     assert sample_frames(piece, 1e-6, 2.0, limit=100) is None
     assert not piece.cache and sum(calls) < 2000  # stopped at the first resampling, well before 2691
     assert len(sample_frames(piece, 1e-6, 2.0)[0]) > 100
+
+
+def test_the_double_normal_grid_follows_the_turning_not_the_tolerance():
+    """An ellipse arc (5 cos t, 3 sin t), t in [0, 6], turns by the closed-form change of its
+    tangent angle; its collision grid has one point per ``GRID_TURN`` of that turning (within
+    two), at tolerances 1e-5 and 1e-8 alike, though the sampler's chords then need some 30 times
+    as many samples."""
+    from freecad_cagd.core.offsets import critical
+    from freecad_cagd.core.offsets.pieces import chain_pieces
+    t = np.linspace(0.0, 6.0, 200001)
+    turning = float(np.ptp(np.unwrap(np.arctan2(3.0 * np.cos(t), -5.0 * np.sin(t)))))
+    want = math.ceil(turning / critical.GRID_TURN)
+    assert critical.MIN_GRID_POINTS < want < critical.GRID_POINTS
+    counts, samples = [], []
+    for tol in (1e-5, 1e-8):
+        piece = ellipse_piece(5.0, 3.0, [], (0.0, 6.0))
+        chains = chain_pieces([piece], 1e-9)
+        counts.append(len(critical._grid(chains, tol)[2]))
+        samples.append(len(sample_frames(piece, tol, 0.0)[0]))
+    assert all(abs(c - want) <= 2 for c in counts) and samples[1] > 20 * samples[0]

@@ -52,6 +52,7 @@ bound covers the whole span.
 import numpy as np
 
 from freecad_cagd.core import budget
+from freecad_cagd.core.grouped import maximum_at
 
 from . import bezier_spans
 from .chain import SpanChain
@@ -190,7 +191,7 @@ def _check(nodes, a, b, extra=None, extra_span=None):
     err = dist.max(axis=1)
     if extra is not None and len(extra):
         de = bezier_spans.chord_foot_distances(cp[extra_span], extra[:, None])
-        np.maximum.at(err, extra_span, de[:, 0])
+        maximum_at(err, extra_span, de[:, 0])
     return err, truth, qt
 
 

@@ -43,6 +43,8 @@ import functools
 
 import numpy as np
 
+from freecad_cagd.core.grouped import maximum_at
+
 from . import bezier_spans
 from .bernstein_bounds import ROUNDING, bernstein, compose, derivatives, mul, mul2, on_box
 
@@ -240,7 +242,7 @@ def _split_bounds(bound_of, spans, ids, tol):
     for level in range(SPLITS + 1):
         bound = bound_of(spans, ids)
         again = np.zeros(len(bound), bool) if tol is None or level == SPLITS else bound > tol
-        np.maximum.at(best, owner[~again], bound[~again])
+        maximum_at(best, owner[~again], bound[~again])
         if not again.any():
             break
         half = np.repeat(np.nonzero(again)[0], 2)

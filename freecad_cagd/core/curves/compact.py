@@ -41,6 +41,7 @@ certified. A sketch asks for ``CHAIN_SHARE tol``, what its chains are built to
 import numpy as np
 
 from freecad_cagd.core import budget
+from freecad_cagd.core.grouped import maximum_at
 from freecad_cagd.core.geom2d import segment_distances
 
 from . import lsq_spline
@@ -195,7 +196,7 @@ def _search(state, tol, denser):
         sample_err = np.linalg.norm(lsq_spline.values(poles, N, fp) - x, axis=1)
         at_mid = lsq_spline.values(poles, N_mid, fp_mid)
         err = np.zeros(int(knots.spans.sum()))
-        np.maximum.at(err, gspan, sample_err)
+        maximum_at(err, gspan, sample_err)
         keep_going, thin = [], []
         for j, k in enumerate(pending):
             st = state[k]

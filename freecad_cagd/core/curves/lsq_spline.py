@@ -20,7 +20,8 @@ from freecad_cagd.core.poly.dense import power_rows
 
 RIDGE = 1e-13  # relative diagonal shift that keeps the factorisation of a barely sampled span alive
 RUN_LOOP = 512  # runs of rows on one span (or one first pole) up to which each run gets its own product
-# (offsets: 18 to 340 runs, faster by run; 100 section sketches of the 13x13 face: 1235 to 2705, faster at once)
+# (offsets: 18 to 340 runs, faster by run; 100 section sketches of the 13x13 face: 1235 to 2705, faster at
+# once: ``values`` gathers, ``solve`` bins by column)
 
 
 class Knots:
@@ -126,8 +127,8 @@ def solve(knots, N, first, x, start, end):
     """Least-squares poles (all curves, flattened) for samples ``x`` (R, D) with basis rows
     ``N`` (R, p+1) on poles ``first .. first + p``, the end poles fixed at ``start``/``end``
     (C, D): the normal equations of the inner poles in band form (bandwidth ``p``, one
-    matrix for every coordinate; summed per run of rows on the same poles, ``_runs``), one
-    Cholesky solve."""
+    matrix for every coordinate; summed per run of rows on the same poles, ``_runs``, or for
+    ``RUN_LOOP`` runs and more by column over all rows at once), one Cholesky solve."""
     C = len(knots.spans)
     n = knots.poles
     NP = int(n.sum())
@@ -143,38 +144,60 @@ def solve(knots, N, first, x, start, end):
     if m == 0:
         return poles
     w = N.shape[1]
-    order, cuts = _runs(first)
-    N, x, first = N[order], x[order], first[order]
+    many = np.count_nonzero(first[1:] != first[:-1]) >= RUN_LOOP  # many runs (the rows come along each curve)
+    if not many:
+        order, cuts = _runs(first)
+        N, x, first = N[order], x[order], first[order]
     pole = first[:, None] + np.arange(w)
     col = unknown[pole]  # (R, w): consecutive where not -1 (a curve's inner poles are numbered along it)
     val = np.where(col >= 0, N, 0.0)
     rhs = x.copy()
     ends = np.nonzero((col < 0).any(axis=1))[0]  # the rows on a fixed pole: near a curve's ends
     rhs[ends] -= _combine(N[ends], fixed[pole[ends]])
-    # per run of rows on the same poles, the blocks of the normal matrix and of the right side
-    starts = cuts[:-1]
-    if len(starts) > RUN_LOOP:  # many runs: the products of all rows at once, summed per run
-        G = np.add.reduceat(val[:, :, None] * val[:, None, :], starts, axis=0)
-        B = np.add.reduceat(val[:, :, None] * rhs[:, None, :], starts, axis=0)
-    else:
-        G = np.empty((len(starts), w, w))
-        B = np.empty((len(starts), w, x.shape[1]))
-        for r, (lo, hi) in enumerate(zip(starts, cuts[1:])):
-            G[r] = val[lo:hi].T @ val[lo:hi]
-            B[r] = val[lo:hi].T @ rhs[lo:hi]
-    run_col = col[starts]
     p = knots.degree
+    if many:
+        band, b = _binned_normal_equations(val, rhs, col, p, m)
+    else:
+        band, b = _run_normal_equations(val, rhs, col, cuts, p, m)
+    band[p] += RIDGE * max(float(band[p].max()), 1e-300)
+    poles[inner] = solveh_banded(band, b, lower=False, check_finite=False)
+    return poles
+
+
+def _run_normal_equations(val, rhs, col, cuts, p, m):
+    """The band (p + 1, m) of ``A^T A`` and ``A^T rhs`` (m, D) from rows ordered in runs on the same
+    poles (``cuts``): one small product per run, its blocks added at the run's columns."""
+    w = p + 1
+    starts = cuts[:-1]
+    G = np.empty((len(starts), w, w))
+    B = np.empty((len(starts), w, rhs.shape[1]))
+    for r, (lo, hi) in enumerate(zip(starts, cuts[1:])):
+        G[r] = val[lo:hi].T @ val[lo:hi]
+        B[r] = val[lo:hi].T @ rhs[lo:hi]
+    run_col = col[starts]
     band = np.zeros((p + 1, m))
     for d in range(w):  # entries (col_i, col_i + d): band row p - d at the column col_i + d
         i = np.arange(w - d)
         ok = (run_col[:, :w - d] >= 0) & (run_col[:, d:] >= 0)
-        np.add.at(band[p - d], run_col[:, d:][ok], G[:, i, i + d][ok])
-    b = np.zeros((m, x.shape[1]))
+        band[p - d] += np.bincount(run_col[:, d:][ok], weights=G[:, i, i + d][ok], minlength=m)
     ok = run_col >= 0
-    np.add.at(b, run_col[ok], B[ok])
-    band[p] += RIDGE * max(float(band[p].max()), 1e-300)
-    poles[inner] = solveh_banded(band, b, lower=False, check_finite=False)
-    return poles
+    b = np.column_stack([np.bincount(run_col[ok], weights=Bk, minlength=m) for Bk in B[ok].T])
+    return band, b
+
+
+def _binned_normal_equations(val, rhs, col, p, m):
+    """The same band and right side summed by column over all rows at once: entry ``(col_i, col_i
+    + d)`` gathers ``val_i val_(i+d)`` of every row (``bincount`` at ``col_(i+d)``; a fixed pole's
+    ``val`` is 0, so its column may stand at 0). No (rows, p + 1, p + 1) products: for many runs
+    (sections of 100 planes: tens of thousands of rows) that copy cost most of the solve."""
+    at = np.ascontiguousarray(np.maximum(col, 0).T)  # columns as rows: contiguous for bincount
+    v, r = np.ascontiguousarray(val.T), np.ascontiguousarray(rhs.T)
+    band = np.zeros((p + 1, m))
+    for d in range(p + 1):
+        for i in range(p + 1 - d):
+            band[p - d] += np.bincount(at[i + d], weights=v[i] * v[i + d], minlength=m)
+    b = np.column_stack([sum(np.bincount(at[i], weights=v[i] * rk, minlength=m) for i in range(p + 1)) for rk in r])
+    return band, b
 
 
 def values(poles, N, first):

@@ -10,9 +10,10 @@ Each part of an ``offsets.assemble.OffsetChain`` is made of stretches of one raw
   ``|O(t) - X|``). Where those points lie within ``tol / 2`` of a line or a circle it is
   that line or arc (``primitives.recognise_points``); else it is the quintic B-spline
   fitted to them (``compact.fit_points``, within ``CHAIN_SHARE tol`` at every point; C2
-  knots where the piece's third derivative may jump, ``Piece.joints``), its points checked
-  on the exact frames where the piece interpolates them (``Piece.exact``: every
-  ``EXACT_STRIDE``-th point); where no such form is found, a chain of cubic Hermite spans
+  knots where the piece's third derivative may jump, ``Piece.joints``), plus the measured
+  deviation of the offset points from their exact places where the piece interpolates its
+  exact frames (``Piece.exact``; ``frame_interpolant.FrameInterpolant.deviation``, measured at
+  check points of every sub-span when it was built); where no such form is found, a chain of cubic Hermite spans
   built from every ``NODE_STRIDE``-th point on :class:`OffsetCarrier` (``build.build_chains``:
   exact points and tangents of ``O``, checked against ``O`` within ``tol / 2``;
   ``O' = P' (1 - s d k)``), or its line or arc (``primitives.recognise``);
@@ -48,9 +49,11 @@ NODE_STRIDE = 64  # the chain starts from every 64th point and refines where the
 # offset's polyline is within tol / 4, so 64 of its steps turn by 64 sqrt(2 tol / R) (0.03 rad at
 # tol = 1e-7 R), where a cubic Hermite span is orders of magnitude within tol / 2 and its check,
 # at samples, costs no evaluation
-EXACT_STRIDE = 8  # every 8th point of a stretch fitted directly is evaluated on the exact frames too
-MAX_DEVIATION = 0.1  # ... and the stretch is left to the chain where they are this share of the fit's
-# tolerance apart (an interpolant within its estimate is 1e-12 of the size off)
+EXACT_STRIDE = 8  # where a piece's exact frames stand beside fast ones that no interpolant measured, every
+# 8th point of a stretch fitted directly is evaluated on the exact frames too
+MAX_DEVIATION = 0.1  # a stretch fitted directly is left to the chain where its piece's interpolated frames
+# may move its points by this share of the fit's tolerance (an interpolant within its estimate is 1e-12 of
+# the size off)
 
 
 class OffsetCarrier:
@@ -319,13 +322,13 @@ def _fitted_stretches(stretches, distance, tol):
     where neither is found or the exact check fails; ``_DROPPED`` when its points lie within
     twice the sliver of each other. Its points lie on the offset of the piece's frames, the
     exact frames where those are exact; where a piece interpolates its exact frames
-    (``Piece.exact``) every ``EXACT_STRIDE``-th point (and the last) is evaluated on them (one
-    call per piece for all its stretches): the largest distance of those points from the
-    interpolated ones is the deviation, added to the fit's error; a stretch whose deviation is
-    above ``MAX_DEVIATION`` of its share is left to the chain, which is checked and built on
-    the exact frames."""
+    (``Piece.exact``) the interpolant's measured deviation at this distance
+    (``FrameInterpolant.deviation``: its largest at the check points of its sub-spans; for other
+    fast frames, measured at every ``EXACT_STRIDE``-th point: ``_deviations``) is added to the
+    fit's error; a stretch whose deviation is above ``MAX_DEVIATION`` of its share is left
+    to the chain, which is checked and built on the exact frames."""
     share = CHAIN_SHARE * tol
-    deviation = _exact_deviations(stretches, distance)
+    deviation = _deviations(stretches, distance)
     out, fits, fitted = [None] * len(stretches), [], []
     for k, st in enumerate(stretches):
         if np.hypot(*np.diff(st.pts, axis=0).T).sum() <= 2 * _sliver(tol):
@@ -347,16 +350,21 @@ def _fitted_stretches(stretches, distance, tol):
     return out
 
 
-def _exact_deviations(stretches, distance):
-    """Per stretch, the largest distance of its points from the same points on the exact
-    frames, at every ``EXACT_STRIDE``-th point and the last (0 where its piece's frames are
-    exact); one evaluation per piece, for both sides (pieces that share an exact evaluator
-    together: ``exact_arrays``)."""
+def _deviations(stretches, distance):
+    """Per stretch, how far its points may lie from the same points on the exact frames: 0 where
+    its piece's frames are exact; its interpolant's measured deviation where the piece has one
+    (``FrameInterpolant.deviation``); else (exact frames beside some other fast ones) the largest
+    distance at every ``EXACT_STRIDE``-th point and the last, one evaluation per piece for both
+    sides (pieces that share an exact evaluator together: ``exact_arrays``)."""
     dev = np.zeros(len(stretches))
     by_piece = {}
     for k, st in enumerate(stretches):
-        if st.piece.exact is not None:
+        if st.piece.exact is not None and st.piece.interpolant is not None:
+            dev[k] = st.piece.interpolant.deviation(distance)
+        elif st.piece.exact is not None:
             by_piece.setdefault(id(st.piece), []).append(k)
+    if not by_piece:
+        return dev
     groups = list(by_piece.values())
     rows = [[np.unique(np.append(np.arange(0, len(stretches[k].t), EXACT_STRIDE), len(stretches[k].t) - 1))
              for k in ks] for ks in groups]

@@ -46,7 +46,7 @@ from freecad_cagd.core.offsets.raw import CORNER_ANGLE, SIDES
 
 GRID_POINTS = 700
 MIN_GRID_POINTS = 200
-GRID_SAMPLES = 4  # grid points per adaptive sample of the source, up to GRID_POINTS
+GRID_TURN = 0.01  # radians the tangent turns per grid step on average, down to MIN_GRID_POINTS
 MAX_NEWTON = 500
 MAX_STALE = 40
 END_CANDIDATES = 4  # local minima of an end's contact radius refined (``_end_contacts``)
@@ -137,11 +137,13 @@ def _smooth_brackets(piece, lo, hi):
 
 
 def _grid(chains, tol):
-    """About ``GRID_SAMPLES`` times the adaptive samples (``sample_offset`` at ``d = 0``, whose
-    chords are within ``tol / 4``), between ``MIN_GRID_POINTS`` and ``GRID_POINTS``, spread by
-    arc length over all chains: arrays of (piece index, parameter), chain ids, points and unit
-    tangents. A curve that few chords follow turns little between grid points at that count
-    (a section of ``sample:die``: 21 samples, a grid of 200, 12 times fewer pairs than 700)."""
+    """Grid points spread by arc length over all chains (lengths from the adaptive samples,
+    ``sample_offset`` at ``d = 0``, whose chords are within ``tol / 4``): as many as the chains'
+    total turning (``Samples.turning``) over ``GRID_TURN``, between ``MIN_GRID_POINTS`` and
+    ``GRID_POINTS``; arrays of (piece index, parameter), chain ids, points and unit tangents.
+    Whether a cell of the grid holds a sign change of the double-normal functions depends on
+    how far the tangents turn across it, not on the tolerance the samples follow (a section of
+    the hammer face, 2,270 samples at tolerance 2.6e-4, turns by 3.4 rad: 345 grid points)."""
     pieces, rows = [], []
     lengths = []
     for c, ch in enumerate(chains):
@@ -150,7 +152,9 @@ def _grid(chains, tol):
             lengths.append((c, len(pieces), s))
             pieces.append(p)
     total = max(sum(float(np.hypot(*np.diff(s.P, axis=0).T).sum()) for _, _, s in lengths), 1e-300)
-    count = min(GRID_POINTS, max(MIN_GRID_POINTS, GRID_SAMPLES * sum(len(s.t) for _, _, s in lengths)))
+    turning = sum(s.turning() for _, _, s in lengths)
+    count = min(GRID_POINTS, max(MIN_GRID_POINTS, int(math.ceil(turning / GRID_TURN)))) \
+        if math.isfinite(turning) else GRID_POINTS  # (no turning to size it by: the largest grid)
     step = total / count
     run = 0.0
     chain_length = {}

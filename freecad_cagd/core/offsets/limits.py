@@ -53,8 +53,7 @@ class SourceExtent:
             self._points.append((P, chain.closed))
             self.boxes.append((P.min(axis=0), P.max(axis=0)))
             self.samples += len(P)
-            turn = sum(float(np.abs(np.diff(np.unwrap(np.arctan2(s.N[:, 1], s.N[:, 0])))).sum())
-                       for s in samples)
+            turn = sum(s.turning() for s in samples)
             ends = [(a.N[-1], b.N[0]) for a, b in zip(samples, samples[1:] + samples[:1])]
             corners = ends if chain.closed else ends[:-1]
             turn += sum(abs(turn_angle(_tangent(n0), _tangent(n1))) for n0, n1 in corners)

@@ -265,6 +265,10 @@ class Samples:
         self.side, self.distance, self.cusps = side, distance, list(cusps)
         self.O = P + (side * distance) * N
 
+    def turning(self):
+        """The total absolute turning of the sampled normals, ``sum |d theta|`` between samples."""
+        return float(np.abs(np.diff(np.unwrap(np.arctan2(self.N[:, 1], self.N[:, 0])))).sum())
+
 
 def offset_point(piece, t, side, distance):
     """``O(t)`` and ``O'(t) = P'(1 - s d k)`` of one piece at one parameter."""
@@ -302,12 +306,18 @@ def _kink_within(P, N, kappa, i, Pm, Nm, kappa_m, distance, tol):
     parallel, so its components across them at ``c = 0, +-d`` bound the others to that order."""
     turn = np.hypot(*(Nm - N[i]).T) + np.hypot(*(N[i + 1] - Nm).T)
     ok = turn <= KINK_TURN
+    if not ok.any():  # (a smooth curve's intervals turn by more: the chord tests are not needed)
+        return ok
+    j = i[ok]
+    Pm, Nm, kappa_m = Pm[ok], Nm[ok], kappa_m[ok]
+    passed = _chord_error(P[j], Pm, P[j + 1]) <= 0.25 * tol
     for s in (1.0, -1.0):
-        cusp = 1.0 - s * distance * np.column_stack([kappa[i], kappa_m, kappa[i + 1]])
-        ok &= (cusp > 0).all(axis=1) | (cusp < 0).all(axis=1)
-        ok &= _chord_error(P[i] + s * distance * N[i], Pm + s * distance * Nm,
-                           P[i + 1] + s * distance * N[i + 1]) <= 0.25 * tol
-    return ok & (_chord_error(P[i], Pm, P[i + 1]) <= 0.25 * tol)
+        cusp = 1.0 - s * distance * np.column_stack([kappa[j], kappa_m, kappa[j + 1]])
+        passed &= (cusp > 0).all(axis=1) | (cusp < 0).all(axis=1)
+        passed &= _chord_error(P[j] + s * distance * N[j], Pm + s * distance * Nm,
+                               P[j + 1] + s * distance * N[j + 1]) <= 0.25 * tol
+    ok[ok] = passed
+    return ok
 
 
 def sample_frames(piece, tol, distance, limit=None):
