@@ -321,8 +321,11 @@ def test_a_loop_of_no_size_at_a_singular_point_does_not_fail_the_plane(doc):
     tori) cut by x = 65.3625, where the plane touches a torus face at a point on its boundary: two
     pieces of no length between two edge crossings were joined into a closed curve of equal
     points, which no curve fits, and the whole plane failed ("a curve needs at least two distinct
-    points"). Now that curve is dropped at the singular point that stands for it, with a message;
-    the sketch's curves have OCC's length (``Shape.slice``) and lie on OCC's slice."""
+    points"). Whether those pieces arise depends on the last bits of the torus's arithmetic (on an
+    AMD EPYC with AVX-512 they do not); where they do, the curve is dropped at the singular point
+    that stands for it, with a message (the rule itself is tested in ``tests/core``). Either way
+    the plane does not fail, no curve of no length is written, and the sketch's curves have OCC's
+    length (``Shape.slice``) and lie on OCC's slice."""
     import os
     from freecad_cagd.app import make_section, owned_sketches
     shape = Part.Shape()
@@ -331,10 +334,11 @@ def test_a_loop_of_no_size_at_a_singular_point_does_not_fail_the_plane(doc):
     obj.Shape = shape
     doc.recompute()
     section = make_section(obj, (1, 0, 0), [65.36249894523627], doc=doc)
-    assert "is dropped at the singular point" in section.Report[0]
+    assert section.Report[0].startswith("level = 65.3624989: 1 curves (1 closed)")
     (sketch,) = owned_sketches(section)
     occ = Part.Compound(shape.slice(FreeCAD.Vector(1, 0, 0), 65.36249894523627))
     tol = 1e-7 * shape.BoundBox.DiagonalLength  # the default tolerance
     curves = sketch.Shape.Edges
+    assert min(e.Length for e in curves) > 10 * tol
     assert sum(e.Length for e in curves) == pytest.approx(occ.Length, abs=1e-4 * occ.Length)
     assert max(Part.Vertex(p).distToShape(occ)[0] for e in curves for p in e.discretize(20)) <= 2 * tol

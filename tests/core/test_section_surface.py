@@ -74,3 +74,27 @@ def test_oblique_plane_and_bad_input():
                 dict(normal=(0, 0, 1), levels=[0], tol=1e-20)):   # below double resolution at size 2
         with pytest.raises(InputError):
             section_surface(paraboloid(), **bad)
+
+
+def test_a_joined_curve_below_the_tolerance_is_a_point_or_dropped_at_a_singular_point():
+    """A joined curve whose points all lie within tol of one another (the plane touching a face
+    where it ends: pieces of no length joined into a loop) has no curve to write: at a singular
+    point it is dropped, elsewhere it becomes the point at its mean; both with a message. A curve
+    of extent just above tol is kept as it is."""
+    from freecad_cagd.core.sections.join import Component
+    from freecad_cagd.core.sections.surface import _points_below_tolerance
+    rng = np.random.default_rng(7)
+    tol = 1e-6
+    at = np.array([65.0, 1.0, -2.0])
+    tiny = at + rng.uniform(-0.2 * tol, 0.2 * tol, size=(34, 3))
+    other = tiny + [0.0, 5.0, 0.0]
+    angle = np.linspace(0.0, 2.0 * math.pi, 40)
+    kept = at + 0.6 * tol * np.c_[np.zeros(40), np.cos(angle), np.sin(angle)]  # diameter 1.2 tol
+    comps = [Component("closed", tiny), Component("open", other), Component("closed", kept)]
+    out, msgs = _points_below_tolerance(comps, [at], tol)
+    assert [c.kind for c in out] == ["point", "closed"]
+    assert np.allclose(out[0].points[0], other.mean(axis=0), atol=1e-15)
+    assert out[1] is comps[2]
+    assert len(msgs) == 2
+    assert "a closed curve of extent" in msgs[0] and "is dropped at the singular point" in msgs[0]
+    assert "an open curve of extent" in msgs[1] and "is drawn as the point" in msgs[1]
