@@ -16,8 +16,9 @@ is made); then, for every curve of that section sketch:
 ours / FreeCAD (target <= 10, goal <= 1; none where FreeCAD fails on a wire: not the
 same work then), our offset sketch's
 geometries and poles per B-spline geometry. Run:
-``/usr/bin/python3 benchmarks/bench_offset_e2e.py [case ...]`` (each case in its own process,
-``--limit`` seconds, default 300).
+``/usr/bin/python3 benchmarks/bench_offset_e2e.py [case ...]`` (each case ``--repeat`` times,
+default 5, each run in a fresh process, ``--limit`` seconds, default 300; after a case's runs,
+the median ratio and its range).
 """
 import os
 import sys
@@ -79,7 +80,14 @@ def report(res):
           % (res["case"], res["d"], res["wires"], res["ours"], res["freecad"], ratio, res["kinds"], res["poles"]))
 
 
+def figure(res):
+    """The ratio ours / FreeCAD (None where FreeCAD failed on a wire)."""
+    if res["failed"] or not res["freecad"] > 0:
+        return None
+    return "ratio ours/FreeCAD", res["ours"] / res["freecad"]
+
+
 if __name__ == "__main__":
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     from case_runner import main
-    main(sys.argv[1:], __file__, CASES, run_face, report)
+    main(sys.argv[1:], __file__, CASES, run_face, report, figure, repeat=5)

@@ -26,7 +26,8 @@ planes stops (and whether it left the document unchanged).
 3x3 face (written to a temporary .brep) against the computing time it reports.
 
 Each case runs in its own process with a time limit (``--limit`` seconds, default
-300), so a case that hangs is reported as such. Run:
+300), so a case that hangs is reported as such; ``--repeat N`` runs it N times, each in a
+fresh process, and ends with the median of its target figure over the runs and its range. Run:
 ``/usr/bin/python3 benchmarks/bench_section_e2e.py [case ...]``.
 """
 import json
@@ -289,7 +290,20 @@ def report(res):
              sum(a > 1.5 * b for a, b in res["poles_sampled"])))
 
 
+def figure(res):
+    """The figure each case's target is on: ours / FreeCAD for a face, what writing adds over
+    the compute for ``real``, the latency for ``cancel``, wall time over its budget for ``cli``."""
+    case = res["case"]
+    if case == "real":
+        return "writing / compute", res["writing"] / res["compute"]
+    if case == "cancel":
+        return "cancel latency (s)", res["latency"]
+    if case == "cli":
+        return "100-plane wall / budget", res["100"]["wall"] / res["budget"]
+    return "ratio ours/FreeCAD", res["ours"] / res["freecad"]
+
+
 if __name__ == "__main__":
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     from case_runner import main
-    main(sys.argv[1:], __file__, CASES, run_case, report)
+    main(sys.argv[1:], __file__, CASES, run_case, report, figure)
