@@ -335,6 +335,8 @@ def test_a_loop_of_no_size_at_a_singular_point_does_not_fail_the_plane(doc):
     doc.recompute()
     section = make_section(obj, (1, 0, 0), [65.36249894523627], doc=doc)
     assert section.Report[0].startswith("level = 65.3624989: 1 curves (1 closed)")
+    if "curve of extent" in section.Report[0]:  # the pieces of no length arose, joined
+        assert "is dropped at the singular point" in section.Report[0]
     (sketch,) = owned_sketches(section)
     occ = Part.Compound(shape.slice(FreeCAD.Vector(1, 0, 0), 65.36249894523627))
     tol = 1e-7 * shape.BoundBox.DiagonalLength  # the default tolerance

@@ -27,14 +27,19 @@ def test_circle_arc_form_is_a_few_pole_quintic_within_tol_of_the_true_circle():
     assert abs(deviation - form.error) <= 0.05 * deviation
 
 
+def _circle_in_five_pieces(tol):
+    """The circle of radius 0.8 from angle 0.1 to 2.9 as five chains on five curves of the
+    paraboloid carrier (joints between them), joined into one chain."""
+    edges = np.linspace(0.1, 2.9, 6)
+    return concatenate(build_chains(paraboloid_carrier([0.64] * 5),
+                                    [arc_nodes(0.8, 4, a, b) for a, b in zip(edges, edges[1:])], CHAIN_SHARE * tol))
+
+
 def test_circle_across_five_pieces_is_one_form_over_the_joints():
     """Five pieces of one circle (five curves of the carrier: joints between them), joined:
     one form with far fewer poles than the joined chain, within tol of the true circle."""
     tol = 1e-7
-    edges = np.linspace(0.1, 2.9, 6)
-    pieces = build_chains(paraboloid_carrier([0.64] * 5), [arc_nodes(0.8, 4, a, b) for a, b in zip(edges, edges[1:])],
-                          CHAIN_SHARE * tol)
-    chain = concatenate(pieces)
+    chain = _circle_in_five_pieces(tol)
     assert len(set(chain.curve_ids.tolist())) == 5
     own = len(chain.to_bspline()["poles"])
     form = compact.compact_forms([chain], CHAIN_SHARE * tol)[0]
@@ -132,14 +137,11 @@ def test_a_joined_chain_is_recognised_without_projecting_its_true_points_when_it
     rejected by its span ends alone, its true points never projected."""
     from freecad_cagd.core.curves.primitives import recognise
     tol = 1e-7
-    edges = np.linspace(0.1, 2.9, 6)
-    joined = concatenate(build_chains(paraboloid_carrier([0.64] * 5),
-                                      [arc_nodes(0.8, 4, a, b) for a, b in zip(edges, edges[1:])], CHAIN_SHARE * tol))
+    joined = _circle_in_five_pieces(tol)
     assert joined._truth is None
     arc = recognise(joined, 0.5 * tol)
     assert arc is not None and arc.kind == "arc" and abs(arc.radius - 0.8) <= tol
     assert joined._truth is not None  # the arc was checked on them
-    spiral = concatenate(build_chains(paraboloid_carrier([0.64] * 5),
-                                      [arc_nodes(0.8, 4, a, b) for a, b in zip(edges, edges[1:])], CHAIN_SHARE * tol))
+    spiral = _circle_in_five_pieces(tol)
     spiral.cp = spiral.cp * np.array([1.0, 1.3])  # an ellipse's span ends: on no circle
     assert recognise(spiral, 0.5 * tol) is None and spiral._truth is None
